@@ -1,0 +1,160 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  TritonZ QoS profiles for a wired LAN (topside laptop and the Pi on one Ethernet segment).
+  Every process loads this file; each topic class of DESIGN.md section 2 is a pair of profiles
+  "<class>_writer" / "<class>_reader". Vehicle partitions and ownership strengths are set in code,
+  from the command line and config, because they differ per process.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <participant profile_name="tritonz_participant">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <!-- A vanished host is dropped after 3 s; services also carry their own 1 s liveliness. -->
+            <leaseDuration><sec>3</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- command: pilot/command, manipulation/command. A stale command is worse than a lost one:
+         best effort, only the newest, dropped after 250 ms; the strongest live source owns it. -->
+    <data_writer profile_name="command_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <ownershipStrength><value>10</value></ownershipStrength>
+        <deadline><period><sec>0</sec><nanosec>200000000</nanosec></period></deadline>
+        <lifespan><duration><sec>0</sec><nanosec>250000000</nanosec></duration></lifespan>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="command_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <deadline><period><sec>0</sec><nanosec>250000000</nanosec></period></deadline>
+        <lifespan><duration><sec>0</sec><nanosec>250000000</nanosec></duration></lifespan>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>2</sec></lease_duration>
+        </liveliness>
+      </qos>
+    </data_reader>
+
+    <!-- request: propulsion/arm, mode changes. Must arrive, once, quickly; volatile so a
+         restarted service never acts on an old arm request. -->
+    <data_writer profile_name="request_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <times>
+        <initialHeartbeatDelay><sec>0</sec><nanosec>10000000</nanosec></initialHeartbeatDelay>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_reader profile_name="request_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- state: propulsion/status, sensing/leak. A late joiner sees the current value at once. -->
+    <data_writer profile_name="state_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>200000000</nanosec></heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_reader profile_name="state_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- health: system/health is state plus liveliness, so a killed process is noticed in ~1 s. -->
+    <data_writer profile_name="health_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>200000000</nanosec></heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_reader profile_name="health_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+        </liveliness>
+      </qos>
+    </data_reader>
+
+    <!-- telemetry: sensing/*, propulsion/thrusters, sim/ground_truth. Freshest wins. -->
+    <data_writer profile_name="telemetry_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="telemetry_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- video: video/frame. Never starves control: asynchronous writer (a flow controller capping
+         bytes/s is attached in code, from config: Fast DDS 2.9 cannot declare one in XML),
+         only the newest frame, dropped when older than 500 ms. -->
+    <data_writer profile_name="video_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
+        <lifespan><duration><sec>0</sec><nanosec>500000000</nanosec></duration></lifespan>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="video_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <lifespan><duration><sec>0</sec><nanosec>500000000</nanosec></duration></lifespan>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>

@@ -1,0 +1,214 @@
+#pragma once
+// Field-by-field description of every IDL type, for code that handles samples generically
+// (`tritonz topic echo/pub`, tests). One visit_fields per struct, found by ADL; a visitor is
+// called as v(name, member) or v(name, member, Range) where the IDL comment gives a range or bound.
+//
+// When a field is added to an .idl file, add it here too: the round-trip test of every type
+// fills each field through these functions and would miss it.
+
+#include <array>
+#include <span>
+#include <string_view>
+
+#include "tritonz/runtime/topics.hpp"
+
+namespace tritonz {
+
+struct Range {
+    double min;
+    double max;  // for strings and sequences: the IDL bound on length
+};
+
+}  // namespace tritonz
+
+namespace tritonz::msg {
+
+inline constexpr std::array<std::string_view, 6> kPilotSourceNames{
+    "PILOT_SOURCE_NONE", "PILOT_SOURCE_TOPSIDE", "PILOT_SOURCE_WEB",
+    "PILOT_SOURCE_HANDHELD", "PILOT_SOURCE_AUTOPILOT", "PILOT_SOURCE_TEST"};
+inline std::span<const std::string_view> enum_names(PilotSource) { return kPilotSourceNames; }
+
+inline constexpr std::array<std::string_view, 3> kVehicleModeNames{
+    "VEHICLE_MODE_MANUAL", "VEHICLE_MODE_DEPTH_HOLD", "VEHICLE_MODE_HEADING_HOLD"};
+inline std::span<const std::string_view> enum_names(VehicleMode) { return kVehicleModeNames; }
+
+inline constexpr std::array<std::string_view, 3> kArmActionNames{
+    "ARM_ACTION_DISARM", "ARM_ACTION_ARM", "ARM_ACTION_SET_MODE"};
+inline std::span<const std::string_view> enum_names(ArmAction) { return kArmActionNames; }
+
+inline constexpr std::array<std::string_view, 6> kFailsafeReasonNames{
+    "FAILSAFE_NONE", "FAILSAFE_PILOT_LOSS", "FAILSAFE_LEAK",
+    "FAILSAFE_LOW_BATTERY", "FAILSAFE_OVER_TEMPERATURE", "FAILSAFE_OUTPUT_FAULT"};
+inline std::span<const std::string_view> enum_names(FailsafeReason) { return kFailsafeReasonNames; }
+
+inline constexpr std::array<std::string_view, 4> kDofNames{"DOF_SURGE", "DOF_SWAY", "DOF_HEAVE", "DOF_YAW"};
+inline std::span<const std::string_view> enum_names(Dof) { return kDofNames; }
+
+inline constexpr std::array<std::string_view, 4> kGripperActionNames{
+    "GRIPPER_ACTION_HOLD", "GRIPPER_ACTION_OPEN", "GRIPPER_ACTION_CLOSE", "GRIPPER_ACTION_POSITION"};
+inline std::span<const std::string_view> enum_names(GripperAction) { return kGripperActionNames; }
+
+inline constexpr std::array<std::string_view, 3> kVideoEncodingNames{
+    "VIDEO_ENCODING_JPEG", "VIDEO_ENCODING_MONO8", "VIDEO_ENCODING_BGR8"};
+inline std::span<const std::string_view> enum_names(VideoEncoding) { return kVideoEncodingNames; }
+
+inline constexpr std::array<std::string_view, 5> kHealthStateNames{
+    "HEALTH_STARTING", "HEALTH_OK", "HEALTH_DEGRADED", "HEALTH_ERROR", "HEALTH_STOPPING"};
+inline std::span<const std::string_view> enum_names(HealthState) { return kHealthStateNames; }
+
+constexpr Range kUnit{-1.0, 1.0};
+constexpr Range kFraction{0.0, 1.0};
+
+template <class V> void visit_fields(V& v, Header& m) {
+    v("stamp_ns", m.stamp_ns());
+    v("seq", m.seq());
+}
+
+template <class V> void visit_fields(V& v, PilotCommand& m) {
+    v("hdr", m.hdr());
+    v("surge", m.surge(), kUnit);
+    v("sway", m.sway(), kUnit);
+    v("heave", m.heave(), kUnit);
+    v("yaw", m.yaw(), kUnit);
+    v("gain", m.gain(), kFraction);
+    v("source", m.source());
+}
+
+template <class V> void visit_fields(V& v, ArmRequest& m) {
+    v("hdr", m.hdr());
+    v("action", m.action());
+    v("mode", m.mode());
+    v("source", m.source());
+    v("requester", m.requester(), Range{0, 32});
+    v("request_id", m.request_id());
+}
+
+template <class V> void visit_fields(V& v, ThrusterOutput& m) {
+    v("name", m.name(), Range{0, 16});
+    v("effort", m.effort(), kUnit);
+    v("pwm_us", m.pwm_us());
+    v("saturated", m.saturated());
+}
+
+template <class V> void visit_fields(V& v, ThrusterOutputs& m) {
+    v("hdr", m.hdr());
+    v("armed", m.armed());
+    v("thrusters", m.thrusters(), Range{0, 12});
+    v("command_seq", m.command_seq());
+}
+
+template <class V> void visit_fields(V& v, PropulsionStatus& m) {
+    v("hdr", m.hdr());
+    v("armed", m.armed());
+    v("mode", m.mode());
+    v("failsafe_active", m.failsafe_active());
+    v("failsafe_reason", m.failsafe_reason());
+    v("active_source", m.active_source());
+    v("gain", m.gain(), kFraction);
+    v("saturated", m.saturated());
+    v("unachievable_dofs", m.unachievable_dofs(), Range{0, 4});
+    v("last_refusal", m.last_refusal(), Range{0, 96});
+    v("rejected_commands", m.rejected_commands());
+    v("backend", m.backend(), Range{0, 16});
+}
+
+template <class V> void visit_fields(V& v, GripperCommand& m) {
+    v("hdr", m.hdr());
+    v("action", m.action());
+    v("position", m.position(), kFraction);
+    v("speed", m.speed(), kFraction);
+    v("source", m.source());
+}
+
+template <class V> void visit_fields(V& v, GripperState& m) {
+    v("hdr", m.hdr());
+    v("position", m.position(), kFraction);
+    v("target", m.target(), kFraction);
+    v("pwm_us", m.pwm_us());
+    v("moving", m.moving());
+    v("stalled", m.stalled());
+}
+
+template <class V> void visit_fields(V& v, Environment& m) {
+    v("hdr", m.hdr());
+    v("temperature_c", m.temperature_c(), Range{-40, 125});
+    v("humidity_pct", m.humidity_pct(), Range{0, 100});
+    v("valid", m.valid());
+    v("read_errors", m.read_errors());
+}
+
+template <class V> void visit_fields(V& v, Battery& m) {
+    v("hdr", m.hdr());
+    v("voltage_v", m.voltage_v(), Range{0, 60});
+    v("current_a", m.current_a(), Range{-200, 200});
+    v("remaining_pct", m.remaining_pct(), Range{0, 100});
+    v("low", m.low());
+}
+
+template <class V> void visit_fields(V& v, Leak& m) {
+    v("hdr", m.hdr());
+    v("leak", m.leak());
+    v("location", m.location(), Range{0, 32});
+}
+
+template <class V> void visit_fields(V& v, VehicleState& m) {
+    v("hdr", m.hdr());
+    v("time_s", m.time_s());
+    v("north_m", m.north_m());
+    v("east_m", m.east_m());
+    v("depth_m", m.depth_m());
+    v("heading_rad", m.heading_rad(), Range{-3.14159266, 3.14159266});
+    v("surge_mps", m.surge_mps());
+    v("sway_mps", m.sway_mps());
+    v("heave_mps", m.heave_mps());
+    v("yaw_rate_radps", m.yaw_rate_radps());
+}
+
+template <class V> void visit_fields(V& v, VideoFrame& m) {
+    v("hdr", m.hdr());
+    v("encoding", m.encoding());
+    v("width", m.width());
+    v("height", m.height());
+    v("capture_stamp_ns", m.capture_stamp_ns());
+    v("data", m.data(), Range{0, 262144});
+}
+
+template <class V> void visit_fields(V& v, Detection& m) {
+    v("label", m.label(), Range{0, 32});
+    v("confidence", m.confidence(), kFraction);
+    v("x", m.x(), kFraction);
+    v("y", m.y(), kFraction);
+    v("width", m.width(), kFraction);
+    v("height", m.height(), kFraction);
+}
+
+template <class V> void visit_fields(V& v, Detections& m) {
+    v("hdr", m.hdr());
+    v("frame_seq", m.frame_seq());
+    v("detections", m.detections(), Range{0, 32});
+}
+
+template <class V> void visit_fields(V& v, LinkStatus& m) {
+    v("hdr", m.hdr());
+    v("link", m.link(), Range{0, 32});
+    v("connected", m.connected());
+    v("loss_pct", m.loss_pct(), Range{0, 100});
+    v("rtt_ms", m.rtt_ms());
+    v("rssi_dbm", m.rssi_dbm());
+    v("crc_errors", m.crc_errors());
+    v("frames_received", m.frames_received());
+    v("last_frame_age_ms", m.last_frame_age_ms());
+}
+
+template <class V> void visit_fields(V& v, Health& m) {
+    v("service", m.service(), Range{0, 32});
+    v("hdr", m.hdr());
+    v("state", m.state());
+    v("detail", m.detail(), Range{0, 128});
+    v("cpu_pct", m.cpu_pct());
+    v("rss_bytes", m.rss_bytes());
+    v("pid", m.pid());
+    v("host", m.host(), Range{0, 32});
+}
+
+}  // namespace tritonz::msg

@@ -1,0 +1,51 @@
+#pragma once
+// Every topic of the contract behind one type-erased interface, so tools can echo, count and
+// publish any of them by name without a switch over types.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "tritonz/runtime/participant.hpp"
+
+namespace tritonz {
+
+enum class SampleFormat { None, Text, Json };
+
+class AnySubscription {
+public:
+    virtual ~AnySubscription() = default;
+    virtual int matched_writers() const = 0;
+};
+
+class AnyPublication {
+public:
+    virtual ~AnyPublication() = default;
+    virtual bool publish() = 0;  // stamps a fresh header each time
+    virtual int matched_readers() const = 0;
+    virtual std::string text() const = 0;
+    // Reliable writers: true once every matched reader acknowledged what was written.
+    virtual bool wait_acknowledged(Duration timeout) = 0;
+};
+
+class AnyTopic {
+public:
+    using OnSample = std::function<void(const std::string& rendered, const eprosima::fastdds::dds::SampleInfo&)>;
+    virtual ~AnyTopic() = default;
+    virtual std::string_view name() const = 0;
+    virtual std::string type_name() const = 0;
+    virtual QosClass qos() const = 0;
+    virtual std::unique_ptr<AnySubscription> subscribe(Participant& p, SampleFormat format, OnSample cb) const = 0;
+    // `values` is YAML applied over a default sample; throws ValueError naming the bad field.
+    virtual std::unique_ptr<AnyPublication> publication(Participant& p, const std::string& values, bool check_ranges,
+                                                        const WriterOptions& options) const = 0;
+    // Checks values without touching DDS.
+    virtual std::string render_values(const std::string& values, bool check_ranges) const = 0;
+};
+
+const std::vector<std::unique_ptr<AnyTopic>>& all_topics();
+const AnyTopic* find_topic(std::string_view name);  // nullptr when not in the contract
+
+}  // namespace tritonz

@@ -1,0 +1,242 @@
+#include "tritonz/runtime/participant.hpp"
+
+#include <fastdds/dds/core/status/StatusMask.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <set>
+#include <vector>
+
+#ifndef TRITONZ_DEPLOY_DIR
+#define TRITONZ_DEPLOY_DIR "/usr/share/tritonz"
+#endif
+
+namespace tritonz {
+
+using namespace eprosima::fastdds::dds;
+
+std::string_view profile_stem(QosClass c) {
+    switch (c) {
+        case QosClass::Command: return "command";
+        case QosClass::Request: return "request";
+        case QosClass::State: return "state";
+        case QosClass::Telemetry: return "telemetry";
+        case QosClass::Video: return "video";
+        case QosClass::Health: return "health";
+    }
+    return "telemetry";
+}
+
+namespace {
+
+constexpr const char* kParticipantProfile = "tritonz_participant";
+
+// Collects what Fast DDS says while a profile file loads, so our one error line carries its reason.
+class CollectingConsumer : public LogConsumer {
+public:
+    explicit CollectingConsumer(std::vector<std::string>* out) : out_(out) {}
+    void Consume(const Log::Entry& entry) override {
+        if (entry.kind == Log::Kind::Error) {
+            out_->push_back(entry.message);
+        }
+    }
+
+private:
+    std::vector<std::string>* out_;
+};
+
+std::mutex g_profiles_mutex;
+std::set<std::string> g_loaded_profiles;
+
+}  // namespace
+
+std::string default_profiles_file() { return std::string(TRITONZ_DEPLOY_DIR) + "/profiles/lan.xml"; }
+
+DdsOptions DdsOptions::from_environment() {
+    DdsOptions o;
+    if (const char* d = std::getenv("TRITONZ_DOMAIN"); d != nullptr && *d != '\0') {
+        char* end = nullptr;
+        const long v = std::strtol(d, &end, 10);
+        if (*end != '\0' || v < 0 || v > 232) {
+            throw DdsError(std::string("TRITONZ_DOMAIN must be a domain id from 0 to 232, got '") + d + "'");
+        }
+        o.domain = static_cast<int>(v);
+    }
+    if (const char* v = std::getenv("TRITONZ_VEHICLE"); v != nullptr && *v != '\0') {
+        o.vehicle = v;
+    }
+    if (const char* p = std::getenv("FASTDDS_DEFAULT_PROFILES_FILE"); p != nullptr && *p != '\0') {
+        o.profiles_file = p;
+    }
+    return o;
+}
+
+void load_profiles(const std::string& path) {
+    std::lock_guard lock(g_profiles_mutex);
+    if (g_loaded_profiles.count(path) != 0) {
+        return;
+    }
+    // Fast DDS would load FASTDDS_DEFAULT_PROFILES_FILE again by itself and only log a failure;
+    // we load it explicitly, so a broken file stops the process with its reason.
+    unsetenv("FASTDDS_DEFAULT_PROFILES_FILE");
+    if (!std::filesystem::is_regular_file(path)) {
+        throw DdsError("QoS profiles file '" + path + "' does not exist");
+    }
+    std::vector<std::string> messages;
+    Log::ClearConsumers();
+    Log::RegisterConsumer(std::make_unique<CollectingConsumer>(&messages));
+    const auto rc = DomainParticipantFactory::get_instance()->load_XML_profiles_file(path);
+    Log::Flush();
+    Log::ClearConsumers();
+    Log::RegisterConsumer(std::make_unique<StdoutErrConsumer>());
+    if (rc != ReturnCode_t::RETCODE_OK) {
+        std::string reason = messages.empty() ? "not a valid Fast DDS XML profiles file" : messages.front();
+        throw DdsError("QoS profiles file '" + path + "' cannot be loaded: " + reason);
+    }
+    DomainParticipantQos probe;
+    if (DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(kParticipantProfile, probe) !=
+        ReturnCode_t::RETCODE_OK) {
+        throw DdsError("QoS profiles file '" + path + "' has no participant profile '" + kParticipantProfile + "'");
+    }
+    g_loaded_profiles.insert(path);
+}
+
+namespace detail {
+
+struct ParticipantCore::Impl {
+    std::mutex mutex;
+    Publisher* publisher = nullptr;
+    Subscriber* subscriber = nullptr;
+    std::map<std::string, Topic*, std::less<>> topics;
+
+    Topic* topic_for(DomainParticipant* p, std::string_view name, TopicDataType* type) {
+        TypeSupport support(type);  // owns `type` from here on
+        if (auto it = topics.find(name); it != topics.end()) {
+            if (it->second->get_type_name() != support.get_type_name()) {
+                throw DdsError("topic '" + std::string(name) + "' is already used with type " +
+                               it->second->get_type_name());
+            }
+            return it->second;
+        }
+        if (support.register_type(p) != ReturnCode_t::RETCODE_OK &&
+            p->find_type(support.get_type_name()).empty()) {
+            throw DdsError("cannot register type " + support.get_type_name());
+        }
+        Topic* topic = p->create_topic(std::string(name), support.get_type_name(), TOPIC_QOS_DEFAULT);
+        if (topic == nullptr) {
+            throw DdsError("cannot create topic '" + std::string(name) + "'");
+        }
+        topics.emplace(std::string(name), topic);
+        return topic;
+    }
+};
+
+ParticipantCore::ParticipantCore(DdsOptions opts, DomainParticipantListener* listener)
+    : options(std::move(opts)), impl_(std::make_unique<Impl>()) {
+    if (options.profiles_file.empty()) {
+        options.profiles_file = default_profiles_file();
+    }
+    if (options.domain < 0 || options.domain > 232) {
+        throw DdsError("domain id must be from 0 to 232, got " + std::to_string(options.domain));
+    }
+    if (options.vehicle.empty() || options.vehicle.find_first_of("*?[]/ ") != std::string::npos) {
+        throw DdsError("vehicle name '" + options.vehicle + "' must be non-empty, without spaces, '/' or wildcards");
+    }
+    load_profiles(options.profiles_file);
+
+    auto* factory = DomainParticipantFactory::get_instance();
+    DomainParticipantQos pqos;
+    factory->get_participant_qos_from_profile(kParticipantProfile, pqos);
+    pqos.name(options.participant_name);
+    participant = factory->create_participant(static_cast<DomainId_t>(options.domain), pqos, listener,
+                                              StatusMask::none());
+    if (participant == nullptr) {
+        throw DdsError("cannot create a DDS participant on domain " + std::to_string(options.domain) +
+                       " with profile '" + kParticipantProfile + "' of " + options.profiles_file);
+    }
+    PublisherQos pub_qos = PUBLISHER_QOS_DEFAULT;
+    pub_qos.partition().push_back(options.partition().c_str());
+    impl_->publisher = participant->create_publisher(pub_qos);
+    SubscriberQos sub_qos = SUBSCRIBER_QOS_DEFAULT;
+    sub_qos.partition().push_back(options.partition().c_str());
+    impl_->subscriber = participant->create_subscriber(sub_qos);
+    if (impl_->publisher == nullptr || impl_->subscriber == nullptr) {
+        throw DdsError("cannot create publisher/subscriber for partition " + options.partition());
+    }
+}
+
+ParticipantCore::~ParticipantCore() {
+    if (participant != nullptr) {
+        participant->delete_contained_entities();
+        DomainParticipantFactory::get_instance()->delete_participant(participant);
+    }
+}
+
+DataWriter* ParticipantCore::create_writer(std::string_view topic_name, TopicDataType* type, QosClass qos,
+                                           const WriterOptions& options_) {
+    std::lock_guard lock(impl_->mutex);
+    Topic* topic = impl_->topic_for(participant, topic_name, type);
+    const std::string profile = std::string(profile_stem(qos)) + "_writer";
+    DataWriterQos wqos;
+    if (impl_->publisher->get_datawriter_qos_from_profile(profile, wqos) != ReturnCode_t::RETCODE_OK) {
+        throw DdsError("QoS profiles file '" + options.profiles_file + "' has no data_writer profile '" + profile + "'");
+    }
+    if (options_.ownership_strength) {
+        wqos.ownership_strength().value = *options_.ownership_strength;
+    }
+    DataWriter* writer = impl_->publisher->create_datawriter(topic, wqos);
+    if (writer == nullptr) {
+        throw DdsError("cannot create writer on '" + std::string(topic_name) + "' with profile " + profile);
+    }
+    return writer;
+}
+
+DataReader* ParticipantCore::create_reader(std::string_view topic_name, TopicDataType* type, QosClass qos,
+                                           DataReaderListener* listener) {
+    std::lock_guard lock(impl_->mutex);
+    Topic* topic = impl_->topic_for(participant, topic_name, type);
+    const std::string profile = std::string(profile_stem(qos)) + "_reader";
+    DataReaderQos rqos;
+    if (impl_->subscriber->get_datareader_qos_from_profile(profile, rqos) != ReturnCode_t::RETCODE_OK) {
+        throw DdsError("QoS profiles file '" + options.profiles_file + "' has no data_reader profile '" + profile + "'");
+    }
+    StatusMask mask = StatusMask::data_available() << StatusMask::liveliness_changed()
+                      << StatusMask::requested_deadline_missed();
+    DataReader* reader = impl_->subscriber->create_datareader(topic, rqos, listener, mask);
+    if (reader == nullptr) {
+        throw DdsError("cannot create reader on '" + std::string(topic_name) + "' with profile " + profile);
+    }
+    return reader;
+}
+
+void ParticipantCore::delete_writer(DataWriter* writer) {
+    std::lock_guard lock(impl_->mutex);
+    impl_->publisher->delete_datawriter(writer);
+}
+
+void ParticipantCore::delete_reader(DataReader* reader) {
+    std::lock_guard lock(impl_->mutex);
+    reader->set_listener(nullptr);
+    impl_->subscriber->delete_datareader(reader);
+}
+
+}  // namespace detail
+
+Participant::Participant(DdsOptions options, DomainParticipantListener* listener)
+    : core_(std::make_shared<detail::ParticipantCore>(std::move(options), listener)) {}
+
+Participant::~Participant() = default;
+
+const DdsOptions& Participant::options() const { return core_->options; }
+DomainParticipant* Participant::raw() const { return core_->participant; }
+
+}  // namespace tritonz

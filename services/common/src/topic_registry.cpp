@@ -1,0 +1,92 @@
+#include "tritonz/runtime/topic_registry.hpp"
+
+#include "tritonz/runtime/message_codec.hpp"
+
+namespace tritonz {
+
+namespace {
+
+template <class Spec>
+class TypedTopic final : public AnyTopic {
+    using T = typename Spec::Type;
+
+public:
+    explicit TypedTopic(const Spec& spec) : spec_(spec), type_name_(typename Spec::Support().getName()) {}
+
+    std::string_view name() const override { return spec_.name; }
+    std::string type_name() const override { return type_name_; }
+    QosClass qos() const override { return spec_.qos; }
+
+    std::unique_ptr<AnySubscription> subscribe(Participant& p, SampleFormat format, OnSample cb) const override {
+        struct Sub final : AnySubscription {
+            Reader<T> reader;
+            int matched_writers() const override { return reader.matched_writers(); }
+        };
+        auto sub = std::make_unique<Sub>();
+        sub->reader = p.make_reader(spec_, [format, cb = std::move(cb)](const T& sample, const auto& info) {
+            switch (format) {
+                case SampleFormat::None: cb(std::string(), info); break;
+                case SampleFormat::Text: cb(to_text(sample), info); break;
+                case SampleFormat::Json: cb(to_json(sample), info); break;
+            }
+        });
+        return sub;
+    }
+
+    std::unique_ptr<AnyPublication> publication(Participant& p, const std::string& values, bool check_ranges,
+                                                const WriterOptions& options) const override {
+        struct Pub final : AnyPublication {
+            Writer<T> writer;
+            T sample;
+            bool publish() override { return writer.publish(sample); }
+            int matched_readers() const override { return writer.matched_readers(); }
+            std::string text() const override { return to_text(sample); }
+            bool wait_acknowledged(Duration timeout) override {
+                const auto ns = timeout.count();
+                return writer.raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+                           static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000))) ==
+                       ReturnCode_t::RETCODE_OK;
+            }
+        };
+        auto pub = std::make_unique<Pub>();
+        apply_yaml(values, pub->sample, type_name_, check_ranges);
+        pub->writer = p.make_writer(spec_, options);
+        return pub;
+    }
+
+    std::string render_values(const std::string& values, bool check_ranges) const override {
+        T sample;
+        apply_yaml(values, sample, type_name_, check_ranges);
+        return to_text(sample);
+    }
+
+private:
+    Spec spec_;
+    std::string type_name_;
+};
+
+std::vector<std::unique_ptr<AnyTopic>> make_all() {
+    std::vector<std::unique_ptr<AnyTopic>> out;
+#define TRITONZ_ADD_TOPIC(spec) out.push_back(std::make_unique<TypedTopic<std::remove_cvref_t<decltype(spec)>>>(spec));
+    TRITONZ_FOR_EACH_TOPIC(TRITONZ_ADD_TOPIC)
+#undef TRITONZ_ADD_TOPIC
+    return out;
+}
+
+}  // namespace
+
+const std::vector<std::unique_ptr<AnyTopic>>& all_topics() {
+    static const auto topics = make_all();
+    return topics;
+}
+
+const AnyTopic* find_topic(std::string_view name) {
+    for (const auto& t : all_topics()) {
+        if (t->name() == name) {
+            return t.get();
+        }
+    }
+    return nullptr;
+}
+
+}  // namespace tritonz

@@ -1,0 +1,55 @@
+#pragma once
+// The simulated TritonZ: frame geometry, one thruster model per thruster, the vehicle model and
+// the disturbances, stepped at a fixed dt. Pure computation: the DDS node feeds it efforts and
+// publishes its state; tests step it faster than real time.
+
+#include <string>
+#include <vector>
+
+#include "tritonz/common/frame.hpp"
+#include "tritonz/sim/disturbances.hpp"
+#include "tritonz/sim/thruster_model.hpp"
+#include "tritonz/sim/vehicle_model.hpp"
+
+namespace tritonz::sim {
+
+struct SimConfig {
+    Frame frame;
+    VehicleParams vehicle;
+    ThrusterParams thruster;
+    DisturbanceParams disturbances;
+    double step_s = 0.005;
+    double publish_rate_hz = 50.0;
+    double output_timeout_s = 0.5;   // ESCs stop when their signal is gone this long
+    double start_depth_m = 0.5;
+};
+
+// Reads the simulator config; `frame_file` and `scenario_file` inside it are relative to its
+// folder. An explicit scenario file (e.g. waves.yaml) replaces the one the config names.
+SimConfig load_sim_config(const std::string& path, const std::string& scenario_override = "");
+
+class Simulator {
+public:
+    explicit Simulator(SimConfig config);
+
+    // Efforts in frame order, [-1, 1] each; anything else counts as neutral.
+    void set_efforts(const std::vector<double>& efforts);
+    void step();  // advances by config.step_s
+    void run_for(double seconds);
+
+    double time_s() const { return time_s_; }
+    const VehicleState& state() const { return model_.state(); }
+    const SimConfig& config() const { return config_; }
+    BodyWrench wrench() const { return wrench_; }
+
+private:
+    SimConfig config_;
+    VehicleModel model_;
+    std::vector<ThrusterModel> thrusters_;
+    std::vector<double> efforts_;
+    BodyWrench wrench_;
+    long steps_ = 0;
+    double time_s_ = 0.0;
+};
+
+}  // namespace tritonz::sim

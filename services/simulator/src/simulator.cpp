@@ -1,0 +1,81 @@
+#include "tritonz/sim/simulator.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+namespace tritonz::sim {
+
+namespace {
+std::string beside(const std::string& config_path, const std::string& file) {
+    const std::filesystem::path p(file);
+    if (p.is_absolute()) {
+        return file;
+    }
+    return (std::filesystem::path(config_path).parent_path() / p).string();
+}
+}  // namespace
+
+SimConfig load_sim_config(const std::string& path, const std::string& scenario_override) {
+    SimConfig c;
+    const auto root = ConfigSection::load_file(path);
+    c.frame = load_frame_file(beside(path, root.text("frame_file", "frame.yaml")));
+    c.vehicle = load_vehicle_params(root.section("physics"));
+    c.thruster = load_thruster_params(root.section("thrusters"));
+    c.step_s = root.number("step_s", c.step_s, 1e-4, 0.05);
+    c.publish_rate_hz = root.number("publish_rate_hz", c.publish_rate_hz, 1.0, 1000.0);
+    c.output_timeout_s = root.number("output_timeout_s", c.output_timeout_s, 0.05, 10.0);
+    c.start_depth_m = root.number("start_depth_m", c.start_depth_m, 0.0, 100.0);
+    const std::string scenario = root.text("scenario_file", "");
+    root.reject_unknown_keys();
+
+    const std::string scenario_path = !scenario_override.empty() ? scenario_override
+                                      : !scenario.empty()        ? beside(path, scenario)
+                                                                 : "";
+    if (!scenario_path.empty()) {
+        const auto s = ConfigSection::load_file(scenario_path);
+        s.text("description", "");
+        c.disturbances = load_disturbances(s);
+        s.reject_unknown_keys();
+    }
+    return c;
+}
+
+Simulator::Simulator(SimConfig config)
+    : config_(std::move(config)),
+      model_(config_.vehicle),
+      thrusters_(config_.frame.thrusters.size(), ThrusterModel(config_.thruster)),
+      efforts_(config_.frame.thrusters.size(), 0.0) {
+    VehicleState s;
+    s.depth_m = config_.start_depth_m;
+    model_.set_state(s);
+}
+
+void Simulator::set_efforts(const std::vector<double>& efforts) {
+    for (std::size_t i = 0; i < efforts_.size(); ++i) {
+        const double e = i < efforts.size() ? efforts[i] : 0.0;
+        efforts_[i] = std::isfinite(e) && std::abs(e) <= 1.0 ? e : 0.0;
+    }
+}
+
+void Simulator::step() {
+    const double dt = config_.step_s;
+    const auto b = config_.frame.wrench_matrix();
+    Eigen::VectorXd thrust(static_cast<Eigen::Index>(thrusters_.size()));
+    for (std::size_t i = 0; i < thrusters_.size(); ++i) {
+        thrust(static_cast<Eigen::Index>(i)) = thrusters_[i].step(efforts_[i], dt);
+    }
+    const Eigen::Vector4d w = b * thrust;
+    wrench_ = BodyWrench{w(0), w(1), w(2), w(3)};
+    model_.step(dt, wrench_, environment_at(config_.disturbances, time_s_));
+    ++steps_;
+    time_s_ = static_cast<double>(steps_) * dt;  // no drift from summing dt
+}
+
+void Simulator::run_for(double seconds) {
+    const auto steps = static_cast<long>(std::llround(seconds / config_.step_s));
+    for (long i = 0; i < steps; ++i) {
+        step();
+    }
+}
+
+}  // namespace tritonz::sim

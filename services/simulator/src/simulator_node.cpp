@@ -1,0 +1,90 @@
+#include "simulator_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace tritonz::sim {
+
+SimulatorNode::SimulatorNode(Participant& participant, Simulator& simulator, Clock& clock)
+    : sim_(simulator),
+      clock_(clock),
+      health_(participant, "simulator"),
+      state_writer_(participant.make_writer(topics::sim_ground_truth)),
+      efforts_(simulator.config().frame.thrusters.size(), 0.0) {
+    outputs_reader_ = participant.make_reader(
+        topics::propulsion_thrusters, [this](const msg::ThrusterOutputs& o, const auto&) { on_outputs(o); });
+}
+
+void SimulatorNode::on_outputs(const msg::ThrusterOutputs& outputs) {
+    const auto& frame = sim_.config().frame;
+    std::lock_guard lock(mutex_);
+    std::fill(efforts_.begin(), efforts_.end(), 0.0);
+    for (const auto& t : outputs.thrusters()) {
+        const std::string name = t.name().to_string();
+        const int i = frame.index_of(name);
+        if (i < 0) {
+            if (std::find(unknown_thrusters_.begin(), unknown_thrusters_.end(), name) == unknown_thrusters_.end()) {
+                unknown_thrusters_.push_back(name);
+                spdlog::warn("thruster '{}' in propulsion/thrusters is not in frame '{}'; ignored", name, frame.name);
+            }
+            continue;
+        }
+        efforts_[static_cast<std::size_t>(i)] = static_cast<double>(t.effort());
+    }
+    armed_ = outputs.armed();
+    last_outputs_ = clock_.now();
+    have_outputs_ = true;
+}
+
+std::vector<double> SimulatorNode::current_efforts(TimePoint now) {
+    std::lock_guard lock(mutex_);
+    const bool fresh = have_outputs_ && to_seconds(now - last_outputs_) <= sim_.config().output_timeout_s;
+    if (!fresh || !armed_) {
+        return std::vector<double>(efforts_.size(), 0.0);
+    }
+    return efforts_;
+}
+
+void SimulatorNode::run(const ShutdownSignal& shutdown, double duration_s) {
+    const auto& cfg = sim_.config();
+    const Duration tick = from_seconds(1.0 / cfg.publish_rate_hz);
+    const auto steps_per_tick = std::max<long>(1, std::lround(1.0 / cfg.publish_rate_hz / cfg.step_s));
+    const TimePoint start = clock_.now();
+    TimePoint next = start;
+    health_.set(msg::HEALTH_OK, "running frame " + cfg.frame.name);
+    spdlog::info("simulating frame '{}' ({} thrusters), ground truth at {} Hz", cfg.frame.name,
+                 cfg.frame.thrusters.size(), cfg.publish_rate_hz);
+
+    msg::VehicleState out;
+    while (!shutdown.requested()) {
+        const TimePoint now = clock_.now();
+        if (duration_s > 0 && to_seconds(now - start) >= duration_s) {
+            break;
+        }
+        sim_.set_efforts(current_efforts(now));
+        for (long i = 0; i < steps_per_tick; ++i) {
+            sim_.step();
+        }
+        const auto& s = sim_.state();
+        out.time_s(sim_.time_s());
+        out.north_m(s.north_m);
+        out.east_m(s.east_m);
+        out.depth_m(s.depth_m);
+        out.heading_rad(s.heading_rad);
+        out.surge_mps(s.u);
+        out.sway_mps(s.v);
+        out.heave_mps(s.w);
+        out.yaw_rate_radps(s.r);
+        state_writer_.publish(out);
+
+        next += tick;
+        if (clock_.now() > next + 10 * tick) {
+            next = clock_.now();  // we fell far behind (machine stalled): do not try to catch up
+        }
+        clock_.sleep_until(next);
+    }
+}
+
+}  // namespace tritonz::sim

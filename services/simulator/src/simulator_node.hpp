@@ -1,0 +1,39 @@
+#pragma once
+// Wires the simulator to the data space: propulsion/thrusters in, sim/ground_truth out, in real time.
+
+#include <mutex>
+#include <vector>
+
+#include "tritonz/common/clock.hpp"
+#include "tritonz/common/shutdown.hpp"
+#include "tritonz/runtime/health.hpp"
+#include "tritonz/runtime/participant.hpp"
+#include "tritonz/sim/simulator.hpp"
+
+namespace tritonz::sim {
+
+class SimulatorNode {
+public:
+    SimulatorNode(Participant& participant, Simulator& simulator, Clock& clock);
+    // Runs until shutdown is requested or `duration_s` of real time has passed (0: no limit).
+    void run(const ShutdownSignal& shutdown, double duration_s);
+
+private:
+    void on_outputs(const msg::ThrusterOutputs& outputs);
+    std::vector<double> current_efforts(TimePoint now);
+
+    Simulator& sim_;
+    Clock& clock_;
+    HealthReporter health_;
+    Writer<msg::VehicleState> state_writer_;
+    Reader<msg::ThrusterOutputs> outputs_reader_;
+
+    std::mutex mutex_;
+    std::vector<double> efforts_;
+    TimePoint last_outputs_{0};
+    bool have_outputs_ = false;
+    bool armed_ = false;
+    std::vector<std::string> unknown_thrusters_;
+};
+
+}  // namespace tritonz::sim

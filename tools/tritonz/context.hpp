@@ -1,0 +1,39 @@
+#pragma once
+// What every `tritonz` verb shares: the data-space options and the Ctrl-C flag. Each verb file
+// registers its subcommand and sets `exit_code`.
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <string>
+
+#include "tritonz/common/shutdown.hpp"
+#include "tritonz/runtime/participant.hpp"
+#include "tritonz/runtime/topic_registry.hpp"
+
+#include <fmt/format.h>
+
+namespace tritonz::cli {
+
+struct Context {
+    DdsOptions dds;
+    ShutdownSignal* shutdown = nullptr;
+    int exit_code = 0;
+};
+
+// Plain-sentence failure: printed as one line on stderr, exit status 1.
+inline int fail(Context& ctx, const std::string& message) {
+    std::cerr << "tritonz: " << message << "\n";
+    ctx.exit_code = 1;
+    return 1;
+}
+
+// The contract topic called `name`, or nullptr after telling the user which names exist.
+const AnyTopic* topic_or_explain(Context& ctx, const std::string& name);
+
+void add_topic_list(CLI::App& topic, Context& ctx);
+void add_topic_echo(CLI::App& topic, Context& ctx);
+void add_topic_hz(CLI::App& topic, Context& ctx);
+void add_topic_pub(CLI::App& topic, Context& ctx);
+
+}  // namespace tritonz::cli

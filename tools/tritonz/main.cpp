@@ -1,0 +1,59 @@
+// tritonz: the topside command line, `tritonz <noun> <verb>`.
+#include <fastdds/dds/log/Log.hpp>
+
+#include "context.hpp"
+#include "tritonz/runtime/cli_options.hpp"
+#include "tritonz/runtime/message_codec.hpp"
+
+namespace tritonz::cli {
+
+const AnyTopic* topic_or_explain(Context& ctx, const std::string& name) {
+    if (const AnyTopic* t = find_topic(name)) {
+        return t;
+    }
+    std::string known;
+    for (const auto& t : all_topics()) {
+        known += (known.empty() ? "" : ", ") + std::string(t->name());
+    }
+    fail(ctx, "unknown topic '" + name + "'; the TritonZ topics are: " + known);
+    return nullptr;
+}
+
+}  // namespace tritonz::cli
+
+int main(int argc, char** argv) {
+    tritonz::ShutdownSignal shutdown;
+    tritonz::cli::Context ctx;
+    ctx.shutdown = &shutdown;
+    try {
+        ctx.dds = tritonz::DdsOptions::from_environment();
+    } catch (const std::exception& e) {
+        std::cerr << "tritonz: " << e.what() << "\n";
+        return 2;
+    }
+    ctx.dds.participant_name = "tritonz-cli";
+    // The CLI's output is for people; Fast DDS warnings about e.g. deadlines would clutter it.
+    eprosima::fastdds::dds::Log::SetVerbosity(eprosima::fastdds::dds::Log::Error);
+
+    CLI::App app{"tritonz: topside tools for the TritonZ ROV data space"};
+    app.require_subcommand(1);
+    tritonz::add_dds_options(app, ctx.dds);
+
+    auto* topic = app.add_subcommand("topic", "inspect and drive DDS topics");
+    topic->require_subcommand(1);
+    tritonz::cli::add_topic_list(*topic, ctx);
+    tritonz::cli::add_topic_echo(*topic, ctx);
+    tritonz::cli::add_topic_hz(*topic, ctx);
+    tritonz::cli::add_topic_pub(*topic, ctx);
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    } catch (const tritonz::ValueError& e) {
+        return tritonz::cli::fail(ctx, e.what());
+    } catch (const std::exception& e) {
+        return tritonz::cli::fail(ctx, e.what());
+    }
+    return ctx.exit_code;
+}
