@@ -1,1 +1,36 @@
+include(GoogleTest)
 
+# Each test binary gets its own DDS domain so ctest -j runs them without cross-talk.
+function(tritonz_test name domain)
+  cmake_parse_arguments(T "OWN_MAIN" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock tritonz_warnings)
+  if(NOT T_OWN_MAIN)
+    target_link_libraries(${name} PRIVATE GTest::gtest_main)
+  endif()
+  target_compile_definitions(${name} PRIVATE TRITONZ_DEPLOY_DIR="${TRITONZ_DEPLOY_DIR}"
+    TRITONZ_BIN_DIR="${CMAKE_BINARY_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "TRITONZ_DOMAIN=${domain}" TIMEOUT 300)
+endfunction()
+
+tritonz_test(unit_common 10 LABELS unit
+  SOURCES unit/config_test.cpp unit/clock_test.cpp unit/frame_test.cpp unit/surge_trial_test.cpp
+  LIBS tritonz_common)
+tritonz_test(unit_sim 11 LABELS unit
+  SOURCES unit/sim_calibration_test.cpp unit/sim_model_test.cpp
+  LIBS tritonz_sim_model)
+tritonz_test(unit_codec 12 LABELS unit
+  SOURCES unit/message_codec_test.cpp
+  LIBS tritonz_runtime)
+tritonz_test(functional_dds 20 LABELS functional
+  SOURCES functional/roundtrip_test.cpp functional/qos_profiles_test.cpp
+  LIBS tritonz_runtime)
+# Own main: the binary re-runs itself as the child that gets killed.
+tritonz_test(functional_health 21 OWN_MAIN LABELS functional
+  SOURCES functional/health_liveliness_test.cpp
+  LIBS tritonz_runtime)
+
+add_test(NAME system_sim_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/sim_cli_test.sh
+  ${CMAKE_BINARY_DIR} ${TRITONZ_DEPLOY_DIR})
+set_tests_properties(system_sim_cli PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=30" TIMEOUT 300)

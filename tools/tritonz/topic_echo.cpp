@@ -14,6 +14,7 @@ struct EchoOptions {
     bool once = false;
     long count = 0;
     double timeout_s = 0;
+    double max_rate_hz = 0;
 };
 
 int run_echo(Context& ctx, const EchoOptions& o) {
@@ -24,6 +25,9 @@ int run_echo(Context& ctx, const EchoOptions& o) {
     const long wanted = o.once ? 1 : o.count;
     std::mutex out_mutex;
     long printed = 0;
+    SteadyClock clock;
+    TimePoint last_print{0};
+    const Duration min_gap = o.max_rate_hz > 0 ? from_seconds(1.0 / o.max_rate_hz) : Duration{0};
     Participant participant(ctx.dds);
     auto sub = topic->subscribe(participant, o.json ? SampleFormat::Json : SampleFormat::Text,
                                 [&](const std::string& rendered, const auto&) {
@@ -31,6 +35,11 @@ int run_echo(Context& ctx, const EchoOptions& o) {
                                     if (wanted > 0 && printed >= wanted) {
                                         return;
                                     }
+                                    const TimePoint now = clock.now();
+                                    if (printed > 0 && now - last_print < min_gap) {
+                                        return;  // throttled for reading, not lost on the wire
+                                    }
+                                    last_print = now;
                                     if (o.json) {
                                         std::cout << rendered << "\n";
                                     } else {
@@ -68,6 +77,8 @@ void add_topic_echo(CLI::App& topic, Context& ctx) {
     cmd->add_flag("--once", o->once, "exit after the first sample");
     cmd->add_option("--count", o->count, "exit after this many samples")->check(CLI::PositiveNumber);
     cmd->add_option("--timeout", o->timeout_s, "fail when no sample arrives within this many seconds")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--max-rate", o->max_rate_hz, "print at most this many samples per second")
         ->check(CLI::PositiveNumber);
     cmd->callback([&ctx, o] { ctx.exit_code = run_echo(ctx, *o); });
 }

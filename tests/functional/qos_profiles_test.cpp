@@ -1,0 +1,129 @@
+// The shipped LAN profiles give each topic class the QoS of DESIGN.md section 2, vehicles are
+// kept apart by partition, and broken profile files are refused with a reason.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fastdds/dds/publisher/Publisher.hpp>
+
+#include <fstream>
+#include <thread>
+
+#include "tritonz/runtime/participant.hpp"
+
+namespace tritonz {
+namespace {
+
+using namespace eprosima::fastdds::dds;
+using namespace std::chrono_literals;
+
+DdsOptions options(const std::string& vehicle) {
+    DdsOptions o = DdsOptions::from_environment();
+    o.vehicle = vehicle;
+    return o;
+}
+
+TEST(QosProfiles, EachClassGetsItsPolicies) {
+    Participant p(options("qos"));
+    auto command = p.make_writer(topics::pilot_command, WriterOptions{40});
+    const auto cq = command.raw()->get_qos();
+    EXPECT_EQ(cq.reliability().kind, BEST_EFFORT_RELIABILITY_QOS);
+    EXPECT_EQ(cq.history().kind, KEEP_LAST_HISTORY_QOS);
+    EXPECT_EQ(cq.history().depth, 1);
+    EXPECT_EQ(cq.ownership().kind, EXCLUSIVE_OWNERSHIP_QOS);
+    EXPECT_EQ(cq.ownership_strength().value, 40u);  // from code, over the profile's default
+    EXPECT_EQ(cq.deadline().period.to_ns(), 200'000'000);
+    EXPECT_EQ(cq.lifespan().duration.to_ns(), 250'000'000);
+
+    auto request = p.make_writer(topics::propulsion_arm);
+    EXPECT_EQ(request.raw()->get_qos().reliability().kind, RELIABLE_RELIABILITY_QOS);
+    EXPECT_EQ(request.raw()->get_qos().durability().kind, VOLATILE_DURABILITY_QOS);
+
+    auto state = p.make_writer(topics::propulsion_status);
+    EXPECT_EQ(state.raw()->get_qos().reliability().kind, RELIABLE_RELIABILITY_QOS);
+    EXPECT_EQ(state.raw()->get_qos().durability().kind, TRANSIENT_LOCAL_DURABILITY_QOS);
+    EXPECT_EQ(state.raw()->get_qos().history().depth, 1);
+
+    auto telemetry = p.make_writer(topics::sim_ground_truth);
+    EXPECT_EQ(telemetry.raw()->get_qos().reliability().kind, BEST_EFFORT_RELIABILITY_QOS);
+    EXPECT_EQ(telemetry.raw()->get_qos().durability().kind, VOLATILE_DURABILITY_QOS);
+
+    auto video = p.make_writer(topics::video_frame);
+    EXPECT_EQ(video.raw()->get_qos().publish_mode().kind, ASYNCHRONOUS_PUBLISH_MODE);
+    EXPECT_EQ(video.raw()->get_qos().lifespan().duration.to_ns(), 500'000'000);
+
+    auto health = p.make_writer(topics::system_health);
+    EXPECT_EQ(health.raw()->get_qos().liveliness().kind, AUTOMATIC_LIVELINESS_QOS);
+    EXPECT_EQ(health.raw()->get_qos().liveliness().lease_duration.to_ns(), 1'000'000'000);
+    EXPECT_EQ(health.raw()->get_qos().durability().kind, TRANSIENT_LOCAL_DURABILITY_QOS);
+
+    PublisherQos pq;
+    command.raw()->get_publisher()->get_qos(pq);
+    ASSERT_EQ(pq.partition().names().size(), 1u);
+    EXPECT_EQ(pq.partition().names()[0], "tritonz/qos");
+}
+
+TEST(QosProfiles, StateReachesALateJoiner) {
+    Participant a(options("late"));
+    auto writer = a.make_writer(topics::propulsion_status);
+    msg::PropulsionStatus s;
+    s.armed(true);
+    writer.publish(s);
+    std::this_thread::sleep_for(200ms);
+
+    Participant b(options("late"));
+    std::atomic<bool> armed{false};
+    auto reader = b.make_reader(topics::propulsion_status, [&](const auto& got, const auto&) { armed = got.armed(); });
+    for (int i = 0; i < 100 && !armed; ++i) {
+        std::this_thread::sleep_for(50ms);
+    }
+    EXPECT_TRUE(armed);
+}
+
+TEST(QosProfiles, VehiclesInOnePartitionOnlyMatchEachOther) {
+    Participant a(options("alpha"));
+    Participant b(options("bravo"));
+    Participant a2(options("alpha"));
+    auto writer = a.make_writer(topics::sim_ground_truth);
+    auto other_vehicle = b.make_reader(topics::sim_ground_truth, {});
+    auto same_vehicle = a2.make_reader(topics::sim_ground_truth, {});
+    for (int i = 0; i < 100 && same_vehicle.matched_writers() == 0; ++i) {
+        std::this_thread::sleep_for(20ms);
+    }
+    msg::VehicleState s;
+    for (int i = 0; i < 20; ++i) {
+        writer.publish(s);
+        std::this_thread::sleep_for(20ms);
+    }
+    EXPECT_EQ(same_vehicle.matched_writers(), 1);
+    EXPECT_GT(same_vehicle.samples_received(), 0u);
+    EXPECT_EQ(other_vehicle.matched_writers(), 0);
+    EXPECT_EQ(other_vehicle.samples_received(), 0u);
+}
+
+TEST(QosProfiles, BrokenAndMissingProfileFilesAreRefusedWithAReason) {
+    const std::string broken = ::testing::TempDir() + "/broken_profiles.xml";
+    std::ofstream(broken) << "<dds><profiles><participant profile_name=\"x\"><rtps>\n<oops></rtps></participant>";
+    DdsOptions o = options("broken");
+    o.profiles_file = broken;
+    try {
+        Participant p(o);
+        FAIL() << "a broken profile file was accepted";
+    } catch (const DdsError& e) {
+        EXPECT_THAT(e.what(), ::testing::HasSubstr("broken_profiles.xml' cannot be loaded"));
+    }
+    o.profiles_file = "/nonexistent/profiles.xml";
+    try {
+        Participant p(o);
+        FAIL() << "a missing profile file was accepted";
+    } catch (const DdsError& e) {
+        EXPECT_STREQ(e.what(), "QoS profiles file '/nonexistent/profiles.xml' does not exist");
+    }
+}
+
+TEST(QosProfiles, BadVehicleNameIsRefused) {
+    DdsOptions o = options("two words");
+    EXPECT_THROW(Participant p(o), DdsError);
+}
+
+}  // namespace
+}  // namespace tritonz

@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# System tier: the real tritonz-sim process, driven through DDS by `tritonz topic pub`, read
+# back by `tritonz topic echo` and `topic list`; config and profile errors end it cleanly.
+set -uo pipefail
+BUILD=$1
+DEPLOY=$2
+SIM=$BUILD/services/simulator/tritonz-sim
+CLI=$BUILD/tools/tritonz
+export TRITONZ_VEHICLE=systest$$
+TMP=$(mktemp -d)
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done; wait 2>/dev/null; rm -rf "$TMP"; }
+trap cleanup EXIT
+failures=0
+checks=0
+check() {  # check NAME COMMAND...: runs the command, counts a failure when it fails
+    local name=$1; shift
+    checks=$((checks + 1))
+    if "$@"; then echo "ok: $name"; else echo "FAIL: $name"; failures=$((failures + 1)); fi
+}
+json_field() { sed -E "s/.*\"$1\":(-?[0-9.e+-]+|null).*/\1/"; }
+
+# 1. A broken config gives one clear line and a non-zero exit, no crash.
+sed -e "s|^frame_file: .*|frame_file: $DEPLOY/config/frame.yaml|" \
+    -e "s|^scenario_file: .*|scenario_file: $DEPLOY/config/scenarios/still.yaml|" \
+    -e "s|mass_kg: 11.0|mass_kg: -3|" "$DEPLOY/config/sim.yaml" > "$TMP/bad.yaml"
+"$SIM" --config "$TMP/bad.yaml" --duration 1 2> "$TMP/bad.err"; rc=$?
+check "broken config exits 1" test "$rc" -eq 1
+check "broken config error names key" grep -q "mass_kg" "$TMP/bad.err"
+check "broken config error is one line" test "$(wc -l < "$TMP/bad.err")" -eq 1
+echo '<dds><profiles>' > "$TMP/bad.xml"
+"$SIM" --profiles "$TMP/bad.xml" --duration 1 2> "$TMP/badxml.err"; rc=$?
+check "broken profile exits 1" test "$rc" -eq 1
+check "broken profile error is one line naming the file" \
+    bash -c "test \$(grep -c . '$TMP/badxml.err') -eq 1 && grep -q 'bad.xml' '$TMP/badxml.err'"
+cat > "$TMP/other.xml" <<'XML'
+<?xml version="1.0"?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles>
+<participant profile_name="someone_else"><rtps/></participant></profiles></dds>
+XML
+"$SIM" --profiles "$TMP/other.xml" --duration 1 2> "$TMP/other.err"; rc=$?
+check "profile file without ours is refused" \
+    bash -c "test $rc -eq 1 && grep -q \"no participant profile 'tritonz_participant'\" '$TMP/other.err'"
+
+# 2. The simulator in the data space.
+"$SIM" --duration 60 > "$TMP/sim.log" 2>&1 &
+pids+=($!)
+"$CLI" topic list --wait 2 > "$TMP/list.txt"
+check "topic list shows ground truth with type" grep -q "sim/ground_truth  tritonz::msg::VehicleState  writers: 1" "$TMP/list.txt"
+check "topic list shows the thruster reader" grep -q "propulsion/thrusters  tritonz::msg::ThrusterOutputs  writers: 0  readers: 1" "$TMP/list.txt"
+check "topic list shows QoS" grep -q "writer x1: RELIABLE TRANSIENT_LOCAL lease=1000ms \[tritonz/$TRITONZ_VEHICLE\]" "$TMP/list.txt"
+
+"$CLI" topic echo sim/ground_truth --json --once --timeout 5 > "$TMP/gt0.json"
+check "echo gives ground truth" grep -q '"north_m":0' "$TMP/gt0.json"
+
+# 3. Drive it: full surge on both horizontal thrusters for 4 s, as propulsion would.
+"$CLI" topic pub propulsion/thrusters \
+    '{armed: true, thrusters: [{name: h_port, effort: 1.0, pwm_us: 1900}, {name: h_stbd, effort: 1.0, pwm_us: 1900}]}' \
+    --rate 20 --duration 4 --quiet
+"$CLI" topic echo sim/ground_truth --json --once --timeout 5 > "$TMP/gt1.json"
+north=$(json_field north_m < "$TMP/gt1.json")
+surge=$(json_field surge_mps < "$TMP/gt1.json")
+echo "after 4 s of full surge: north_m=$north surge_mps=$surge"
+check "vehicle moved forward" awk -v n="$north" 'BEGIN { exit !(n > 0.2 && n < 0.6) }'
+check "vehicle is at speed" awk -v u="$surge" 'BEGIN { exit !(u > 0.10 && u < 0.15) }'
+
+# 4. Outputs stop: the simulated ESCs time out and the vehicle coasts down.
+sleep 3
+"$CLI" topic echo sim/ground_truth --json --once --timeout 5 > "$TMP/gt2.json"
+surge2=$(json_field surge_mps < "$TMP/gt2.json")
+check "vehicle slows once outputs stop" awk -v a="$surge" -v b="$surge2" 'BEGIN { exit !(b < a * 0.6) }'
+
+# 5. Disarmed outputs move nothing, whatever their efforts.
+north_before=$(json_field north_m < "$TMP/gt2.json")
+"$CLI" topic pub propulsion/thrusters '{armed: false, thrusters: [{name: h_port, effort: 1.0}, {name: h_stbd, effort: 1.0}]}' \
+    --rate 20 --duration 2 --quiet
+"$CLI" topic echo sim/ground_truth --json --once --timeout 5 > "$TMP/gt3.json"
+surge3=$(json_field surge_mps < "$TMP/gt3.json")
+check "disarmed outputs do not drive" awk -v a="$surge2" -v b="$surge3" 'BEGIN { exit !(b <= a) }'
+
+# 6. CLI errors are plain sentences.
+"$CLI" topic echo no/such/topic --once 2> "$TMP/e1"; rc=$?
+check "unknown topic exits 1 with a sentence" bash -c "test $rc -eq 1 && grep -q \"unknown topic 'no/such/topic'\" '$TMP/e1'"
+"$CLI" topic pub pilot/command '{surge: 2}' 2> "$TMP/e2"; rc=$?
+check "out-of-range value is refused" bash -c "test $rc -eq 1 && grep -q 'surge: 2 is out of range' '$TMP/e2'"
+"$CLI" topic echo gateway/link --once --timeout 1 2> "$TMP/e3"; rc=$?
+check "no writer within timeout" bash -c "test $rc -eq 1 && grep -q \"no writer of 'gateway/link' seen within 1 s\" '$TMP/e3'"
+
+# 7. Ctrl-C ends the simulator cleanly.
+kill -INT "${pids[0]}"
+wait "${pids[0]}"; rc=$?
+pids=()
+check "simulator exits 0 on SIGINT" test "$rc" -eq 0
+
+echo "$(( checks - failures )) passed, $failures failed"
+test "$failures" -eq 0
