@@ -35,5 +35,10 @@ void add_topic_list(CLI::App& topic, Context& ctx);
 void add_topic_echo(CLI::App& topic, Context& ctx);
 void add_topic_hz(CLI::App& topic, Context& ctx);
 void add_topic_pub(CLI::App& topic, Context& ctx);
+void add_arm(CLI::App& app, Context& ctx);
+void add_disarm(CLI::App& app, Context& ctx);
+void add_status(CLI::App& app, Context& ctx);
+void add_teleop(CLI::App& app, Context& ctx);
+void add_trial(CLI::App& app, Context& ctx);
 
 }  // namespace tritonz::cli

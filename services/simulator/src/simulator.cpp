@@ -32,12 +32,18 @@ SimConfig load_sim_config(const std::string& path, const std::string& scenario_o
                                       : !scenario.empty()        ? beside(path, scenario)
                                                                  : "";
     if (!scenario_path.empty()) {
-        const auto s = ConfigSection::load_file(scenario_path);
-        s.text("description", "");
-        c.disturbances = load_disturbances(s);
-        s.reject_unknown_keys();
+        c.disturbances = load_scenario_file(scenario_path);
     }
+    c.scenario_dir = (std::filesystem::path(path).parent_path() / "scenarios").string();
     return c;
+}
+
+DisturbanceParams load_scenario_file(const std::string& path) {
+    const auto s = ConfigSection::load_file(path);
+    s.text("description", "");
+    DisturbanceParams d = load_disturbances(s);
+    s.reject_unknown_keys();
+    return d;
 }
 
 Simulator::Simulator(SimConfig config)
@@ -66,9 +72,17 @@ void Simulator::step() {
     }
     const Eigen::Vector4d w = b * thrust;
     wrench_ = BodyWrench{w(0), w(1), w(2), w(3)};
-    model_.step(dt, wrench_, environment_at(config_.disturbances, time_s_));
+    model_.step(dt, wrench_, environment_at(config_.disturbances, time_s_ - disturbance_start_s_));
     ++steps_;
     time_s_ = static_cast<double>(steps_) * dt;  // no drift from summing dt
+}
+
+void Simulator::reset() {
+    VehicleState s;
+    s.depth_m = config_.start_depth_m;
+    model_.set_state(s);
+    thrusters_.assign(config_.frame.thrusters.size(), ThrusterModel(config_.thruster));
+    disturbance_start_s_ = time_s_;
 }
 
 void Simulator::run_for(double seconds) {

@@ -15,6 +15,30 @@ SimulatorNode::SimulatorNode(Participant& participant, Simulator& simulator, Clo
       efforts_(simulator.config().frame.thrusters.size(), 0.0) {
     outputs_reader_ = participant.make_reader(
         topics::propulsion_thrusters, [this](const msg::ThrusterOutputs& o, const auto&) { on_outputs(o); });
+    control_reader_ = participant.make_reader(
+        topics::sim_control, [this](const msg::SimControl& c, const auto&) { on_control(c); });
+}
+
+void SimulatorNode::on_control(const msg::SimControl& control) {
+    std::lock_guard lock(sim_mutex_);
+    const std::string scenario = control.scenario().to_string();
+    if (!scenario.empty()) {
+        // Names only, never paths: a request must not make the simulator read arbitrary files.
+        if (scenario.find_first_of("/.") != std::string::npos) {
+            spdlog::warn("sim/control: scenario '{}' refused; give a name from {}", scenario, sim_.config().scenario_dir);
+        } else {
+            try {
+                sim_.set_disturbances(load_scenario_file(sim_.config().scenario_dir + "/" + scenario + ".yaml"));
+                spdlog::info("scenario '{}' active", scenario);
+            } catch (const ConfigError& e) {
+                spdlog::warn("sim/control: scenario '{}' not loaded: {}", scenario, e.what());
+            }
+        }
+    }
+    if (control.reset()) {
+        sim_.reset();
+        spdlog::info("vehicle reset to the start pose");
+    }
 }
 
 void SimulatorNode::on_outputs(const msg::ThrusterOutputs& outputs) {
@@ -63,11 +87,12 @@ void SimulatorNode::run(const ShutdownSignal& shutdown, double duration_s) {
         if (duration_s > 0 && to_seconds(now - start) >= duration_s) {
             break;
         }
+        std::unique_lock sim_lock(sim_mutex_);
         sim_.set_efforts(current_efforts(now));
         for (long i = 0; i < steps_per_tick; ++i) {
             sim_.step();
         }
-        const auto& s = sim_.state();
+        const auto s = sim_.state();
         out.time_s(sim_.time_s());
         out.north_m(s.north_m);
         out.east_m(s.east_m);
@@ -77,6 +102,7 @@ void SimulatorNode::run(const ShutdownSignal& shutdown, double duration_s) {
         out.sway_mps(s.v);
         out.heave_mps(s.w);
         out.yaw_rate_radps(s.r);
+        sim_lock.unlock();
         state_writer_.publish(out);
 
         next += tick;

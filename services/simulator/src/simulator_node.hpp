@@ -20,6 +20,7 @@ public:
 
 private:
     void on_outputs(const msg::ThrusterOutputs& outputs);
+    void on_control(const msg::SimControl& control);
     std::vector<double> current_efforts(TimePoint now);
 
     Simulator& sim_;
@@ -27,6 +28,8 @@ private:
     HealthReporter health_;
     Writer<msg::VehicleState> state_writer_;
     Reader<msg::ThrusterOutputs> outputs_reader_;
+    Reader<msg::SimControl> control_reader_;
+    std::mutex sim_mutex_;  // the physics, between the loop and sim/control requests
 
     std::mutex mutex_;
     std::vector<double> efforts_;

@@ -108,6 +108,7 @@ template <class V> void visit_fields(V& v, PropulsionStatus& m) {
     v("saturated", m.saturated());
     v("unachievable_dofs", m.unachievable_dofs(), Range{0, 4});
     v("last_refusal", m.last_refusal(), Range{0, 96});
+    v("last_request_id", m.last_request_id());
     v("rejected_commands", m.rejected_commands());
     v("backend", m.backend(), Range{0, 16});
 }
@@ -162,6 +163,12 @@ template <class V> void visit_fields(V& v, VehicleState& m) {
     v("sway_mps", m.sway_mps());
     v("heave_mps", m.heave_mps());
     v("yaw_rate_radps", m.yaw_rate_radps());
+}
+
+template <class V> void visit_fields(V& v, SimControl& m) {
+    v("hdr", m.hdr());
+    v("reset", m.reset());
+    v("scenario", m.scenario(), Range{0, 32});
 }
 
 template <class V> void visit_fields(V& v, VideoFrame& m) {

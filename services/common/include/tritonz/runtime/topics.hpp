@@ -44,6 +44,7 @@ inline constexpr TopicSpec<Detections, DetectionsPubSubType> video_detections{"v
 inline constexpr TopicSpec<LinkStatus, LinkStatusPubSubType> gateway_link{"gateway/link", QosClass::Telemetry};
 inline constexpr TopicSpec<Health, HealthPubSubType> system_health{"system/health", QosClass::Health};
 inline constexpr TopicSpec<VehicleState, VehicleStatePubSubType> sim_ground_truth{"sim/ground_truth", QosClass::Telemetry};
+inline constexpr TopicSpec<SimControl, SimControlPubSubType> sim_control{"sim/control", QosClass::Request};
 
 // Expands X(spec) for every topic above, for code that must handle all of them (CLI, tests).
 #define TRITONZ_FOR_EACH_TOPIC(X)                                                                            \
@@ -53,7 +54,8 @@ inline constexpr TopicSpec<VehicleState, VehicleStatePubSubType> sim_ground_trut
     X(::tritonz::topics::sensing_environment) X(::tritonz::topics::sensing_battery)                          \
     X(::tritonz::topics::sensing_leak) X(::tritonz::topics::video_frame)                                     \
     X(::tritonz::topics::video_detections) X(::tritonz::topics::gateway_link)                                \
-    X(::tritonz::topics::system_health) X(::tritonz::topics::sim_ground_truth)
+    X(::tritonz::topics::system_health) X(::tritonz::topics::sim_ground_truth)                               \
+    X(::tritonz::topics::sim_control)
 }  // namespace topics
 
 }  // namespace tritonz

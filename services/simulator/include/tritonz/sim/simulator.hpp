@@ -22,11 +22,13 @@ struct SimConfig {
     double publish_rate_hz = 50.0;
     double output_timeout_s = 0.5;   // ESCs stop when their signal is gone this long
     double start_depth_m = 0.5;
+    std::string scenario_dir;        // where sim/control finds scenarios by name
 };
 
 // Reads the simulator config; `frame_file` and `scenario_file` inside it are relative to its
 // folder. An explicit scenario file (e.g. waves.yaml) replaces the one the config names.
 SimConfig load_sim_config(const std::string& path, const std::string& scenario_override = "");
+DisturbanceParams load_scenario_file(const std::string& path);
 
 class Simulator {
 public:
@@ -36,6 +38,9 @@ public:
     void set_efforts(const std::vector<double>& efforts);
     void step();  // advances by config.step_s
     void run_for(double seconds);
+    // Back to the start pose at rest, thrusters spun down; simulated time keeps running.
+    void reset();
+    void set_disturbances(const DisturbanceParams& d) { config_.disturbances = d; disturbance_start_s_ = time_s_; }
 
     double time_s() const { return time_s_; }
     const VehicleState& state() const { return model_.state(); }
@@ -49,6 +54,7 @@ private:
     std::vector<double> efforts_;
     BodyWrench wrench_;
     long steps_ = 0;
+    double disturbance_start_s_ = 0.0;  // scenario times (wave onset) count from here
     double time_s_ = 0.0;
 };
 

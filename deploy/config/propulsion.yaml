@@ -1,0 +1,30 @@
+# tritonz-propulsion. Units are in the key names.
+frame_file: frame.yaml
+backend: sim             # sim | pca9685 | sysfs-pwm
+rate_hz: 50              # control loop; pilot commands are also handled the moment they arrive
+
+control:
+  pilot_timeout_s: 0.5   # thrusters neutral after this long without pilot input (0.1-3)
+  disarm_timeout_s: 3.0  # disarmed after this long; stays disarmed when the link returns
+  slew_per_s: 4.0        # max effort change per second per thruster (0: off)
+  centred_threshold: 0.05  # arming needs every axis (times gain) within this
+
+pwm:                     # ESC pulse range
+  min_us: 1100
+  neutral_us: 1500
+  max_us: 1900
+  dead_band: 0.02        # |effort| below this is sent as neutral
+
+thrusters:               # wiring: frame thruster -> output channel, and reversed motors
+  - {name: h_port,     channel: 0, reverse: false}
+  - {name: h_stbd,     channel: 1, reverse: true}
+  - {name: v_fwd_port, channel: 2, reverse: false}
+  - {name: v_fwd_stbd, channel: 3, reverse: false}
+  - {name: v_aft_port, channel: 4, reverse: false}
+  - {name: v_aft_stbd, channel: 5, reverse: false}
+
+pca9685:
+  device: /dev/i2c-1
+  address: 0x40
+sysfs_pwm:
+  chip: /sys/class/pwm/pwmchip0

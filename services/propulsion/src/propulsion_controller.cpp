@@ -1,0 +1,160 @@
+#include "tritonz/propulsion/propulsion_controller.hpp"
+
+#include <cmath>
+#include <set>
+
+namespace tritonz::propulsion {
+
+ControllerParams load_controller_params(const ConfigSection& root, const Frame& frame) {
+    ControllerParams p;
+    const auto control = root.section("control");
+    p.pilot_timeout = from_seconds(control.number("pilot_timeout_s", 0.5, 0.1, 3.0));
+    p.disarm_timeout = from_seconds(control.number("disarm_timeout_s", 3.0, 0.2, 600.0));
+    if (p.disarm_timeout <= p.pilot_timeout) {
+        control.fail("disarm_timeout_s", "must be longer than pilot_timeout_s");
+    }
+    p.slew_per_s = control.number("slew_per_s", p.slew_per_s, 0.0, 1000.0);
+    p.centred_threshold = control.number("centred_threshold", p.centred_threshold, 0.0, 0.5);
+
+    const auto pwm = root.section("pwm");
+    p.pwm.min_us = static_cast<std::uint16_t>(pwm.integer("min_us", 1100, 500, 2500));
+    p.pwm.neutral_us = static_cast<std::uint16_t>(pwm.integer("neutral_us", 1500, 500, 2500));
+    p.pwm.max_us = static_cast<std::uint16_t>(pwm.integer("max_us", 1900, 500, 2500));
+    p.pwm.dead_band = pwm.number("dead_band", p.pwm.dead_band, 0.0, 0.5);
+    if (!(p.pwm.min_us < p.pwm.neutral_us && p.pwm.neutral_us < p.pwm.max_us)) {
+        pwm.fail("neutral_us", "must lie strictly between min_us and max_us");
+    }
+
+    p.channels.resize(frame.thrusters.size());
+    std::vector<bool> seen(frame.thrusters.size(), false);
+    std::set<long> channels_used;
+    for (const auto& item : root.list("thrusters")) {
+        const std::string name = item.text("name", "");
+        const int i = frame.index_of(name);
+        if (i < 0) {
+            item.fail("name", "'" + name + "' is not a thruster of frame '" + frame.name + "'");
+        }
+        if (seen[static_cast<std::size_t>(i)]) {
+            item.fail("name", "'" + name + "' is listed twice");
+        }
+        const long channel = item.integer("channel", 0, 0, 15);
+        if (!channels_used.insert(channel).second) {
+            item.fail("channel", "channel " + std::to_string(channel) + " is used twice");
+        }
+        seen[static_cast<std::size_t>(i)] = true;
+        p.channels[static_cast<std::size_t>(i)] = {name, static_cast<int>(channel), item.boolean("reverse", false)};
+    }
+    for (std::size_t i = 0; i < seen.size(); ++i) {
+        if (!seen[i]) {
+            root.fail("thrusters", "frame thruster '" + frame.thrusters[i].name + "' has no channel");
+        }
+    }
+    return p;
+}
+
+PropulsionController::PropulsionController(const Frame& frame, ControllerParams params)
+    : allocator_(frame), params_(std::move(params)), efforts_(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(frame.thrusters.size()))) {}
+
+bool PropulsionController::on_pilot_input(const PilotInput& in, TimePoint now) {
+    const auto in_unit = [](double v) { return std::isfinite(v) && v >= -1.0 && v <= 1.0; };
+    const bool valid = in_unit(in.surge) && in_unit(in.sway) && in_unit(in.heave) && in_unit(in.yaw) &&
+                       std::isfinite(in.gain) && in.gain >= 0.0 && in.gain <= 1.0;
+    if (!valid) {
+        ++status_.rejected_commands;
+        return false;
+    }
+    last_input_ = in;
+    last_input_time_ = now;
+    status_.active_source = in.source;
+    status_.gain = in.gain;
+    return true;
+}
+
+bool PropulsionController::pilot_centred() const {
+    if (!last_input_) {
+        return false;
+    }
+    const double t = params_.centred_threshold;
+    const auto& c = *last_input_;
+    return std::abs(c.surge * c.gain) <= t && std::abs(c.sway * c.gain) <= t && std::abs(c.heave * c.gain) <= t &&
+           std::abs(c.yaw * c.gain) <= t;
+}
+
+std::optional<std::string> PropulsionController::arm(TimePoint now) {
+    update(now);  // bring timeouts up to date first
+    std::optional<std::string> refusal;
+    if (!last_input_ || now - last_input_time_ > params_.pilot_timeout) {
+        refusal = "no live pilot input: start a pilot source (tritonz teleop) first";
+    } else if (status_.failsafe_active) {
+        refusal = "failsafe active: pilot input was lost";
+    } else if (!pilot_centred()) {
+        refusal = "pilot input is not centred";
+    }
+    if (refusal) {
+        status_.last_refusal = *refusal;
+        return refusal;
+    }
+    status_.armed = true;
+    status_.last_refusal.clear();
+    efforts_.setZero();
+    return std::nullopt;
+}
+
+void PropulsionController::disarm(const std::string&) {
+    status_.armed = false;
+    efforts_.setZero();
+}
+
+Outputs PropulsionController::update(TimePoint now) {
+    const double dt = last_update_ ? std::max(0.0, to_seconds(now - *last_update_)) : 0.0;
+    last_update_ = now;
+
+    const Duration silence = last_input_ ? now - last_input_time_ : Duration::max();
+    const bool lost = silence > params_.pilot_timeout;
+    status_.failsafe_active = lost && status_.armed;
+    status_.failsafe_reason = status_.failsafe_active ? FailsafeReason::PilotLoss : FailsafeReason::None;
+    if (status_.armed && silence > params_.disarm_timeout) {
+        // Stays disarmed when the link returns: re-arming needs a centred stick and a request.
+        disarm("pilot input lost");
+        status_.failsafe_reason = FailsafeReason::PilotLoss;
+        status_.failsafe_active = true;
+        status_.last_refusal.clear();
+    }
+    if (lost) {
+        status_.active_source = Source::None;
+    }
+
+    Eigen::VectorXd target = Eigen::VectorXd::Zero(efforts_.size());
+    status_.saturated = false;
+    status_.unachievable_requested = false;
+    if (status_.armed && !status_.failsafe_active && last_input_) {
+        const auto& c = *last_input_;
+        const Allocation a = allocator_.allocate(Eigen::Vector4d(c.surge, c.sway, c.heave, c.yaw) * c.gain);
+        target = a.efforts;
+        status_.saturated = a.saturated;
+        status_.unachievable_requested = a.unachievable_requested;
+    }
+
+    if (!status_.armed || status_.failsafe_active) {
+        efforts_.setZero();  // neutral at once: safety never waits for the slew limit
+    } else if (params_.slew_per_s > 0) {
+        const double step = params_.slew_per_s * dt;
+        efforts_ += (target - efforts_).cwiseMax(-step).cwiseMin(step);
+    } else {
+        efforts_ = target;
+    }
+
+    Outputs out;
+    out.armed = status_.armed;
+    out.command_seq = last_input_ ? last_input_->seq : 0;
+    for (Eigen::Index i = 0; i < efforts_.size(); ++i) {
+        const double e = efforts_(i);
+        out.efforts.push_back(e);
+        out.pwm_us.push_back(status_.armed ? effort_to_pwm(e, params_.pwm, params_.channels[static_cast<std::size_t>(i)].reverse)
+                                           : params_.pwm.neutral_us);
+        out.saturated.push_back(status_.saturated && std::abs(std::abs(target(i)) - 1.0) < 1e-9);
+    }
+    return out;
+}
+
+}  // namespace tritonz::propulsion

@@ -1,0 +1,46 @@
+#pragma once
+// Wires PropulsionController to the data space and to a PWM backend. Pilot commands are
+// handled as they arrive (so a command reaches the thrusters within one DDS hop, not one
+// control period later); the control loop runs the timeouts and keeps outputs flowing.
+
+#include <mutex>
+
+#include "tritonz/common/shutdown.hpp"
+#include "tritonz/propulsion/propulsion_controller.hpp"
+#include "tritonz/propulsion/pwm_output.hpp"
+#include "tritonz/runtime/health.hpp"
+#include "tritonz/runtime/participant.hpp"
+
+namespace tritonz::propulsion {
+
+class PropulsionNode {
+public:
+    PropulsionNode(Participant& participant, const Frame& frame, PropulsionController& controller, PwmOutput& output,
+                   Clock& clock, double rate_hz);
+    void run(const ShutdownSignal& shutdown);
+
+private:
+    void on_command(const msg::PilotCommand& cmd);
+    void on_arm(const msg::ArmRequest& req);
+    void cycle_locked(TimePoint now);  // update, write the hardware, publish
+    void publish_status_locked(TimePoint now, bool force);
+
+    const Frame& frame_;
+    PropulsionController& controller_;
+    PwmOutput& output_;
+    Clock& clock_;
+    Duration period_;
+    HealthReporter health_;
+    Writer<msg::ThrusterOutputs> outputs_writer_;
+    Writer<msg::PropulsionStatus> status_writer_;
+    std::mutex mutex_;
+    msg::ThrusterOutputs outputs_msg_;
+    msg::PropulsionStatus status_msg_;
+    Status last_status_;
+    TimePoint last_status_publish_{0};
+    bool output_fault_ = false;
+    Reader<msg::PilotCommand> command_reader_;
+    Reader<msg::ArmRequest> arm_reader_;
+};
+
+}  // namespace tritonz::propulsion

@@ -1,0 +1,129 @@
+// tritonz status: one refreshing screen with arming, failsafe, the pilot in control, the
+// thruster outputs and every process's health (a process that died shows as LOST within ~1 s).
+#include <fmt/format.h>
+
+#include <iostream>
+#include <map>
+
+#include "pilot_link.hpp"
+#include "tritonz/runtime/message_fields.hpp"
+
+namespace tritonz::cli {
+
+namespace {
+
+class HealthBoard {
+public:
+    explicit HealthBoard(Participant& p) {
+        ReaderEvents events;
+        events.on_liveliness_changed = [this](int, int, const eprosima::fastdds::dds::InstanceHandle_t& writer) {
+            std::lock_guard lock(mutex_);
+            // Alive again shows through the next sample; here only losses matter.
+            for (auto& [name, e] : entries_) {
+                if (e.writer == writer) {
+                    e.lost = true;
+                }
+            }
+        };
+        reader_ = p.make_reader(
+            topics::system_health,
+            [this](const msg::Health& h, const eprosima::fastdds::dds::SampleInfo& info) {
+                std::lock_guard lock(mutex_);
+                auto& e = entries_[h.service().to_string()];
+                e.health = h;
+                e.writer = info.publication_handle;
+                e.lost = false;
+            },
+            events);
+    }
+
+    std::string render() const {
+        std::lock_guard lock(mutex_);
+        if (entries_.empty()) {
+            return "  (no process reports health)\n";
+        }
+        std::string out;
+        for (const auto& [name, e] : entries_) {
+            const auto& h = e.health;
+            std::string state = e.lost ? "LOST" : codec_state(h.state());
+            out += fmt::format("  {:<12} {:<9} {:<40} cpu {:5.1f}%  rss {:5.1f} MB  pid {}\n", name, state,
+                               e.lost ? "no liveliness: process gone or unreachable" : h.detail().to_string(),
+                               h.cpu_pct(), static_cast<double>(h.rss_bytes()) / 1e6, h.pid());
+        }
+        return out;
+    }
+
+private:
+    static std::string codec_state(msg::HealthState s) {
+        const auto names = msg::enum_names(s);
+        const auto i = static_cast<std::size_t>(s);
+        return i < names.size() ? std::string(names[i].substr(std::string_view("HEALTH_").size())) : "?";
+    }
+    struct Entry {
+        msg::Health health;
+        eprosima::fastdds::dds::InstanceHandle_t writer;
+        bool lost = false;
+    };
+    mutable std::mutex mutex_;
+    std::map<std::string, Entry> entries_;
+    Reader<msg::Health> reader_;
+};
+
+std::string failsafe_name(msg::FailsafeReason r) {
+    const auto names = msg::enum_names(r);
+    const auto i = static_cast<std::size_t>(r);
+    return i < names.size() ? std::string(names[i].substr(std::string_view("FAILSAFE_").size())) : "?";
+}
+
+std::string render(const Context& ctx, const PropulsionView& view, const HealthBoard& health) {
+    std::string out = fmt::format("TritonZ vehicle '{}', domain {}\n\n", ctx.dds.vehicle, ctx.dds.domain);
+    if (const auto s = view.status()) {
+        std::string dofs;
+        for (const auto d : s->unachievable_dofs()) {
+            const auto n = msg::enum_names(d)[static_cast<std::size_t>(d)];
+            dofs += (dofs.empty() ? "" : ",") + std::string(n.substr(4));
+        }
+        out += fmt::format("propulsion  {}   failsafe: {}   in control: {}   gain {:.2f}   backend {}\n",
+                           s->armed() ? "ARMED" : "disarmed",
+                           s->failsafe_active() ? failsafe_name(s->failsafe_reason()) : std::string("none"),
+                           source_name(s->active_source()), s->gain(), s->backend().to_string());
+        out += fmt::format("            saturated: {}   cannot produce: {}   rejected commands: {}   last refusal: {}\n",
+                           s->saturated() ? "yes" : "no", dofs.empty() ? "-" : dofs, s->rejected_commands(),
+                           s->last_refusal().to_string().empty() ? "-" : s->last_refusal().to_string());
+    } else {
+        out += "propulsion  no status (tritonz-propulsion not running?)\n";
+    }
+    if (const auto o = view.outputs()) {
+        out += "thrusters  ";
+        for (const auto& t : o->thrusters()) {
+            out += fmt::format(" {} {:+.2f} {}us{} ", t.name().to_string(), t.effort(), t.pwm_us(), t.saturated() ? "*" : "");
+        }
+        out += "\n";
+    }
+    out += "\nhealth\n" + health.render();
+    return out;
+}
+
+}  // namespace
+
+void add_status(CLI::App& app, Context& ctx) {
+    auto once = std::make_shared<bool>(false);
+    auto* cmd = app.add_subcommand("status", "one refreshing screen: arming, failsafe, pilot, outputs, health");
+    cmd->add_flag("--once", *once, "print one snapshot after discovery and exit");
+    cmd->callback([&ctx, once] {
+        Participant p(ctx.dds);
+        PropulsionView view(p);
+        HealthBoard health(p);
+        if (*once) {
+            ctx.shutdown->wait_for(std::chrono::milliseconds(1500));
+            std::cout << render(ctx, view, health);
+            return;
+        }
+        while (!ctx.shutdown->wait_for(std::chrono::milliseconds(250))) {
+            std::cout << "\033[H\033[2J" << render(ctx, view, health) << "\n(Ctrl-C to quit)" << std::flush;
+        }
+        std::cout << "\n";
+    });
+}
+
+}  // namespace tritonz::cli

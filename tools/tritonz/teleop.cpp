@@ -1,0 +1,126 @@
+// tritonz teleop: fly the vehicle from the terminal keyboard at 20 Hz, with a live status line.
+#include <poll.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <iostream>
+
+#include "pilot_link.hpp"
+#include "teleop_keys.hpp"
+
+namespace tritonz::cli {
+
+namespace {
+
+// Raw, unechoed keys for the session; the terminal is restored however teleop ends.
+class RawTerminal {
+public:
+    RawTerminal() {
+        if (!isatty(STDIN_FILENO) || tcgetattr(STDIN_FILENO, &saved_) != 0) {
+            throw std::runtime_error("teleop needs an interactive terminal on standard input");
+        }
+        termios raw = saved_;
+        raw.c_lflag &= static_cast<tcflag_t>(~(ICANON | ECHO));  // ISIG stays: Ctrl-C still stops us cleanly
+        raw.c_cc[VMIN] = 0;
+        raw.c_cc[VTIME] = 0;
+        tcsetattr(STDIN_FILENO, TCSANOW, &raw);
+    }
+    ~RawTerminal() { tcsetattr(STDIN_FILENO, TCSANOW, &saved_); }
+    RawTerminal(const RawTerminal&) = delete;
+    RawTerminal& operator=(const RawTerminal&) = delete;
+
+private:
+    termios saved_{};
+};
+
+int run_teleop(Context& ctx, std::uint32_t strength) {
+    Participant p(ctx.dds);
+    PropulsionView view(p);
+    WriterOptions wopts;
+    wopts.ownership_strength = strength;
+    auto pilot = p.make_writer(topics::pilot_command, wopts);
+    RawTerminal terminal;
+    SteadyClock clock;
+    TeleopKeys keys;
+    std::cout << "tritonz teleop, vehicle '" << ctx.dds.vehicle << "' (strength " << strength << ")\n"
+              << TeleopKeys::help() << "\n";
+
+    std::thread arming;
+    const Duration period = std::chrono::milliseconds(50);
+    TimePoint next = clock.now();
+    msg::PilotCommand cmd;
+    cmd.source(msg::PILOT_SOURCE_TOPSIDE);
+    bool quit = false;
+    std::string note;
+    while (!quit && !ctx.shutdown->requested()) {
+        pollfd pfd{STDIN_FILENO, POLLIN, 0};
+        const auto wait_ms = std::max<long>(0, std::chrono::duration_cast<std::chrono::milliseconds>(next - clock.now()).count());
+        if (poll(&pfd, 1, static_cast<int>(wait_ms)) > 0) {
+            char buf[32];
+            const ssize_t n = read(STDIN_FILENO, buf, sizeof(buf));
+            for (ssize_t i = 0; i < n; ++i) {
+                const auto action = keys.press(buf[i], clock.now());
+                if (action == TeleopAction::Quit) {
+                    quit = true;
+                } else if (action == TeleopAction::Arm || action == TeleopAction::Disarm) {
+                    // Answered off the loop thread, so commands keep flowing while propulsion decides.
+                    if (arming.joinable()) {
+                        arming.join();
+                    }
+                    const auto act = action == TeleopAction::Arm ? msg::ARM_ACTION_ARM : msg::ARM_ACTION_DISARM;
+                    arming = std::thread([&p, &view, &ctx, act, &note] {
+                        const auto r = request_arming(p, view, act, "tritonz-teleop", std::chrono::seconds(2), *ctx.shutdown);
+                        note = r.ok ? r.message : r.message;
+                    });
+                }
+            }
+        }
+        if (clock.now() < next) {
+            continue;
+        }
+        next += period;
+        const auto c = keys.command(clock.now());
+        cmd.surge(static_cast<float>(c.surge));
+        cmd.sway(static_cast<float>(c.sway));
+        cmd.heave(static_cast<float>(c.heave));
+        cmd.yaw(static_cast<float>(c.yaw));
+        cmd.gain(static_cast<float>(c.gain));
+        pilot.publish(cmd);
+
+        std::string line;
+        if (const auto s = view.status()) {
+            line = fmt::format("{}{} in control: {:<9}", s->armed() ? "ARMED   " : "disarmed",
+                               s->failsafe_active() ? " FAILSAFE" : "", source_name(s->active_source()));
+        } else {
+            line = "no propulsion status";
+        }
+        line += fmt::format(" | surge {:+.0f} sway {:+.0f} heave {:+.0f} yaw {:+.0f} gain {:.1f}", c.surge, c.sway, c.heave,
+                            c.yaw, c.gain);
+        if (!note.empty()) {
+            line += " | " + note;
+        }
+        std::cout << "\r\033[K" << line << std::flush;
+    }
+    // Neutral before leaving, so propulsion does not wait out the failsafe on a held key.
+    cmd.surge(0);
+    cmd.sway(0);
+    cmd.heave(0);
+    cmd.yaw(0);
+    pilot.publish(cmd);
+    if (arming.joinable()) {
+        arming.join();
+    }
+    std::cout << "\nteleop ended; pilot input stops, propulsion goes neutral after its timeout\n";
+    return 0;
+}
+
+}  // namespace
+
+void add_teleop(CLI::App& app, Context& ctx) {
+    auto strength = std::make_shared<std::uint32_t>(default_strength(msg::PILOT_SOURCE_TOPSIDE));
+    auto* cmd = app.add_subcommand("teleop", "fly from the keyboard: " + TeleopKeys::help());
+    cmd->add_option("--strength", *strength, "ownership strength on pilot/command")->capture_default_str();
+    cmd->callback([&ctx, strength] { ctx.exit_code = run_teleop(ctx, *strength); });
+}
+
+}  // namespace tritonz::cli

@@ -1,0 +1,53 @@
+#include "teleop_keys.hpp"
+
+#include <algorithm>
+#include <cctype>
+
+namespace tritonz::cli {
+
+std::string TeleopKeys::help() {
+    return "w/s surge  a/d yaw  q/e sway  r/f up/down  +/- gain  x arm  space disarm  Esc quit";
+}
+
+TeleopAction TeleopKeys::press(char key, TimePoint now) {
+    const auto c = static_cast<unsigned char>(std::tolower(static_cast<unsigned char>(key)));
+    switch (c) {
+        case 'x': return TeleopAction::Arm;
+        case ' ': return TeleopAction::Disarm;
+        case 27: return TeleopAction::Quit;
+        case '+':
+        case '=': gain_ = std::min(1.0, gain_ + kGainStep); return TeleopAction::None;
+        case '-':
+        case '_': gain_ = std::max(0.1, gain_ - kGainStep); return TeleopAction::None;
+        default: break;
+    }
+    auto& k = keys_[c];
+    if (k.last && now - *k.last <= kFirstHold) {
+        k.repeating = true;
+    } else {
+        k.first = now;
+        k.repeating = false;
+    }
+    k.last = now;
+    return TeleopAction::None;
+}
+
+bool TeleopKeys::held(const KeyState& k, TimePoint now) const {
+    return k.last && now - *k.last <= (k.repeating ? kRepeatHold : kFirstHold);
+}
+
+TeleopCommand TeleopKeys::command(TimePoint now) const {
+    const auto axis = [&](char plus, char minus) {
+        return (held(keys_[static_cast<unsigned char>(plus)], now) ? 1.0 : 0.0) -
+               (held(keys_[static_cast<unsigned char>(minus)], now) ? 1.0 : 0.0);
+    };
+    TeleopCommand c;
+    c.surge = axis('w', 's');
+    c.yaw = axis('d', 'a');
+    c.sway = axis('e', 'q');
+    c.heave = axis('f', 'r');  // + is down
+    c.gain = gain_;
+    return c;
+}
+
+}  // namespace tritonz::cli
