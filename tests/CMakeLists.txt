@@ -20,11 +20,17 @@ tritonz_test(unit_common 10 LABELS unit
 tritonz_test(unit_sim 11 LABELS unit
   SOURCES unit/sim_calibration_test.cpp unit/sim_model_test.cpp
   LIBS tritonz_sim_model)
+tritonz_test(unit_propulsion 13 LABELS unit
+  SOURCES unit/propulsion_allocation_test.cpp unit/propulsion_controller_test.cpp unit/propulsion_backends_test.cpp
+  LIBS tritonz_propulsion)
+tritonz_test(unit_teleop 14 LABELS unit
+  SOURCES unit/teleop_keys_test.cpp
+  LIBS tritonz_cli_logic)
 tritonz_test(unit_codec 12 LABELS unit
   SOURCES unit/message_codec_test.cpp
   LIBS tritonz_runtime)
 tritonz_test(functional_dds 20 LABELS functional
-  SOURCES functional/roundtrip_test.cpp functional/qos_profiles_test.cpp
+  SOURCES functional/roundtrip_test.cpp functional/qos_profiles_test.cpp functional/ownership_failover_test.cpp
   LIBS tritonz_runtime)
 # Own main: the binary re-runs itself as the child that gets killed.
 tritonz_test(functional_health 21 OWN_MAIN LABELS functional
@@ -34,3 +40,7 @@ tritonz_test(functional_health 21 OWN_MAIN LABELS functional
 add_test(NAME system_sim_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/sim_cli_test.sh
   ${CMAKE_BINARY_DIR} ${TRITONZ_DEPLOY_DIR})
 set_tests_properties(system_sim_cli PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=30" TIMEOUT 300)
+
+add_test(NAME system_propulsion_loop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/propulsion_loop_test.sh
+  ${CMAKE_BINARY_DIR} ${TRITONZ_DEPLOY_DIR})
+set_tests_properties(system_propulsion_loop PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=31" TIMEOUT 300)

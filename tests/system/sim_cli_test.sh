@@ -2,23 +2,12 @@
 # System tier: the real tritonz-sim process, driven through DDS by `tritonz topic pub`, read
 # back by `tritonz topic echo` and `topic list`; config and profile errors end it cleanly.
 set -uo pipefail
-BUILD=$1
-DEPLOY=$2
+BUILD=$(cd "$1" && pwd)
+DEPLOY=$(cd "$2" && pwd)
 SIM=$BUILD/services/simulator/tritonz-sim
 CLI=$BUILD/tools/tritonz
 export TRITONZ_VEHICLE=systest$$
-TMP=$(mktemp -d)
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done; wait 2>/dev/null; rm -rf "$TMP"; }
-trap cleanup EXIT
-failures=0
-checks=0
-check() {  # check NAME COMMAND...: runs the command, counts a failure when it fails
-    local name=$1; shift
-    checks=$((checks + 1))
-    if "$@"; then echo "ok: $name"; else echo "FAIL: $name"; failures=$((failures + 1)); fi
-}
-json_field() { sed -E "s/.*\"$1\":(-?[0-9.e+-]+|null).*/\1/"; }
+source "$(dirname "$0")/lib.sh"
 
 # 1. A broken config gives one clear line and a non-zero exit, no crash.
 sed -e "s|^frame_file: .*|frame_file: $DEPLOY/config/frame.yaml|" \
@@ -92,5 +81,4 @@ wait "${pids[0]}"; rc=$?
 pids=()
 check "simulator exits 0 on SIGINT" test "$rc" -eq 0
 
-echo "$(( checks - failures )) passed, $failures failed"
-test "$failures" -eq 0
+finish

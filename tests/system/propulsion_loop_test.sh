@@ -1,0 +1,131 @@
+#!/usr/bin/env bash
+# System tier: real tritonz-sim + tritonz-propulsion + the tritonz CLI. Arm, drive, stop sending
+# and see neutral then disarm on the wire; kill -9 of the pilot writer triggers the failsafe;
+# a short closed-loop trial; bad input and bad config end in a safe, clear state.
+set -uo pipefail
+BUILD=$(cd "$1" && pwd)
+DEPLOY=$(cd "$2" && pwd)
+SIM=$BUILD/services/simulator/tritonz-sim
+PROP=$BUILD/services/propulsion/tritonz-propulsion
+CLI=$BUILD/tools/tritonz
+export TRITONZ_VEHICLE=proptest$$
+source "$(dirname "$0")/lib.sh"
+
+outputs() { "$CLI" topic echo propulsion/thrusters --json --once --timeout 3; }
+status() { "$CLI" topic echo propulsion/status --json --once --timeout 3; }
+all_neutral() { ! grep -oE '"pwm_us":[0-9]+' <<< "$1" | grep -qv '"pwm_us":1500'; }
+pilot() {  # pilot VALUES: a pilot writer at 20 Hz in the background; its pid in $pilot_pid
+    "$CLI" topic pub pilot/command "$1" --rate 20 --strength 40 --quiet &
+    pilot_pid=$!
+    pids+=($pilot_pid)
+}
+
+# Bad config and missing device: one line, exit 1.
+sed -e "s|^frame_file: .*|frame_file: $DEPLOY/config/frame.yaml|" -e "s|pilot_timeout_s: 0.5|pilot_timeout_s: 9|" \
+    "$DEPLOY/config/propulsion.yaml" > "$TMP/bad.yaml"
+"$PROP" --config "$TMP/bad.yaml" 2> "$TMP/bad.err"; rc=$?
+check "bad config: exit 1, one line naming the key" \
+    bash -c "test $rc -eq 1 && test \$(wc -l < '$TMP/bad.err') -eq 1 && grep -q 'control.pilot_timeout_s: must be between 0.1 and 3' '$TMP/bad.err'"
+"$PROP" --backend pca9685 2> "$TMP/dev.err"; rc=$?
+check "missing I2C device: exit 1 with the reason" bash -c "test $rc -eq 1 && grep -q 'cannot open I2C bus /dev/i2c-1' '$TMP/dev.err'"
+
+"$SIM" > "$TMP/sim.log" 2>&1 &
+sim_pid=$!
+pids+=($sim_pid)
+"$PROP" > "$TMP/prop.log" 2>&1 &
+prop_pid=$!
+pids+=($prop_pid)
+sleep 1
+
+o=$(outputs)
+check "disarmed at start: every output neutral" all_neutral "$o"
+"$CLI" arm 2> "$TMP/arm1.err"; rc=$?
+check "arm without pilot input is refused with the reason" \
+    bash -c "test $rc -eq 1 && grep -q 'refused: no live pilot input' '$TMP/arm1.err'"
+s=$(status)
+check "status names the unachievable DOF" grep -q '"unachievable_dofs":\["DOF_SWAY"\]' <<< "$s"
+
+pilot '{surge: 1, gain: 1, source: TOPSIDE}'
+sleep 1.5
+"$CLI" arm 2> "$TMP/arm2.err"; rc=$?
+check "arm with the stick forward is refused" bash -c "test $rc -eq 1 && grep -q 'not centred' '$TMP/arm2.err'"
+kill "$pilot_pid"; wait "$pilot_pid" 2>/dev/null
+
+pilot '{gain: 1, source: TOPSIDE}'
+sleep 1.5
+check "arm with a centred live pilot" "$CLI" arm
+kill "$pilot_pid"; wait "$pilot_pid" 2>/dev/null
+pilot '{surge: 1, gain: 1, source: TOPSIDE}'
+sleep 2
+o=$(outputs)
+s=$(status)
+check "armed outputs drive both horizontals" \
+    bash -c "grep -q '\"armed\":true' <<< '$o' && grep -q '\"name\":\"h_port\",\"effort\":1,\"pwm_us\":1900' <<< '$o'"
+check "reversed starboard motor gets the mirrored pulse" grep -q '"name":"h_stbd","effort":1,"pwm_us":1100' <<< "$o"
+check "status names the pilot in control" grep -q '"active_source":"PILOT_SOURCE_TOPSIDE"' <<< "$s"
+gt=$("$CLI" topic echo sim/ground_truth --json --once --timeout 3)
+check "the simulated vehicle moves" awk -v u="$(json_field surge_mps <<< "$gt")" 'BEGIN { exit !(u > 0.05) }'
+
+# A NaN command is rejected and counted; the outputs do not change.
+"$CLI" topic pub pilot/command '{surge: .nan, gain: 1, source: TOPSIDE}' --unchecked --strength 50 --quiet --wait 1
+s=$(status)
+check "NaN command counted as rejected" awk -v n="$(json_field rejected_commands <<< "$s")" 'BEGIN { exit !(n >= 1) }'
+o=$(outputs)
+check "outputs unchanged after the NaN command" grep -q '"name":"h_port","effort":1,"pwm_us":1900' <<< "$o"
+
+# kill -9 of the pilot writer: neutral after the 0.5 s timeout, disarm after 3 s. What reached
+# the wire is recorded and its source stamps compared with the moment of the kill.
+"$CLI" topic echo propulsion/status --json > "$TMP/status.jsonl" &
+rec1=$!
+"$CLI" topic echo propulsion/thrusters --json > "$TMP/outputs.jsonl" &
+rec2=$!
+pids+=($rec1 $rec2)
+sleep 1.5
+killed_ns=$(date +%s%N)
+kill -9 "$pilot_pid"; wait "$pilot_pid" 2>/dev/null
+sleep 4
+kill "$rec1" "$rec2"; wait "$rec1" "$rec2" 2>/dev/null
+stamp() { sed -E 's/.*"stamp_ns":([0-9]+).*/\1/'; }
+since_kill() { awk -v s="$1" -v k="$killed_ns" 'BEGIN { printf "%.3f", (s - k) / 1e9 }'; }
+first_neutral=$(grep -v '"pwm_us":1[0-46-9]' "$TMP/outputs.jsonl" | grep -v '"pwm_us":15[0-9][1-9]' | \
+    while read -r line; do s=$(stamp <<< "$line"); [ "$s" -gt "$killed_ns" ] && { echo "$s"; break; }; done)
+last_driving=$(grep '"pwm_us":1900' "$TMP/outputs.jsonl" | tail -1 | stamp)
+first_failsafe=$(grep '"armed":true' "$TMP/status.jsonl" | grep '"failsafe_reason":"FAILSAFE_PILOT_LOSS"' | head -1 | stamp)
+first_disarmed=$(grep '"armed":false' "$TMP/status.jsonl" | head -1 | stamp)
+echo "after kill -9: last drive $(since_kill "${last_driving:-0}") s, neutral $(since_kill "${first_neutral:-0}") s, failsafe $(since_kill "${first_failsafe:-0}") s, disarmed $(since_kill "${first_disarmed:-0}") s"
+check "driving until the kill" awk -v t="$(since_kill "${last_driving:-0}")" 'BEGIN { exit !(t > -0.2 && t < 0.6) }'
+check "neutral on the wire 0.4-0.7 s after the kill" awk -v t="$(since_kill "${first_neutral:-0}")" 'BEGIN { exit !(t >= 0.4 && t <= 0.7) }'
+check "failsafe PILOT_LOSS while still armed" awk -v t="$(since_kill "${first_failsafe:-0}")" 'BEGIN { exit !(t >= 0.4 && t <= 0.7) }'
+check "disarmed 2.9-3.3 s after the kill" awk -v t="$(since_kill "${first_disarmed:-0}")" 'BEGIN { exit !(t >= 2.9 && t <= 3.3) }'
+pilot '{surge: 1, gain: 1, source: TOPSIDE}'
+sleep 1
+o=$(outputs)
+check "link back: stays disarmed and neutral" bash -c "grep -q '\"armed\":false' <<< '$o'" 
+check "link back: outputs neutral" all_neutral "$o"
+kill "$pilot_pid"; wait "$pilot_pid" 2>/dev/null
+
+# A short closed-loop trial through DDS.
+"$CLI" trial surge --distance 0.3 --timeout 30 --out "$TMP/trial" > "$TMP/trial.txt" 2>&1; rc=$?
+cat "$TMP/trial.txt"
+check "short trial completes" test "$rc" -eq 0
+check "trial prints the paper's table" grep -q "Average Velocity (cm/s)" "$TMP/trial.txt"
+check "trial writes CSV and PNG" bash -c "test -s '$TMP/trial/trial-1-still.csv' && test -s '$TMP/trial/trial-1-still.png'"
+s=$(status)
+check "trial disarms at the end" grep -q '"armed":false' <<< "$s"
+
+"$CLI" status --once > "$TMP/status.txt"
+check "status screen shows both services" bash -c "grep -q 'propulsion   OK' '$TMP/status.txt' && grep -q 'simulator    OK' '$TMP/status.txt'"
+# A process killed outright shows as LOST on the status screen within about a second.
+timeout -s INT 5 "$CLI" status > "$TMP/screen.txt" &
+screen_pid=$!
+sleep 2
+kill -9 "$sim_pid"
+wait "$screen_pid"
+tail -c 2000 "$TMP/screen.txt" | grep -q "simulator    LOST"
+check "killed simulator shows LOST on the status screen" test $? -eq 0
+
+# Ctrl-C: propulsion leaves every output neutral and exits 0.
+kill -INT "$prop_pid"; wait "$prop_pid"; rc=$?
+check "propulsion exits 0 on SIGINT" test "$rc" -eq 0
+check "propulsion went neutral before exiting" grep -q "all thrusters neutral" "$TMP/prop.log"
+finish

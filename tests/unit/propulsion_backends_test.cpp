@@ -1,0 +1,161 @@
+// Each real backend against a fake: a register-level PCA9685 on a fake I2C bus, and a
+// temporary folder laid out like /sys/class/pwm.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <array>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "tritonz/propulsion/pwm_output.hpp"
+
+namespace tritonz::propulsion {
+namespace {
+
+// Models the PCA9685 register file: auto-increment, and PRE_SCALE writable only in sleep.
+class FakePca9685Bus final : public I2cBus {
+public:
+    static constexpr std::uint8_t kAddress = 0x40;
+    std::array<std::uint8_t, 256> regs{};
+    std::vector<std::string> log;
+
+    FakePca9685Bus() { regs[Pca9685Output::kMode1] = 0x11; regs[Pca9685Output::kPrescale] = 0x1E; }  // power-on values
+
+    void write_registers(std::uint8_t address, std::uint8_t reg, const std::vector<std::uint8_t>& bytes) override {
+        if (address != kAddress) {
+            throw OutputError("no device at address");
+        }
+        const bool auto_increment = (regs[Pca9685Output::kMode1] & Pca9685Output::kMode1AutoIncrement) != 0;
+        for (std::size_t i = 0; i < bytes.size(); ++i) {
+            const auto r = static_cast<std::uint8_t>(auto_increment ? reg + i : reg);
+            if (r == Pca9685Output::kPrescale && (regs[Pca9685Output::kMode1] & Pca9685Output::kMode1Sleep) == 0) {
+                log.push_back("prescale write ignored: not sleeping");
+                continue;
+            }
+            regs[r] = bytes[i];
+        }
+    }
+    std::uint8_t read_register(std::uint8_t, std::uint8_t reg) override { return regs[reg]; }
+
+    std::uint16_t off_count(int channel) const {
+        const int base = Pca9685Output::kLed0OnL + 4 * channel;
+        return static_cast<std::uint16_t>(regs[static_cast<std::size_t>(base + 2)] | ((regs[static_cast<std::size_t>(base + 3)] & 0x0F) << 8));
+    }
+};
+
+std::vector<ThrusterChannel> two_channels() { return {{"h_port", 0, false}, {"h_stbd", 5, true}}; }
+
+TEST(Pca9685, InitialisesFiftyHertzAndStartsAtNeutral) {
+    FakePca9685Bus bus;
+    Pca9685Output out(bus, FakePca9685Bus::kAddress, two_channels());
+    EXPECT_TRUE(bus.log.empty()) << bus.log.front();
+    EXPECT_EQ(bus.regs[Pca9685Output::kPrescale], 121);  // 25 MHz / (4096 * 50 Hz) - 1
+    EXPECT_EQ(bus.regs[Pca9685Output::kMode1] & Pca9685Output::kMode1Sleep, 0);
+    EXPECT_NE(bus.regs[Pca9685Output::kMode1] & Pca9685Output::kMode1AutoIncrement, 0);
+    EXPECT_EQ(bus.regs[Pca9685Output::kMode2], Pca9685Output::kMode2OutDrv);
+    // 1500 us of a 19.99 ms period (prescale 121) is 307 counts of 4096.
+    EXPECT_EQ(bus.off_count(0), 307);
+    EXPECT_EQ(bus.off_count(5), 307);
+    EXPECT_EQ(bus.off_count(1), 0);  // channels not ours untouched
+}
+
+TEST(Pca9685, WritesEachPulseToItsChannel) {
+    FakePca9685Bus bus;
+    Pca9685Output out(bus, FakePca9685Bus::kAddress, two_channels());
+    out.write({1900, 1100});
+    EXPECT_EQ(bus.off_count(0), out.counts_for(1900));
+    EXPECT_EQ(bus.off_count(5), out.counts_for(1100));
+    EXPECT_NEAR(out.counts_for(1900), 389, 1);
+    EXPECT_NEAR(out.counts_for(1100), 225, 1);
+    EXPECT_EQ(bus.regs[Pca9685Output::kLed0OnL], 0);  // pulses start at count 0
+}
+
+TEST(Pca9685, PrescaleFollowsTheDatasheetFormula) {
+    EXPECT_EQ(Pca9685Output::prescale_for(50), 121);
+    EXPECT_EQ(Pca9685Output::prescale_for(200), 30);
+    EXPECT_EQ(Pca9685Output::prescale_for(1526), 3);  // the chip's maximum rate
+    EXPECT_EQ(Pca9685Output::prescale_for(10), 255);  // clamped to the register
+}
+
+TEST(Pca9685, WrongAddressFailsAtStart) {
+    FakePca9685Bus bus;
+    EXPECT_THROW(Pca9685Output(bus, 0x41, two_channels()), OutputError);
+}
+
+TEST(LinuxI2cBus, MissingDeviceIsAClearError) {
+    try {
+        LinuxI2cBus bus("/dev/i2c-nonexistent");
+        FAIL();
+    } catch (const OutputError& e) {
+        EXPECT_THAT(e.what(), ::testing::HasSubstr("cannot open I2C bus /dev/i2c-nonexistent"));
+    }
+}
+
+class SysfsPwmTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        chip_ = ::testing::TempDir() + "/pwmchip0_" + ::testing::UnitTest::GetInstance()->current_test_info()->name();
+        std::filesystem::remove_all(chip_);
+        std::filesystem::create_directories(chip_);
+        std::ofstream(chip_ + "/export");
+        std::ofstream(chip_ + "/npwm") << "8\n";
+        // The kernel makes pwmN on export; the fake lays out channel 0 already and 5 as the kernel would.
+        for (int ch : {0, 5}) {
+            std::filesystem::create_directories(chip_ + "/pwm" + std::to_string(ch));
+        }
+    }
+    std::string read(const std::string& rel) const {
+        std::ifstream in(chip_ + "/" + rel);
+        std::string s;
+        in >> s;
+        return s;
+    }
+    std::string chip_;
+};
+
+TEST_F(SysfsPwmTest, SetsPeriodNeutralAndEnable) {
+    SysfsPwmOutput out(chip_, two_channels());
+    EXPECT_EQ(read("pwm0/period"), "20000000");
+    EXPECT_EQ(read("pwm0/duty_cycle"), "1500000");
+    EXPECT_EQ(read("pwm0/enable"), "1");
+    EXPECT_EQ(read("pwm5/enable"), "1");
+    out.write({1900, 1250});
+    EXPECT_EQ(read("pwm0/duty_cycle"), "1900000");
+    EXPECT_EQ(read("pwm5/duty_cycle"), "1250000");
+}
+
+TEST_F(SysfsPwmTest, ExportsAMissingChannelAndFailsWhenItNeverAppears) {
+    std::filesystem::remove_all(chip_ + "/pwm5");
+    try {
+        SysfsPwmOutput out(chip_, two_channels());
+        FAIL();
+    } catch (const OutputError& e) {
+        EXPECT_THAT(e.what(), ::testing::HasSubstr("pwm5 did not appear after export"));
+    }
+    EXPECT_EQ(read("export"), "5");  // it asked the kernel for the channel
+}
+
+TEST(SysfsPwm, MissingChipIsAClearError) {
+    try {
+        SysfsPwmOutput out("/sys/class/pwm/pwmchip99", two_channels());
+        FAIL();
+    } catch (const OutputError& e) {
+        EXPECT_THAT(e.what(), ::testing::HasSubstr("PWM chip /sys/class/pwm/pwmchip99 not found"));
+    }
+}
+
+TEST(OutputConfig, BackendIsChosenInConfig) {
+    const auto root = ConfigSection::from_string("backend: pca9685\npca9685: {device: /dev/i2c-7, address: 0x41}\n", "p.yaml");
+    const auto c = load_output_config(root);
+    EXPECT_EQ(c.backend, "pca9685");
+    EXPECT_EQ(c.i2c_device, "/dev/i2c-7");
+    EXPECT_EQ(c.i2c_address, 0x41);
+    EXPECT_THROW(load_output_config(ConfigSection::from_string("backend: serial\n", "p.yaml")), ConfigError);
+    EXPECT_THROW(make_output(c, two_channels(), PwmRange{}), OutputError);  // no /dev/i2c-7 here
+    OutputConfig sim;
+    EXPECT_EQ(make_output(sim, two_channels(), PwmRange{}).output->name(), "sim");
+}
+
+}  // namespace
+}  // namespace tritonz::propulsion

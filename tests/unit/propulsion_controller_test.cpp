@@ -1,0 +1,187 @@
+// Arming and failsafe against a fake clock (ArduSub/PX4 behaviour, DESIGN.md section 4).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "tritonz/propulsion/propulsion_controller.hpp"
+
+namespace tritonz::propulsion {
+namespace {
+
+using namespace std::chrono_literals;
+
+class ControllerTest : public ::testing::Test {
+protected:
+    ControllerTest() : frame_(load_frame_file(std::string(TRITONZ_DEPLOY_DIR) + "/config/frame.yaml")) {
+        const auto root = ConfigSection::load_file(std::string(TRITONZ_DEPLOY_DIR) + "/config/propulsion.yaml");
+        params_ = load_controller_params(root, frame_);
+        params_.slew_per_s = 0;  // tests of slew set it themselves
+    }
+    PropulsionController make() { return PropulsionController(frame_, params_); }
+    static PilotInput centred() { return PilotInput{0, 0, 0, 0, 1.0, Source::Topside, 1}; }
+    static PilotInput forward(std::uint32_t seq = 2) { return PilotInput{1, 0, 0, 0, 1.0, Source::Topside, seq}; }
+    bool all_neutral(const Outputs& o) const {
+        for (auto p : o.pwm_us) {
+            if (p != params_.pwm.neutral_us) {
+                return false;
+            }
+        }
+        return true;
+    }
+    // Arms with a centred stick at `t`.
+    PropulsionController armed_at(TimePoint t) {
+        auto c = make();
+        c.on_pilot_input(centred(), t);
+        EXPECT_FALSE(c.arm(t).has_value());
+        return c;
+    }
+
+    Frame frame_;
+    ControllerParams params_;
+    const Duration tick_ = 1ms;
+    const Duration period_ = 20ms;  // the 50 Hz control loop
+};
+
+TEST_F(ControllerTest, DisarmedIsNeutralWhateverTheInput) {
+    auto c = make();
+    c.on_pilot_input(forward(), TimePoint{0});
+    const auto o = c.update(TimePoint{0});
+    EXPECT_FALSE(o.armed);
+    EXPECT_TRUE(all_neutral(o));
+    EXPECT_EQ(o.command_seq, 2u);
+}
+
+TEST_F(ControllerTest, ArmingRefusals) {
+    auto c = make();
+    EXPECT_THAT(c.arm(TimePoint{0}).value_or(""), ::testing::HasSubstr("no live pilot input"));
+    c.on_pilot_input(forward(), TimePoint{0});
+    EXPECT_EQ(c.arm(TimePoint{0}).value_or(""), "pilot input is not centred");
+    EXPECT_EQ(c.status().last_refusal, "pilot input is not centred");
+    EXPECT_FALSE(c.status().armed);
+    // Gain scales what counts as centred: a full stick at zero gain is centred.
+    PilotInput zero_gain = forward();
+    zero_gain.gain = 0.0;
+    c.on_pilot_input(zero_gain, TimePoint{0});
+    EXPECT_FALSE(c.arm(TimePoint{0}).has_value());
+    EXPECT_TRUE(c.status().last_refusal.empty());
+}
+
+TEST_F(ControllerTest, ArmedForwardDrivesBothHorizontals) {
+    auto c = armed_at(TimePoint{0});
+    c.on_pilot_input(forward(), TimePoint{10ms});
+    const auto o = c.update(TimePoint{10ms});
+    EXPECT_TRUE(o.armed);
+    EXPECT_EQ(o.pwm_us[static_cast<std::size_t>(frame_.index_of("h_port"))], 1900);
+    EXPECT_EQ(o.pwm_us[static_cast<std::size_t>(frame_.index_of("h_stbd"))], 1100);  // wired reversed in the config
+    EXPECT_DOUBLE_EQ(o.efforts[static_cast<std::size_t>(frame_.index_of("h_stbd"))], 1.0);
+    EXPECT_EQ(o.command_seq, 2u);
+}
+
+TEST_F(ControllerTest, PilotLossNeutralAtTimeoutNotBefore) {
+    auto c = armed_at(TimePoint{0});
+    const TimePoint last_cmd{100ms};
+    c.on_pilot_input(forward(), last_cmd);
+    const TimePoint timeout = last_cmd + params_.pilot_timeout;
+
+    auto o = c.update(timeout - tick_);
+    EXPECT_FALSE(all_neutral(o)) << "neutral before the timeout";
+    EXPECT_FALSE(c.status().failsafe_active);
+
+    o = c.update(timeout + period_);
+    EXPECT_TRUE(all_neutral(o));
+    EXPECT_TRUE(o.armed);
+    EXPECT_TRUE(c.status().failsafe_active);
+    EXPECT_EQ(c.status().failsafe_reason, FailsafeReason::PilotLoss);
+    EXPECT_EQ(c.status().active_source, Source::None);
+}
+
+TEST_F(ControllerTest, DisarmsAfterTheLongerTimeoutAndStaysDisarmed) {
+    auto c = armed_at(TimePoint{0});
+    c.on_pilot_input(forward(), TimePoint{0});
+    const TimePoint disarm_at = TimePoint{0} + params_.disarm_timeout;
+    EXPECT_TRUE(c.update(disarm_at - tick_).armed);
+    EXPECT_FALSE(c.update(disarm_at + period_).armed);
+
+    // The link returns, stick forward: still disarmed and neutral.
+    c.on_pilot_input(forward(3), disarm_at + 1s);
+    const auto o = c.update(disarm_at + 1s);
+    EXPECT_FALSE(o.armed);
+    EXPECT_TRUE(all_neutral(o));
+    EXPECT_FALSE(c.status().failsafe_active);
+    // Re-arming is the pilot's decision, with the stick centred.
+    EXPECT_EQ(c.arm(disarm_at + 1s).value_or(""), "pilot input is not centred");
+}
+
+TEST_F(ControllerTest, FreshInputBeforeDisarmResumesControl) {
+    auto c = armed_at(TimePoint{0});
+    c.update(TimePoint{0} + params_.pilot_timeout + period_);
+    ASSERT_TRUE(c.status().failsafe_active);
+    EXPECT_EQ(c.arm(TimePoint{0} + params_.pilot_timeout + period_).value_or(""),
+              "no live pilot input: start a pilot source (tritonz teleop) first");
+    const TimePoint back{1s};
+    c.on_pilot_input(forward(), back);
+    const auto o = c.update(back);
+    EXPECT_FALSE(c.status().failsafe_active);
+    EXPECT_FALSE(all_neutral(o));
+}
+
+TEST_F(ControllerTest, InvalidCommandsAreCountedAndNeverApplied) {
+    auto c = armed_at(TimePoint{0});
+    c.on_pilot_input(forward(), TimePoint{0});
+    const auto before = c.update(TimePoint{1ms});
+    for (const PilotInput bad : {PilotInput{std::nan(""), 0, 0, 0, 1, Source::Topside, 9},
+                                 PilotInput{0, 0, 0, INFINITY, 1, Source::Topside, 9},
+                                 PilotInput{-1.5, 0, 0, 0, 1, Source::Topside, 9},
+                                 PilotInput{0, 0, 0, 0, 2.0, Source::Topside, 9},
+                                 PilotInput{0, 0, 0, 0, std::nan(""), Source::Topside, 9}}) {
+        EXPECT_FALSE(c.on_pilot_input(bad, TimePoint{2ms}));
+    }
+    EXPECT_EQ(c.status().rejected_commands, 5u);
+    const auto after = c.update(TimePoint{3ms});
+    EXPECT_EQ(after.pwm_us, before.pwm_us);
+    EXPECT_EQ(after.command_seq, 2u);
+    // Rejected input does not keep the link alive: the failsafe still comes.
+    EXPECT_TRUE(all_neutral(c.update(TimePoint{0} + params_.pilot_timeout + period_)));
+}
+
+TEST_F(ControllerTest, SlewLimitRampsUpButNeutralIsImmediate) {
+    params_.slew_per_s = 2.0;  // full effort takes 0.5 s
+    auto c = armed_at(TimePoint{0});
+    const auto port = static_cast<std::size_t>(frame_.index_of("h_port"));
+    c.on_pilot_input(forward(), TimePoint{0});
+    c.update(TimePoint{0});
+    EXPECT_NEAR(c.update(TimePoint{100ms}).efforts[port], 0.2, 1e-9);
+    EXPECT_NEAR(c.update(TimePoint{200ms}).efforts[port], 0.4, 1e-9);
+    EXPECT_NEAR(c.update(TimePoint{400ms}).efforts[port], 0.8, 1e-9);
+    c.disarm("test");
+    EXPECT_TRUE(all_neutral(c.update(TimePoint{410ms})));
+}
+
+TEST_F(ControllerTest, SwayCommandIsReportedAsUnachievable) {
+    auto c = armed_at(TimePoint{0});
+    c.on_pilot_input(PilotInput{0, 1, 0, 0, 1, Source::Handheld, 5}, TimePoint{0});
+    const auto o = c.update(TimePoint{0});
+    EXPECT_TRUE(c.status().unachievable_requested);
+    EXPECT_TRUE(all_neutral(o));
+    EXPECT_EQ(c.status().active_source, Source::Handheld);
+}
+
+TEST(ControllerConfig, BadValuesAreRejectedWithTheirKey) {
+    const Frame f = load_frame_file(std::string(TRITONZ_DEPLOY_DIR) + "/config/frame.yaml");
+    auto err = [&](const std::string& yaml) {
+        try {
+            const auto root = ConfigSection::from_string(yaml, "p.yaml");
+            load_controller_params(root, f);
+        } catch (const ConfigError& e) {
+            return std::string(e.what());
+        }
+        return std::string("<no error>");
+    };
+    EXPECT_THAT(err("control: {pilot_timeout_s: 5}\n"), ::testing::HasSubstr("control.pilot_timeout_s: must be between 0.1 and 3"));
+    EXPECT_THAT(err("control: {pilot_timeout_s: 1, disarm_timeout_s: 0.5}\n"), ::testing::HasSubstr("must be longer"));
+    EXPECT_THAT(err("thrusters: [{name: h_port, channel: 0}]\n"), ::testing::HasSubstr("has no channel"));
+    EXPECT_THAT(err("thrusters: [{name: h_nope, channel: 0}]\n"), ::testing::HasSubstr("is not a thruster of frame"));
+    EXPECT_THAT(err("pwm: {min_us: 1600}\n"), ::testing::HasSubstr("strictly between"));
+}
+
+}  // namespace
+}  // namespace tritonz::propulsion
