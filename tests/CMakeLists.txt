@@ -44,3 +44,9 @@ set_tests_properties(system_sim_cli PROPERTIES LABELS system ENVIRONMENT "TRITON
 add_test(NAME system_propulsion_loop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/propulsion_loop_test.sh
   ${CMAKE_BINARY_DIR} ${TRITONZ_DEPLOY_DIR})
 set_tests_properties(system_propulsion_loop PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=31" TIMEOUT 300)
+
+# The benchmark runs end to end (figures are read from its output, not asserted here: exit 3
+# means it ran but this machine missed a target, which is a finding, not a broken build).
+add_test(NAME bench_smoke COMMAND bash -c "\"$0\" command --samples 100 --startups 2; rc=$?; test $rc -eq 0 -o $rc -eq 3"
+  $<TARGET_FILE:tritonz-bench>)
+set_tests_properties(bench_smoke PROPERTIES LABELS bench ENVIRONMENT "TRITONZ_DOMAIN=32" TIMEOUT 120)

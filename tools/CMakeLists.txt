@@ -16,3 +16,7 @@ add_executable(tritonz
 target_include_directories(tritonz SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
 target_link_libraries(tritonz PRIVATE tritonz_runtime tritonz_cli_logic
   ${OPENCV_IMGCODECS} ${OPENCV_IMGPROC} ${OPENCV_CORE} tritonz_warnings)
+
+add_executable(tritonz-bench bench/bench_command.cpp)
+target_compile_definitions(tritonz-bench PRIVATE TRITONZ_PROPULSION_BIN="$<TARGET_FILE:tritonz-propulsion>")
+target_link_libraries(tritonz-bench PRIVATE tritonz_runtime tritonz_warnings)

@@ -1,31 +1,58 @@
 #!/usr/bin/env bash
-# The main job: set-up, build, then the simulated TritonZ in the data space with its ground truth
-# shown live. Ends on Ctrl-C or after --duration seconds (default 20); leaves nothing running.
+# The main job. Set-up and build, then the whole stack against the simulator: tritonz-sim and
+# tritonz-propulsion in the data space, the paper's surge trial flown through them (table, CSV,
+# plot), then the live status screen while you fly it with `tritonz teleop` from another terminal.
+# Ctrl-C (or --duration) ends it; every process it started is stopped before it exits.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
-DURATION=20
+DURATION=0
+WAVES=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --duration) DURATION=$2; shift 2 ;;
-    *) echo "usage: tools/demo.sh [--duration SECONDS]" >&2; exit 2 ;;
+    --waves) WAVES="--waves"; shift ;;
+    *) echo "usage: tools/demo.sh [--duration SECONDS] [--waves]" >&2; exit 2 ;;
   esac
 done
 bash "$ROOT/tools/build.sh"
 BIN=$ROOT/build
+CLI=$BIN/tools/tritonz
+OUT=$ROOT/trial-results
+LOGS=$(mktemp -d)
+
 pids=()
-stop() { for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }
-trap stop EXIT
+stop_all() {
+  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
+  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
+  pids=()
+}
+trap stop_all EXIT
 trap 'exit 130' INT TERM
 
-"$BIN/services/simulator/tritonz-sim" --duration "$DURATION" &
+echo "== starting tritonz-sim and tritonz-propulsion (logs in $LOGS)"
+"$BIN/services/simulator/tritonz-sim" > "$LOGS/sim.log" 2>&1 &
 pids+=($!)
-echo "== tritonz topic list"
-"$BIN/tools/tritonz" topic list --wait 1.5
-echo "== driving full surge on both horizontal thrusters (as propulsion will) and echoing sim/ground_truth at 2 Hz"
-"$BIN/tools/tritonz" topic pub propulsion/thrusters \
-  '{armed: true, thrusters: [{name: h_port, effort: 1.0, pwm_us: 1900}, {name: h_stbd, effort: 1.0, pwm_us: 1900}]}' \
-  --rate 20 --duration "$DURATION" --quiet &
+"$BIN/services/propulsion/tritonz-propulsion" > "$LOGS/propulsion.log" 2>&1 &
 pids+=($!)
-"$BIN/tools/tritonz" topic echo sim/ground_truth --json --max-rate 2 &
-pids+=($!)
-wait "${pids[0]}" || true
+"$CLI" status --once
+
+echo
+echo "== the paper's pool trial (Table II), flown through DDS: arm, full surge for 400 cm, disarm"
+"$CLI" trial surge $WAVES --out "$OUT"
+
+cat <<MSG
+
+== your turn: the simulated TritonZ is waiting, disarmed.
+   In another terminal, take the controls:
+       $CLI teleop
+   (w/s surge, a/d yaw, r/f up/down, +/- gain, x arm, space disarm, Esc quit)
+   Rerun the trial with waves:  $CLI trial surge --waves --out $OUT
+MSG
+
+if [ "$DURATION" != 0 ]; then
+  timeout -s INT "$DURATION" "$CLI" status || true
+elif [ -t 0 ] && [ -t 1 ]; then
+  echo "   Live status below; Ctrl-C stops everything."
+  sleep 3
+  "$CLI" status || true
+fi

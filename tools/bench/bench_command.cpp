@@ -1,0 +1,293 @@
+// tritonz-bench command: how long a pilot command takes to come back as thruster outputs through
+// the real tritonz-propulsion process, against a bare DDS echo of the same sample sizes measured
+// in the same run; and how long from launching propulsion to the first output that reflects a
+// command. Prints medians, p99 and ratios; the machine is noisy, so read medians.
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <fcntl.h>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <cstring>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "tritonz/common/shutdown.hpp"
+#include "tritonz/runtime/participant.hpp"
+
+extern char** environ;
+
+namespace tritonz::bench {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+// The echo's topics: the same types and QoS classes as pilot/command and propulsion/thrusters.
+constexpr TopicSpec<msg::PilotCommand, msg::PilotCommandPubSubType> kEchoIn{"bench/command", QosClass::Command};
+constexpr TopicSpec<msg::ThrusterOutputs, msg::ThrusterOutputsPubSubType> kEchoOut{"bench/outputs", QosClass::Telemetry};
+
+DdsOptions bench_options(const std::string& vehicle) {
+    DdsOptions o = DdsOptions::from_environment();
+    o.vehicle = vehicle;
+    o.participant_name = "tritonz-bench";
+    return o;
+}
+
+// Child mode: answers every command with a six-thruster output carrying its seq, nothing else.
+int run_echo(const std::string& vehicle) {
+    ShutdownSignal shutdown;
+    Participant p(bench_options(vehicle));
+    auto out = p.make_writer(kEchoOut);
+    std::mutex m;
+    msg::ThrusterOutputs reply;
+    reply.thrusters().resize(6);
+    for (std::size_t i = 0; i < 6; ++i) {
+        reply.thrusters()[i].name("thruster" + std::to_string(i));
+    }
+    auto in = p.make_reader(kEchoIn, [&](const msg::PilotCommand& c, const auto&) {
+        std::lock_guard lock(m);
+        reply.command_seq(c.hdr().seq());
+        reply.thrusters()[0].effort(c.surge());
+        out.publish(reply);
+    });
+    shutdown.wait_for(std::chrono::hours(1));
+    return 0;
+}
+
+pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
+    std::vector<char*> argv;
+    for (const auto& a : args) {
+        argv.push_back(const_cast<char*>(a.c_str()));
+    }
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    pid_t pid = 0;
+    const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (rc != 0) {
+        throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
+    }
+    return pid;
+}
+
+void stop(pid_t pid) {
+    kill(pid, SIGINT);
+    waitpid(pid, nullptr, 0);
+}
+
+// Sends commands one at a time and times each until an output carrying its seq comes back.
+class RoundTrip {
+public:
+    template <class InSpec, class OutSpec>
+    RoundTrip(Participant& p, const InSpec& in, const OutSpec& out) {
+        WriterOptions o;
+        o.ownership_strength = 100;
+        writer_ = p.make_writer(in, o);
+        reader_ = p.make_reader(out, [this](const msg::ThrusterOutputs& o2, const auto&) {
+            {
+                std::lock_guard lock(m_);
+                last_seq_ = std::max(last_seq_, o2.command_seq());
+                arrived_ = Clock::now();
+            }
+            cv_.notify_all();
+        });
+        cmd_.gain(1.0f);
+        cmd_.source(msg::PILOT_SOURCE_TEST);
+    }
+
+    bool connected() const { return writer_.matched_readers() > 0 && reader_.matched_writers() > 0; }
+
+    // The latency of one command, or nullopt when nothing came back within `timeout`.
+    std::optional<double> once(double surge, Duration timeout = 200ms) {
+        cmd_.surge(static_cast<float>(surge));
+        const auto sent = Clock::now();
+        writer_.publish(cmd_);
+        const std::uint32_t seq = writer_.last_seq();
+        std::unique_lock lock(m_);
+        if (!cv_.wait_for(lock, timeout, [&] { return last_seq_ >= seq; })) {
+            return std::nullopt;
+        }
+        return std::chrono::duration<double, std::micro>(arrived_ - sent).count();
+    }
+
+    std::uint32_t last_seq() {
+        std::lock_guard lock(m_);
+        return last_seq_;
+    }
+    void publish(double surge) {
+        cmd_.surge(static_cast<float>(surge));
+        writer_.publish(cmd_);
+    }
+    void reset() {
+        std::lock_guard lock(m_);
+        last_seq_ = 0;
+    }
+
+private:
+    Writer<msg::PilotCommand> writer_;
+    Reader<msg::ThrusterOutputs> reader_;
+    msg::PilotCommand cmd_;
+    std::mutex m_;
+    std::condition_variable cv_;
+    std::uint32_t last_seq_ = 0;
+    Clock::time_point arrived_;
+};
+
+struct Stats {
+    double p50 = 0, p99 = 0, max = 0;
+    std::size_t n = 0, lost = 0;
+};
+
+Stats measure(RoundTrip& rt, int samples, bool alternate) {
+    std::vector<double> v;
+    Stats s;
+    for (int i = 0; i < samples + 50; ++i) {
+        // Small efforts inside the pilot range; alternating keeps every output a real change.
+        const auto lat = rt.once(alternate ? (i % 2 ? 0.02 : 0.0) : 0.0);
+        std::this_thread::sleep_for(2ms);
+        if (i < 50) {
+            continue;  // warm-up: discovery settling, caches
+        }
+        if (!lat) {
+            ++s.lost;
+            continue;
+        }
+        v.push_back(*lat);
+    }
+    std::sort(v.begin(), v.end());
+    s.n = v.size();
+    if (!v.empty()) {
+        s.p50 = v[v.size() / 2];
+        s.p99 = v[std::min(v.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(v.size())))];
+        s.max = v.back();
+    }
+    return s;
+}
+
+bool wait_connected(RoundTrip& rt, Duration timeout) {
+    const auto end = Clock::now() + timeout;
+    while (!rt.connected() && Clock::now() < end) {
+        std::this_thread::sleep_for(5ms);
+    }
+    return rt.connected();
+}
+
+int run_bench(int samples, int startups, const std::string& self, const std::string& propulsion) {
+    const std::string vehicle = fmt::format("bench{}", getpid());
+    const std::string log = "/tmp/tritonz-bench-" + std::to_string(getpid()) + ".log";
+    Participant p(bench_options(vehicle));
+    setenv("TRITONZ_VEHICLE", vehicle.c_str(), 1);
+
+    // 1. Baseline: a bare two-hop DDS echo in its own process.
+    const pid_t echo = spawn({self, "--echo", vehicle}, log);
+    RoundTrip raw(p, kEchoIn, kEchoOut);
+    if (!wait_connected(raw, 10s)) {
+        stop(echo);
+        throw std::runtime_error("the echo process never matched");
+    }
+    const Stats base = measure(raw, samples, true);
+    stop(echo);
+
+    // 2. Through the real propulsion process, armed, on the sim backend.
+    const pid_t prop = spawn({propulsion, "--backend", "sim", "--log-level", "warn"}, log);
+    RoundTrip through(p, topics::pilot_command, topics::propulsion_thrusters);
+    if (!wait_connected(through, 10s)) {
+        stop(prop);
+        throw std::runtime_error("tritonz-propulsion never matched (log: " + log + ")");
+    }
+    auto arm = p.make_writer(topics::propulsion_arm);
+    while (arm.matched_readers() == 0) {
+        std::this_thread::sleep_for(5ms);
+    }
+    for (int i = 0; i < 10; ++i) {
+        through.once(0.0);
+    }
+    msg::ArmRequest req;
+    req.action(msg::ARM_ACTION_ARM);
+    req.requester("tritonz-bench");
+    arm.publish(req);
+    arm.raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+    for (int i = 0; i < 10; ++i) {
+        through.once(0.0);
+    }
+    const Stats prop_stats = measure(through, samples, true);
+    stop(prop);
+
+    // 3. Start-up: from launching propulsion to the first output reflecting a command.
+    std::vector<double> starts;
+    for (int run = 0; run < startups; ++run) {
+        std::this_thread::sleep_for(300ms);
+        through.reset();
+        const auto t0 = Clock::now();
+        const pid_t pid = spawn({propulsion, "--backend", "sim", "--log-level", "warn"}, log);
+        std::optional<double> took;
+        while (Clock::now() - t0 < 10s) {
+            through.publish(0.0);  // a pilot at 200 Hz, already in the data space
+            std::this_thread::sleep_for(5ms);
+            if (through.last_seq() != 0) {
+                took = std::chrono::duration<double>(Clock::now() - t0).count();
+                break;
+            }
+        }
+        stop(pid);
+        if (!took) {
+            throw std::runtime_error("propulsion gave no output within 10 s of launch (log: " + log + ")");
+        }
+        starts.push_back(*took);
+    }
+    std::sort(starts.begin(), starts.end());
+    const double start_median = starts[starts.size() / 2];
+    std::remove(log.c_str());
+
+    const double ratio = base.p50 > 0 ? prop_stats.p50 / base.p50 : 0;
+    std::cout << fmt::format("command latency, {} samples each (microseconds)\n", samples)
+              << fmt::format("  {:<32} p50 {:8.1f}  p99 {:8.1f}  max {:8.1f}  lost {}\n", "bare DDS two-hop echo", base.p50,
+                             base.p99, base.max, base.lost)
+              << fmt::format("  {:<32} p50 {:8.1f}  p99 {:8.1f}  max {:8.1f}  lost {}\n", "through tritonz-propulsion",
+                             prop_stats.p50, prop_stats.p99, prop_stats.max, prop_stats.lost)
+              << fmt::format("  ratio p50 propulsion / echo: {:.2f}  (target <= 1.5)\n", ratio)
+              << fmt::format("  p99 through propulsion: {:.3f} ms  (target < 2 ms)\n", prop_stats.p99 / 1000)
+              << fmt::format("start-up to first output reflecting a command, {} launches (s)\n", startups)
+              << fmt::format("  median {:.3f}  min {:.3f}  max {:.3f}  (target < 1.5 s; the paper: 6-8 s)\n", start_median,
+                             starts.front(), starts.back());
+    const bool ok = ratio <= 1.5 && prop_stats.p99 < 2000 && start_median < 1.5;
+    std::cout << (ok ? "all targets met\n" : "TARGETS MISSED\n");
+    return ok ? 0 : 3;
+}
+
+}  // namespace
+
+}  // namespace tritonz::bench
+
+int main(int argc, char** argv) {
+    if (argc == 3 && std::strcmp(argv[1], "--echo") == 0) {
+        return tritonz::bench::run_echo(argv[2]);
+    }
+    CLI::App app{"tritonz-bench: command latency and start-up against a bare DDS baseline"};
+    app.require_subcommand(1);
+    int samples = 1000;
+    int startups = 5;
+    std::string propulsion = TRITONZ_PROPULSION_BIN;
+    auto* cmd = app.add_subcommand("command", "pilot command to thruster output, and start-up time");
+    cmd->add_option("--samples", samples, "round trips per measurement")->check(CLI::Range(10, 1000000))->capture_default_str();
+    cmd->add_option("--startups", startups, "launches for the start-up figure")->check(CLI::Range(1, 100))->capture_default_str();
+    cmd->add_option("--propulsion", propulsion, "tritonz-propulsion binary")->capture_default_str();
+    CLI11_PARSE(app, argc, argv);
+    try {
+        return tritonz::bench::run_bench(samples, startups, "/proc/self/exe", propulsion);
+    } catch (const std::exception& e) {
+        std::cerr << "tritonz-bench: " << e.what() << "\n";
+        return 1;
+    }
+}
