@@ -2,6 +2,8 @@
 // about a second, through the health writer's liveliness lease.
 #include <gtest/gtest.h>
 
+#include "../test_support.hpp"
+
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -23,11 +25,8 @@ namespace {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-DdsOptions options() {
-    DdsOptions o = DdsOptions::from_environment();
-    o.vehicle = "liveliness";
-    return o;
-}
+// The child reads the vehicle from TRITONZ_VEHICLE, which the parent sets before spawning it.
+DdsOptions options() { return DdsOptions::from_environment(); }
 
 int child_main() {
     ShutdownSignal shutdown;
@@ -44,6 +43,7 @@ TEST(HealthLiveliness, KilledProcessIsSeenDeadWithinAboutASecond) {
     std::atomic<int> not_alive{0};
     std::atomic<Clock::rep> lost_at{0};
 
+    setenv("TRITONZ_VEHICLE", testing::unique_vehicle("liveliness").c_str(), 1);
     Participant p(options());
     ReaderEvents events;
     events.on_liveliness_changed = [&](int a, int na, const auto&) {

@@ -2,6 +2,8 @@
 // takes over; when it comes back it takes control again.
 #include <gtest/gtest.h>
 
+#include "../test_support.hpp"
+
 #include <atomic>
 #include <thread>
 
@@ -42,7 +44,7 @@ struct PilotWriter {
 
 TEST(OwnershipFailover, StrongestLivePilotDrivesAndTheNextTakesOver) {
     DdsOptions o = DdsOptions::from_environment();
-    o.vehicle = "ownership";
+    o.vehicle = testing::unique_vehicle("ownership");
     Participant vehicle(o);
     Participant topside_host(o);
     Participant handheld_host(o);

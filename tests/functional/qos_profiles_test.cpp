@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../test_support.hpp"
+
 #include <fastdds/dds/publisher/Publisher.hpp>
 
 #include <fstream>
@@ -18,7 +20,7 @@ using namespace std::chrono_literals;
 
 DdsOptions options(const std::string& vehicle) {
     DdsOptions o = DdsOptions::from_environment();
-    o.vehicle = vehicle;
+    o.vehicle = testing::unique_vehicle(vehicle);
     return o;
 }
 
@@ -59,7 +61,7 @@ TEST(QosProfiles, EachClassGetsItsPolicies) {
     PublisherQos pq;
     command.raw()->get_publisher()->get_qos(pq);
     ASSERT_EQ(pq.partition().names().size(), 1u);
-    EXPECT_EQ(pq.partition().names()[0], "tritonz/qos");
+    EXPECT_EQ(pq.partition().names()[0], "tritonz/" + testing::unique_vehicle("qos"));
 }
 
 TEST(QosProfiles, StateReachesALateJoiner) {
@@ -121,7 +123,8 @@ TEST(QosProfiles, BrokenAndMissingProfileFilesAreRefusedWithAReason) {
 }
 
 TEST(QosProfiles, BadVehicleNameIsRefused) {
-    DdsOptions o = options("two words");
+    DdsOptions o = options("x");
+    o.vehicle = "two words";
     EXPECT_THROW(Participant p(o), DdsError);
 }
 

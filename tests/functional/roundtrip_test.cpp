@@ -2,6 +2,8 @@
 // this process and arrives equal. Also: its JSON form reads back into the same sample.
 #include <gtest/gtest.h>
 
+#include "../test_support.hpp"
+
 #include <condition_variable>
 #include <mutex>
 #include <optional>
@@ -50,7 +52,7 @@ void round_trip(Participant& a, Participant& b, const Spec& spec) {
 
 TEST(RoundTrip, EveryTopicTypeCrossesDdsIntact) {
     DdsOptions o = DdsOptions::from_environment();
-    o.vehicle = "roundtrip";
+    o.vehicle = testing::unique_vehicle("roundtrip");
     Participant a(o);
     Participant b(o);
 #define TRITONZ_ROUND_TRIP(spec) round_trip(a, b, spec);

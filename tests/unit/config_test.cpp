@@ -1,6 +1,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../test_support.hpp"
+
 #include <cstdio>
 #include <fstream>
 
@@ -11,14 +13,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const ConfigError& e) {
-        return e.what();
-    }
-    return "<no error>";
-}
+std::string error_of(const std::function<void()>& f) { return testing::error_of<ConfigError>(f); }
 
 TEST(Config, ReadsValuesAndFallbacks) {
     const auto c = ConfigSection::from_string("a: 1.5\nb: {c: 3, d: yes}\nname: rov\n", "t.yaml");

@@ -1,6 +1,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../test_support.hpp"
+
 #include <cmath>
 
 #include "tritonz/runtime/message_codec.hpp"
@@ -10,14 +12,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const ValueError& e) {
-        return e.what();
-    }
-    return "<no error>";
-}
+std::string error_of(const std::function<void()>& f) { return testing::error_of<ValueError>(f); }
 
 TEST(MessageCodec, PilotCommandAsTextAndJson) {
     msg::PilotCommand c;
@@ -104,6 +99,20 @@ TEST(MessageCodec, NonFiniteIsNullInJson) {
     msg::VehicleState s;
     s.north_m(std::nan(""));
     EXPECT_THAT(to_json(s), HasSubstr(R"("north_m":null)"));
+}
+
+}  // namespace
+}  // namespace tritonz
+
+namespace tritonz {
+namespace {
+
+TEST(MessageFields, EnumShortNamesDropTheTypePrefix) {
+    EXPECT_EQ(msg::enum_short_name(msg::PILOT_SOURCE_TOPSIDE), "TOPSIDE");
+    EXPECT_EQ(msg::enum_short_name(msg::FAILSAFE_OVER_TEMPERATURE), "OVER_TEMPERATURE");
+    EXPECT_EQ(msg::enum_short_name(msg::HEALTH_STOPPING), "STOPPING");
+    EXPECT_EQ(msg::enum_short_name(msg::DOF_SWAY), "SWAY");
+    EXPECT_EQ(msg::enum_short_name(static_cast<msg::Dof>(9)), "9");
 }
 
 }  // namespace

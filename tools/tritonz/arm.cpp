@@ -1,24 +1,10 @@
 // tritonz arm: asks propulsion to arm; it refuses unless pilot input is live and centred.
-#include <iostream>
-
 #include "pilot_link.hpp"
 
 namespace tritonz::cli {
 
 void add_arm(CLI::App& app, Context& ctx) {
-    auto timeout_s = std::make_shared<double>(3.0);
-    auto* cmd = app.add_subcommand("arm", "arm the thrusters (needs live, centred pilot input)");
-    cmd->add_option("--timeout", *timeout_s, "seconds to wait for propulsion's answer")->capture_default_str();
-    cmd->callback([&ctx, timeout_s] {
-        Participant p(ctx.dds);
-        PropulsionView view(p);
-        const auto r = request_arming(p, view, msg::ARM_ACTION_ARM, "tritonz-cli", from_seconds(*timeout_s), *ctx.shutdown);
-        if (!r.ok) {
-            fail(ctx, "arm " + r.message);
-            return;
-        }
-        std::cout << r.message << "\n";
-    });
+    add_arming_verb(app, ctx, "arm", "arm the thrusters (needs live, centred pilot input)", msg::ARM_ACTION_ARM);
 }
 
 }  // namespace tritonz::cli

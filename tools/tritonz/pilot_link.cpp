@@ -1,5 +1,6 @@
 #include "pilot_link.hpp"
 
+#include <iostream>
 #include <random>
 
 #include "tritonz/runtime/message_fields.hpp"
@@ -16,10 +17,23 @@ std::uint32_t default_strength(msg::PilotSource source) {
     }
 }
 
-std::string source_name(msg::PilotSource s) {
-    const auto names = msg::enum_names(s);
-    const auto i = static_cast<std::size_t>(s);
-    return i < names.size() ? std::string(names[i].substr(std::string_view("PILOT_SOURCE_").size())) : "?";
+std::string source_name(msg::PilotSource s) { return msg::enum_short_name(s); }
+
+void add_arming_verb(CLI::App& app, Context& ctx, const std::string& name, const std::string& description,
+                     msg::ArmAction action) {
+    auto timeout_s = std::make_shared<double>(3.0);
+    auto* cmd = app.add_subcommand(name, description);
+    cmd->add_option("--timeout", *timeout_s, "seconds to wait for propulsion's answer")->capture_default_str();
+    cmd->callback([&ctx, timeout_s, name, action] {
+        Participant p(ctx.dds);
+        PropulsionView view(p);
+        const auto r = request_arming(p, view, action, "tritonz-cli", from_seconds(*timeout_s), *ctx.shutdown);
+        if (!r.ok) {
+            fail(ctx, name + " " + r.message);
+            return;
+        }
+        std::cout << r.message << "\n";
+    });
 }
 
 PropulsionView::PropulsionView(Participant& p) {

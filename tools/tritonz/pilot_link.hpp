@@ -46,4 +46,8 @@ ArmResult request_arming(Participant& p, PropulsionView& view, msg::ArmAction ac
 
 std::string source_name(msg::PilotSource s);
 
+// Registers `tritonz arm` or `tritonz disarm`: one request, the answer printed, exit 1 on refusal.
+void add_arming_verb(CLI::App& app, Context& ctx, const std::string& name, const std::string& description,
+                     msg::ArmAction action);
+
 }  // namespace tritonz::cli

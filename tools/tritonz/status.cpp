@@ -45,7 +45,7 @@ public:
         std::string out;
         for (const auto& [name, e] : entries_) {
             const auto& h = e.health;
-            std::string state = e.lost ? "LOST" : codec_state(h.state());
+            std::string state = e.lost ? "LOST" : msg::enum_short_name(h.state());
             out += fmt::format("  {:<12} {:<9} {:<40} cpu {:5.1f}%  rss {:5.1f} MB  pid {}\n", name, state,
                                e.lost ? "no liveliness: process gone or unreachable" : h.detail().to_string(),
                                h.cpu_pct(), static_cast<double>(h.rss_bytes()) / 1e6, h.pid());
@@ -54,11 +54,6 @@ public:
     }
 
 private:
-    static std::string codec_state(msg::HealthState s) {
-        const auto names = msg::enum_names(s);
-        const auto i = static_cast<std::size_t>(s);
-        return i < names.size() ? std::string(names[i].substr(std::string_view("HEALTH_").size())) : "?";
-    }
     struct Entry {
         msg::Health health;
         eprosima::fastdds::dds::InstanceHandle_t writer;
@@ -69,23 +64,16 @@ private:
     Reader<msg::Health> reader_;
 };
 
-std::string failsafe_name(msg::FailsafeReason r) {
-    const auto names = msg::enum_names(r);
-    const auto i = static_cast<std::size_t>(r);
-    return i < names.size() ? std::string(names[i].substr(std::string_view("FAILSAFE_").size())) : "?";
-}
-
 std::string render(const Context& ctx, const PropulsionView& view, const HealthBoard& health) {
     std::string out = fmt::format("TritonZ vehicle '{}', domain {}\n\n", ctx.dds.vehicle, ctx.dds.domain);
     if (const auto s = view.status()) {
         std::string dofs;
         for (const auto d : s->unachievable_dofs()) {
-            const auto n = msg::enum_names(d)[static_cast<std::size_t>(d)];
-            dofs += (dofs.empty() ? "" : ",") + std::string(n.substr(4));
+            dofs += (dofs.empty() ? "" : ",") + msg::enum_short_name(d);
         }
         out += fmt::format("propulsion  {}   failsafe: {}   in control: {}   gain {:.2f}   backend {}\n",
                            s->armed() ? "ARMED" : "disarmed",
-                           s->failsafe_active() ? failsafe_name(s->failsafe_reason()) : std::string("none"),
+                           s->failsafe_active() ? msg::enum_short_name(s->failsafe_reason()) : std::string("none"),
                            source_name(s->active_source()), s->gain(), s->backend().to_string());
         out += fmt::format("            saturated: {}   cannot produce: {}   rejected commands: {}   last refusal: {}\n",
                            s->saturated() ? "yes" : "no", dofs.empty() ? "-" : dofs, s->rejected_commands(),

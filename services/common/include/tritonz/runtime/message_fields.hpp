@@ -7,6 +7,7 @@
 // fills each field through these functions and would miss it.
 
 #include <array>
+#include <string>
 #include <span>
 #include <string_view>
 
@@ -55,6 +56,27 @@ inline std::span<const std::string_view> enum_names(VideoEncoding) { return kVid
 inline constexpr std::array<std::string_view, 5> kHealthStateNames{
     "HEALTH_STARTING", "HEALTH_OK", "HEALTH_DEGRADED", "HEALTH_ERROR", "HEALTH_STOPPING"};
 inline std::span<const std::string_view> enum_names(HealthState) { return kHealthStateNames; }
+
+// The enumerator's name without its type prefix: PILOT_SOURCE_TOPSIDE -> TOPSIDE, for people.
+template <class E> std::string enum_short_name(E value) {
+    const auto names = enum_names(value);
+    const auto i = static_cast<std::size_t>(value);
+    if (i >= names.size()) {
+        return std::to_string(i);
+    }
+    // Every enumerator of a type shares the prefix up to the last '_' common to all of them.
+    std::string_view n = names[i];
+    std::size_t common = n.size();
+    for (const auto other : names) {
+        std::size_t k = 0;
+        while (k < common && k < other.size() && other[k] == n[k]) {
+            ++k;
+        }
+        common = k;
+    }
+    const auto cut = n.substr(0, common).rfind('_');
+    return std::string(cut == std::string_view::npos ? n : n.substr(cut + 1));
+}
 
 constexpr Range kUnit{-1.0, 1.0};
 constexpr Range kFraction{0.0, 1.0};
