@@ -11,7 +11,7 @@ function(tritonz_test name domain)
   target_compile_definitions(${name} PRIVATE TRITONZ_DEPLOY_DIR="${TRITONZ_DEPLOY_DIR}"
     TRITONZ_BIN_DIR="${CMAKE_BINARY_DIR}")
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "TRITONZ_DOMAIN=${domain}" TIMEOUT 300)
+  set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "TRITONZ_DOMAIN=${domain}" TIMEOUT 180)
 endfunction()
 
 tritonz_test(unit_common 10 LABELS unit
@@ -39,11 +39,11 @@ tritonz_test(functional_health 21 OWN_MAIN LABELS functional
 
 add_test(NAME system_sim_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/sim_cli_test.sh
   ${CMAKE_BINARY_DIR} ${TRITONZ_DEPLOY_DIR})
-set_tests_properties(system_sim_cli PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=30" TIMEOUT 300)
+set_tests_properties(system_sim_cli PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=30" TIMEOUT 180)
 
 add_test(NAME system_propulsion_loop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/propulsion_loop_test.sh
   ${CMAKE_BINARY_DIR} ${TRITONZ_DEPLOY_DIR})
-set_tests_properties(system_propulsion_loop PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=31" TIMEOUT 300)
+set_tests_properties(system_propulsion_loop PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=31" TIMEOUT 180)
 
 # The benchmark runs end to end (figures are read from its output, not asserted here: exit 3
 # means it ran but this machine missed a target, which is a finding, not a broken build).

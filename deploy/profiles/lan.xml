@@ -6,6 +6,12 @@
   from the command line and config, because they differ per process.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <!-- Builtin (discovery, liveliness) traffic between participants of one process goes through the
+       transport: Fast DDS 2.9 can deadlock delivering liveliness messages intraprocess, seen in
+       our multi-participant tests. Services have one participant each, so nothing is lost. -->
+  <library_settings>
+    <intraprocess_delivery>USER_DATA_ONLY</intraprocess_delivery>
+  </library_settings>
   <profiles>
     <participant profile_name="tritonz_participant">
       <rtps>
@@ -92,12 +98,15 @@
       </qos>
     </data_reader>
 
-    <!-- health: system/health is state plus liveliness, so a killed process is noticed in ~1 s. -->
+    <!-- health: system/health is state plus liveliness, so a killed process is noticed in ~1 s;
+         each service's instance also carries a deadline (published at 1 Hz), the backstop that
+         names which process went quiet. -->
     <data_writer profile_name="health_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <deadline><period><sec>1</sec><nanosec>200000000</nanosec></period></deadline>
         <liveliness>
           <kind>AUTOMATIC</kind>
           <lease_duration><sec>1</sec></lease_duration>
@@ -113,6 +122,7 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <deadline><period><sec>1</sec><nanosec>500000000</nanosec></period></deadline>
         <liveliness>
           <kind>AUTOMATIC</kind>
           <lease_duration><sec>1</sec></lease_duration>

@@ -12,6 +12,8 @@
 #include <atomic>
 #include <chrono>
 #include <cstring>
+#include <map>
+#include <mutex>
 #include <thread>
 
 #include "tritonz/common/shutdown.hpp"
@@ -28,13 +30,22 @@ using Clock = std::chrono::steady_clock;
 // The child reads the vehicle from TRITONZ_VEHICLE, which the parent sets before spawning it.
 DdsOptions options() { return DdsOptions::from_environment(); }
 
-int child_main() {
+int child_main(const char* service) {
     ShutdownSignal shutdown;
     Participant p(options());
-    HealthReporter health(p, "doomed-child");
+    HealthReporter health(p, service);
     health.set(msg::HEALTH_OK, "waiting to be killed");
     shutdown.wait_for(60s);
     return 0;
+}
+
+pid_t spawn_child(const char* service) {
+    char self[] = "/proc/self/exe";
+    char flag[] = "--health-child";
+    std::string name = service;
+    char* argv[] = {self, flag, name.data(), nullptr};
+    pid_t pid = 0;
+    return posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv, environ) == 0 ? pid : -1;
 }
 
 TEST(HealthLiveliness, KilledProcessIsSeenDeadWithinAboutASecond) {
@@ -62,11 +73,8 @@ TEST(HealthLiveliness, KilledProcessIsSeenDeadWithinAboutASecond) {
         },
         events);
 
-    char self[] = "/proc/self/exe";
-    char flag[] = "--health-child";
-    char* argv[] = {self, flag, nullptr};
-    pid_t pid = 0;
-    ASSERT_EQ(posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv, environ), 0);
+    const pid_t pid = spawn_child("doomed-child");
+    ASSERT_GT(pid, 0);
 
     for (int i = 0; i < 200 && !(seen_ok && alive == 1); ++i) {
         std::this_thread::sleep_for(25ms);
@@ -90,12 +98,70 @@ TEST(HealthLiveliness, KilledProcessIsSeenDeadWithinAboutASecond) {
     EXPECT_LT(after_s, 1.6);  // 1 s lease, plus the announcement period and scheduling
 }
 
+// With another process alive beside it, Fast DDS 2.9 can leave a killed writer's liveliness
+// standing until its participant lease (3 s) ends; the per-instance deadline names the dead one.
+TEST(HealthLiveliness, DeadlineNamesWhichOfTwoProcessesDied) {
+    setenv("TRITONZ_VEHICLE", testing::unique_vehicle("deadline").c_str(), 1);
+    Participant p(options());
+    std::mutex m;
+    std::map<std::string, eprosima::fastdds::dds::InstanceHandle_t> instances;
+    std::vector<std::pair<eprosima::fastdds::dds::InstanceHandle_t, Clock::time_point>> missed;
+    ReaderEvents events;
+    events.on_deadline_missed = [&](const auto& instance) {
+        std::lock_guard lock(m);
+        missed.emplace_back(instance, Clock::now());
+    };
+    auto reader = p.make_reader(
+        topics::system_health,
+        [&](const msg::Health& h, const auto& info) {
+            std::lock_guard lock(m);
+            instances[h.service().to_string()] = info.instance_handle;
+        },
+        events);
+    const pid_t doomed = spawn_child("doomed");
+    const pid_t survivor = spawn_child("survivor");
+    ASSERT_GT(doomed, 0);
+    ASSERT_GT(survivor, 0);
+    for (int i = 0; i < 300; ++i) {
+        {
+            std::lock_guard lock(m);
+            if (instances.size() == 2) {
+                break;
+            }
+        }
+        std::this_thread::sleep_for(10ms);
+    }
+    std::this_thread::sleep_for(2s);  // both publishing at 1 Hz: no deadline missed
+    {
+        std::lock_guard lock(m);
+        ASSERT_EQ(instances.size(), 2u);
+        EXPECT_TRUE(missed.empty());
+        missed.clear();
+    }
+    const auto killed_at = Clock::now();
+    kill(doomed, SIGKILL);
+    waitpid(doomed, nullptr, 0);
+    std::this_thread::sleep_for(2500ms);
+    kill(survivor, SIGTERM);
+    waitpid(survivor, nullptr, 0);
+
+    std::lock_guard lock(m);
+    ASSERT_FALSE(missed.empty()) << "the dead process's deadline was never missed";
+    EXPECT_EQ(missed.front().first, instances["doomed"]);
+    const double after_s = std::chrono::duration<double>(missed.front().second - killed_at).count();
+    std::printf("deadline missed for the killed process %.3f s after SIGKILL\n", after_s);
+    EXPECT_LT(after_s, 1.8);  // 1.5 s deadline after its last 1 Hz sample, plus scheduling
+    for (const auto& [instance, when] : missed) {
+        EXPECT_NE(instance, instances["survivor"]) << "the live process was reported dead";
+    }
+}
+
 }  // namespace
 }  // namespace tritonz
 
 int main(int argc, char** argv) {
-    if (argc > 1 && std::strcmp(argv[1], "--health-child") == 0) {
-        return tritonz::child_main();
+    if (argc > 2 && std::strcmp(argv[1], "--health-child") == 0) {
+        return tritonz::child_main(argv[2]);
     }
     ::testing::InitGoogleTest(&argc, argv);
     return RUN_ALL_TESTS();

@@ -116,13 +116,21 @@ check "trial disarms at the end" grep -q '"armed":false' <<< "$s"
 "$CLI" status --once > "$TMP/status.txt"
 check "status screen shows both services" bash -c "grep -q 'propulsion   OK' '$TMP/status.txt' && grep -q 'simulator    OK' '$TMP/status.txt'"
 # A process killed outright shows as LOST on the status screen within about a second.
-timeout -s INT 5 "$CLI" status > "$TMP/screen.txt" &
+"$CLI" status > "$TMP/screen.txt" &
 screen_pid=$!
-sleep 2
+pids+=($screen_pid)
+last_screen() { tail -c 3000 "$TMP/screen.txt" | awk '/TritonZ vehicle/ { buf = "" } { buf = buf $0 "\n" } END { printf "%s", buf }'; }
+for _ in $(seq 100); do last_screen | grep -q "simulator    OK" && break; sleep 0.1; done
 kill -9 "$sim_pid"
-wait "$screen_pid"
-tail -c 2000 "$TMP/screen.txt" | grep -q "simulator    LOST"
-check "killed simulator shows LOST on the status screen" test $? -eq 0
+killed=$(date +%s%N)
+lost_after=""
+for _ in $(seq 50); do
+    if last_screen | grep -q "simulator    LOST"; then lost_after=$(( ($(date +%s%N) - killed) / 1000000 )); break; fi
+    sleep 0.1
+done
+kill -INT "$screen_pid"; wait "$screen_pid" 2>/dev/null
+echo "status screen showed the simulator LOST ${lost_after:-never} ms after kill -9"
+check "killed simulator shows LOST on the status screen within 2.5 s" test -n "$lost_after" -a "${lost_after:-9999}" -lt 2500
 
 # Ctrl-C: propulsion leaves every output neutral and exits 0.
 kill -INT "$prop_pid"; wait "$prop_pid"; rc=$?

@@ -37,7 +37,7 @@ pids+=($!)
 "$CLI" topic list --wait 2 > "$TMP/list.txt"
 check "topic list shows ground truth with type" grep -q "sim/ground_truth  tritonz::msg::VehicleState  writers: 1" "$TMP/list.txt"
 check "topic list shows the thruster reader" grep -q "propulsion/thrusters  tritonz::msg::ThrusterOutputs  writers: 0  readers: 1" "$TMP/list.txt"
-check "topic list shows QoS" grep -q "writer x1: RELIABLE TRANSIENT_LOCAL lease=1000ms \[tritonz/$TRITONZ_VEHICLE\]" "$TMP/list.txt"
+check "topic list shows QoS" grep -q "writer x1: RELIABLE TRANSIENT_LOCAL deadline=1200ms lease=1000ms \[tritonz/$TRITONZ_VEHICLE\]" "$TMP/list.txt"
 
 "$CLI" topic echo sim/ground_truth --json --once --timeout 5 > "$TMP/gt0.json"
 check "echo gives ground truth" grep -q '"north_m":0' "$TMP/gt0.json"

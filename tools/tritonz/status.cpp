@@ -15,15 +15,15 @@ namespace {
 class HealthBoard {
 public:
     explicit HealthBoard(Participant& p) {
+        // Two ways to see a process die: its writer's liveliness lease, and its health instance
+        // missing the 1.5 s deadline. Fast DDS 2.9 can miss a lost lease while another process's
+        // writers stay alive, so the deadline is what makes "gone within about a second" hold.
         ReaderEvents events;
         events.on_liveliness_changed = [this](int, int, const eprosima::fastdds::dds::InstanceHandle_t& writer) {
-            std::lock_guard lock(mutex_);
-            // Alive again shows through the next sample; here only losses matter.
-            for (auto& [name, e] : entries_) {
-                if (e.writer == writer) {
-                    e.lost = true;
-                }
-            }
+            mark_lost([&](const Entry& e) { return e.writer == writer; });
+        };
+        events.on_deadline_missed = [this](const eprosima::fastdds::dds::InstanceHandle_t& instance) {
+            mark_lost([&](const Entry& e) { return e.instance == instance; });
         };
         reader_ = p.make_reader(
             topics::system_health,
@@ -32,6 +32,7 @@ public:
                 auto& e = entries_[h.service().to_string()];
                 e.health = h;
                 e.writer = info.publication_handle;
+                e.instance = info.instance_handle;
                 e.lost = false;
             },
             events);
@@ -47,7 +48,7 @@ public:
             const auto& h = e.health;
             std::string state = e.lost ? "LOST" : msg::enum_short_name(h.state());
             out += fmt::format("  {:<12} {:<9} {:<40} cpu {:5.1f}%  rss {:5.1f} MB  pid {}\n", name, state,
-                               e.lost ? "no liveliness: process gone or unreachable" : h.detail().to_string(),
+                               e.lost ? "silent: process gone or unreachable" : h.detail().to_string(),
                                h.cpu_pct(), static_cast<double>(h.rss_bytes()) / 1e6, h.pid());
         }
         return out;
@@ -57,8 +58,18 @@ private:
     struct Entry {
         msg::Health health;
         eprosima::fastdds::dds::InstanceHandle_t writer;
+        eprosima::fastdds::dds::InstanceHandle_t instance;
         bool lost = false;
     };
+    // Alive again shows through the next sample; here only losses matter.
+    template <class Pred> void mark_lost(Pred pred) {
+        std::lock_guard lock(mutex_);
+        for (auto& [name, e] : entries_) {
+            if (pred(e) && e.health.state() != msg::HEALTH_STOPPING) {
+                e.lost = true;
+            }
+        }
+    }
     mutable std::mutex mutex_;
     std::map<std::string, Entry> entries_;
     Reader<msg::Health> reader_;

@@ -53,7 +53,8 @@ struct ReaderEvents {
     // alive / not-alive writer counts after the change, and the writer that changed.
     std::function<void(int alive, int not_alive, const eprosima::fastdds::dds::InstanceHandle_t& writer)>
         on_liveliness_changed;
-    std::function<void()> on_deadline_missed;
+    // The instance (for keyed topics, one per key) that missed its deadline.
+    std::function<void(const eprosima::fastdds::dds::InstanceHandle_t& instance)> on_deadline_missed;
 };
 
 namespace detail {
@@ -231,9 +232,9 @@ void Reader<T>::Listener::on_liveliness_changed(eprosima::fastdds::dds::DataRead
 
 template <class T>
 void Reader<T>::Listener::on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
-                                                       const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) {
+                                                       const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& status) {
     if (events.on_deadline_missed) {
-        events.on_deadline_missed();
+        events.on_deadline_missed(status.last_instance_handle);
     }
 }
 
