@@ -149,22 +149,9 @@ struct Stats {
     std::size_t n = 0, lost = 0;
 };
 
-Stats measure(RoundTrip& rt, int samples, bool alternate) {
-    std::vector<double> v;
+Stats summarise(std::vector<double> v, std::size_t lost) {
     Stats s;
-    for (int i = 0; i < samples + 50; ++i) {
-        // Small efforts inside the pilot range; alternating keeps every output a real change.
-        const auto lat = rt.once(alternate ? (i % 2 ? 0.02 : 0.0) : 0.0);
-        std::this_thread::sleep_for(2ms);
-        if (i < 50) {
-            continue;  // warm-up: discovery settling, caches
-        }
-        if (!lat) {
-            ++s.lost;
-            continue;
-        }
-        v.push_back(*lat);
-    }
+    s.lost = lost;
     std::sort(v.begin(), v.end());
     s.n = v.size();
     if (!v.empty()) {
@@ -173,6 +160,28 @@ Stats measure(RoundTrip& rt, int samples, bool alternate) {
         s.max = v.back();
     }
     return s;
+}
+
+// Alternates one round trip on each path, so both see the same machine noise.
+std::pair<Stats, Stats> measure_interleaved(RoundTrip& a, RoundTrip& b, int samples) {
+    std::vector<double> va;
+    std::vector<double> vb;
+    std::size_t lost_a = 0;
+    std::size_t lost_b = 0;
+    for (int i = 0; i < samples + 50; ++i) {
+        // Small efforts inside the pilot range; alternating keeps every output a real change.
+        const double surge = i % 2 ? 0.02 : 0.0;
+        const auto la = a.once(surge);
+        std::this_thread::sleep_for(1ms);
+        const auto lb = b.once(surge);
+        std::this_thread::sleep_for(1ms);
+        if (i < 50) {
+            continue;  // warm-up: discovery settling, caches
+        }
+        la ? va.push_back(*la) : void(++lost_a);
+        lb ? vb.push_back(*lb) : void(++lost_b);
+    }
+    return {summarise(va, lost_a), summarise(vb, lost_b)};
 }
 
 bool wait_connected(RoundTrip& rt, Duration timeout) {
@@ -189,22 +198,16 @@ int run_bench(int samples, int startups, const std::string& self, const std::str
     Participant p(bench_options(vehicle));
     setenv("TRITONZ_VEHICLE", vehicle.c_str(), 1);
 
-    // 1. Baseline: a bare two-hop DDS echo in its own process.
+    // 1. Baseline: a bare two-hop DDS echo in its own process; 2. the real propulsion process,
+    // armed, on the sim backend. Both run at once and are measured turn about.
     const pid_t echo = spawn({self, "--echo", vehicle}, log);
-    RoundTrip raw(p, kEchoIn, kEchoOut);
-    if (!wait_connected(raw, 10s)) {
-        stop(echo);
-        throw std::runtime_error("the echo process never matched");
-    }
-    const Stats base = measure(raw, samples, true);
-    stop(echo);
-
-    // 2. Through the real propulsion process, armed, on the sim backend.
     const pid_t prop = spawn({propulsion, "--backend", "sim", "--log-level", "warn"}, log);
+    RoundTrip raw(p, kEchoIn, kEchoOut);
     RoundTrip through(p, topics::pilot_command, topics::propulsion_thrusters);
-    if (!wait_connected(through, 10s)) {
+    if (!wait_connected(raw, 10s) || !wait_connected(through, 10s)) {
+        stop(echo);
         stop(prop);
-        throw std::runtime_error("tritonz-propulsion never matched (log: " + log + ")");
+        throw std::runtime_error("the echo or tritonz-propulsion never matched (log: " + log + ")");
     }
     auto arm = p.make_writer(topics::propulsion_arm);
     while (arm.matched_readers() == 0) {
@@ -218,10 +221,8 @@ int run_bench(int samples, int startups, const std::string& self, const std::str
     req.requester("tritonz-bench");
     arm.publish(req);
     arm.raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
-    for (int i = 0; i < 10; ++i) {
-        through.once(0.0);
-    }
-    const Stats prop_stats = measure(through, samples, true);
+    const auto [base, prop_stats] = measure_interleaved(raw, through, samples);
+    stop(echo);
     stop(prop);
 
     // 3. Start-up: from launching propulsion to the first output reflecting a command.
