@@ -28,7 +28,7 @@ double nice_step(double range) {
 }
 
 void panel(cv::Mat& img, cv::Rect area, const std::vector<cv::Point2d>& pts, const std::string& ylabel,
-           const cv::Scalar& colour, double tmax, double ymax, double marker_t) {
+           const cv::Scalar& colour, double tmax, double ymin, double ymax, double marker_t) {
     const auto font = cv::FONT_HERSHEY_SIMPLEX;
     const int left = area.x + 70;
     const int right = area.x + area.width - 20;
@@ -36,25 +36,26 @@ void panel(cv::Mat& img, cv::Rect area, const std::vector<cv::Point2d>& pts, con
     const int bottom = area.y + area.height - 45;
     auto map = [&](double t, double y) {
         return cv::Point(static_cast<int>(left + (right - left) * t / tmax),
-                         static_cast<int>(bottom - (bottom - top) * y / ymax));
+                         static_cast<int>(bottom - (bottom - top) * (y - ymin) / (ymax - ymin)));
     };
     const double tstep = nice_step(tmax);
     for (double t = 0; t <= tmax + 1e-9; t += tstep) {
-        cv::line(img, map(t, 0), map(t, ymax), kGrid, 1);
-        cv::putText(img, fmt::format("{:g}", t), map(t, 0) + cv::Point(-8, 20), font, 0.45, kInk, 1, cv::LINE_AA);
+        cv::line(img, map(t, ymin), map(t, ymax), kGrid, 1);
+        cv::putText(img, fmt::format("{:g}", t), map(t, ymin) + cv::Point(-8, 20), font, 0.45, kInk, 1, cv::LINE_AA);
     }
-    const double ystep = nice_step(ymax);
-    for (double y = 0; y <= ymax + 1e-9; y += ystep) {
-        cv::line(img, map(0, y), map(tmax, y), kGrid, 1);
+    const double ystep = nice_step(ymax - ymin);
+    ymin = std::floor(ymin / ystep) * ystep;
+    for (double y = ymin; y <= ymax + 1e-9; y += ystep) {
+        cv::line(img, map(0, y), map(tmax, y), std::abs(y) < 1e-9 ? cv::Scalar(170, 170, 170) : kGrid, 1);
         cv::putText(img, fmt::format("{:g}", y), map(0, y) + cv::Point(-45, 5), font, 0.45, kInk, 1, cv::LINE_AA);
     }
     cv::rectangle(img, cv::Point(left, top), cv::Point(right, bottom), kInk, 1);
     if (marker_t > 0) {
-        cv::line(img, map(marker_t, 0), map(marker_t, ymax), cv::Scalar(160, 160, 160), 1, cv::LINE_AA);
+        cv::line(img, map(marker_t, ymin), map(marker_t, ymax), cv::Scalar(160, 160, 160), 1, cv::LINE_AA);
     }
     std::vector<cv::Point> poly;
     for (const auto& p : pts) {
-        poly.push_back(map(p.x, std::clamp(p.y, 0.0, ymax)));
+        poly.push_back(map(p.x, std::clamp(p.y, ymin, ymax)));
     }
     if (poly.size() > 1) {
         cv::polylines(img, poly, false, colour, 2, cv::LINE_AA);
@@ -73,11 +74,13 @@ void write_trial_png(const std::string& path, const std::vector<TrialSample>& sa
     const double t0 = samples.empty() ? 0.0 : samples.front().time_s;
     double dmax = 1;
     double vmax = 1;
+    double vmin = 0;
     for (const auto& s : samples) {
         distance.emplace_back(s.time_s - t0, s.distance_m * 100);
         speed.emplace_back(s.time_s - t0, s.speed_mps * 100);
         dmax = std::max(dmax, s.distance_m * 100);
         vmax = std::max(vmax, s.speed_mps * 100);
+        vmin = std::min(vmin, s.speed_mps * 100);
     }
     const double tmax = std::max(1.0, samples.empty() ? 1.0 : samples.back().time_s - t0);
     cv::putText(img, title, cv::Point(20, 30), cv::FONT_HERSHEY_SIMPLEX, 0.65, kInk, 2, cv::LINE_AA);
@@ -87,9 +90,13 @@ void write_trial_png(const std::string& path, const std::vector<TrialSample>& sa
                             result.time_s, result.average_speed_mps * 100, result.top_speed_mps * 100,
                             result.time_to_top_speed_s),
                 cv::Point(20, 58), cv::FONT_HERSHEY_SIMPLEX, 0.5, kInk, 1, cv::LINE_AA);
-    panel(img, cv::Rect(0, 70, 900, 340), distance, "displacement (cm)", cv::Scalar(180, 90, 20), tmax, dmax * 1.1,
+    double dmin = 0;
+    for (const auto& d : distance) {
+        dmin = std::min(dmin, d.y);
+    }
+    panel(img, cv::Rect(0, 70, 900, 340), distance, "displacement (cm)", cv::Scalar(180, 90, 20), tmax, dmin, dmax * 1.1,
           result.completed ? result.time_s : 0);
-    panel(img, cv::Rect(0, 410, 900, 340), speed, "velocity (cm/s)", cv::Scalar(30, 30, 200), tmax, vmax * 1.2,
+    panel(img, cv::Rect(0, 410, 900, 340), speed, "velocity (cm/s)", cv::Scalar(30, 30, 200), tmax, vmin, vmax * 1.2,
           result.time_to_top_speed_s);
     if (!cv::imwrite(path, img)) {
         throw std::runtime_error("cannot write plot " + path);

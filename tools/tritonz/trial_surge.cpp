@@ -38,8 +38,10 @@ int run_trial(Context& ctx, const TrialOptions& o) {
             if (!start) {
                 start = s;
             }
-            const double d = std::hypot(s.north_m() - start->north_m(), s.east_m() - start->east_m());
-            samples.push_back({s.time_s(), d, std::hypot(s.surge_mps(), s.sway_mps())});
+            // Along the heading at the start, signed: drifting back (waves) counts against the run.
+            const double h = start->heading_rad();
+            const double d = (s.north_m() - start->north_m()) * std::cos(h) + (s.east_m() - start->east_m()) * std::sin(h);
+            samples.push_back({s.time_s(), d, s.surge_mps()});
         }
     });
     WriterOptions strength;
