@@ -23,6 +23,9 @@ find_package(Threads REQUIRED)
 add_library(tritonz_warnings INTERFACE)
 target_compile_options(tritonz_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(TritonzService)
+
 # Where processes find the shipped profiles and configs when nothing else is given.
 set(TRITONZ_DEPLOY_DIR "${CMAKE_CURRENT_SOURCE_DIR}/deploy")
 

@@ -39,8 +39,12 @@ void PropulsionNode::on_command(const msg::PilotCommand& cmd) {
     PilotInput in{cmd.surge(), cmd.sway(), cmd.heave(), cmd.yaw(), cmd.gain(),
                   static_cast<Source>(static_cast<int>(cmd.source())), cmd.hdr().seq()};
     if (!controller_.on_pilot_input(in, now)) {
-        spdlog::warn("rejected pilot command #{} from source {}: NaN, infinite or out of range ({} rejected so far)",
-                     cmd.hdr().seq(), static_cast<int>(cmd.source()), controller_.status().rejected_commands);
+        // A broken source sends at 20-50 Hz: say it once, then every 100th, not every time.
+        const auto rejected = controller_.status().rejected_commands;
+        if (rejected == 1 || rejected % 100 == 0) {
+            spdlog::warn("rejected pilot command #{} from source {}: NaN, infinite or out of range ({} rejected so far)",
+                         cmd.hdr().seq(), static_cast<int>(cmd.source()), rejected);
+        }
         publish_status_locked(now, true);
         return;
     }

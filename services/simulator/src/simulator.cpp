@@ -49,6 +49,7 @@ DisturbanceParams load_scenario_file(const std::string& path) {
 Simulator::Simulator(SimConfig config)
     : config_(std::move(config)),
       model_(config_.vehicle),
+      wrench_matrix_(config_.frame.wrench_matrix()),
       thrusters_(config_.frame.thrusters.size(), ThrusterModel(config_.thruster)),
       efforts_(config_.frame.thrusters.size(), 0.0) {
     VehicleState s;
@@ -65,12 +66,11 @@ void Simulator::set_efforts(const std::vector<double>& efforts) {
 
 void Simulator::step() {
     const double dt = config_.step_s;
-    const auto b = config_.frame.wrench_matrix();
     Eigen::VectorXd thrust(static_cast<Eigen::Index>(thrusters_.size()));
     for (std::size_t i = 0; i < thrusters_.size(); ++i) {
         thrust(static_cast<Eigen::Index>(i)) = thrusters_[i].step(efforts_[i], dt);
     }
-    const Eigen::Vector4d w = b * thrust;
+    const Eigen::Vector4d w = wrench_matrix_ * thrust;
     wrench_ = BodyWrench{w(0), w(1), w(2), w(3)};
     model_.step(dt, wrench_, environment_at(config_.disturbances, time_s_ - disturbance_start_s_));
     ++steps_;

@@ -50,6 +50,7 @@ public:
 private:
     SimConfig config_;
     VehicleModel model_;
+    Eigen::Matrix<double, 4, Eigen::Dynamic> wrench_matrix_;  // from the frame, fixed
     std::vector<ThrusterModel> thrusters_;
     std::vector<double> efforts_;
     BodyWrench wrench_;
