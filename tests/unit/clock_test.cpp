@@ -34,3 +34,26 @@ TEST(Clock, SecondsConversionsRoundTrip) {
 
 }  // namespace
 }  // namespace tritonz
+
+namespace tritonz {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(Ticker, TicksAreAbsoluteAndAStallStartsAfresh) {
+    FakeClock clock(TimePoint{0ms});
+    Ticker ticker(clock, 20ms);
+    clock.advance(5ms);  // the loop's own work does not shift the grid
+    ticker.wait_next();
+    EXPECT_EQ(clock.now(), TimePoint{20ms});
+    ticker.wait_next();
+    EXPECT_EQ(clock.now(), TimePoint{40ms});
+    clock.advance(1s);  // a stall far past ten periods
+    ticker.wait_next();
+    EXPECT_EQ(clock.now(), TimePoint{1040ms});  // no burst of catch-up ticks
+    ticker.wait_next();
+    EXPECT_EQ(clock.now(), TimePoint{1060ms});
+}
+
+}  // namespace
+}  // namespace tritonz

@@ -88,3 +88,18 @@ TEST(Config, NumbersListNeedsExactCount) {
 
 }  // namespace
 }  // namespace tritonz
+
+namespace tritonz {
+namespace {
+
+TEST(Config, FilePathsAreRelativeToTheConfigsFolder) {
+    const auto c = ConfigSection::from_string("a: frame.yaml\nb: /etc/x.yaml\nc: sub/s.yaml\n", "/opt/rov/cfg/p.yaml");
+    EXPECT_EQ(c.file_path("a", ""), "/opt/rov/cfg/frame.yaml");
+    EXPECT_EQ(c.file_path("b", ""), "/etc/x.yaml");
+    EXPECT_EQ(c.file_path("c", ""), "/opt/rov/cfg/sub/s.yaml");
+    EXPECT_EQ(c.file_path("missing", ""), "");
+    EXPECT_EQ(c.file_path("missing", "d.yaml"), "/opt/rov/cfg/d.yaml");
+}
+
+}  // namespace
+}  // namespace tritonz

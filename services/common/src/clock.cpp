@@ -35,6 +35,14 @@ void FakeClock::set(TimePoint t) {
     now_ = t;
 }
 
+void Ticker::wait_next() {
+    next_ += period_;
+    if (clock_.now() > next_ + 10 * period_) {
+        next_ = clock_.now();
+    }
+    clock_.sleep_until(next_);
+}
+
 std::uint64_t realtime_ns() {
     return static_cast<std::uint64_t>(
         std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())

@@ -1,6 +1,7 @@
 #include "tritonz/common/config.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -180,6 +181,14 @@ std::vector<double> ConfigSection::numbers(const std::string& key, std::size_t c
         out.push_back(scalar_number(key, node[i], min, max));
     }
     return out;
+}
+
+std::string ConfigSection::file_path(const std::string& key, const std::string& fallback) const {
+    const std::filesystem::path file = text(key, fallback);
+    if (file.empty() || file.is_absolute()) {
+        return file.string();
+    }
+    return (std::filesystem::path(shared_->origin).parent_path() / file).string();
 }
 
 ConfigSection ConfigSection::section(const std::string& key) const {

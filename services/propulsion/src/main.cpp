@@ -1,8 +1,6 @@
 // tritonz-propulsion: allocation, arming, failsafe and thruster outputs.
 #include <CLI/CLI.hpp>
 
-#include <filesystem>
-
 #include "propulsion_node.hpp"
 #include "tritonz/common/logging.hpp"
 #include "tritonz/runtime/cli_options.hpp"
@@ -32,11 +30,7 @@ int main(int argc, char** argv) {
         using namespace tritonz;
         using namespace tritonz::propulsion;
         const auto root = ConfigSection::load_file(config);
-        std::filesystem::path frame_path = root.text("frame_file", "frame.yaml");
-        if (frame_path.is_relative()) {
-            frame_path = std::filesystem::path(config).parent_path() / frame_path;
-        }
-        const Frame frame = load_frame_file(frame_path.string());
+        const Frame frame = load_frame_file(root.file_path("frame_file", "frame.yaml"));
         const auto params = load_controller_params(root, frame);
         auto outputs = load_output_config(root);
         const double rate_hz = root.number("rate_hz", 50.0, 5.0, 1000.0);

@@ -122,7 +122,7 @@ void PropulsionNode::publish_status_locked(TimePoint now, bool force) {
 
 void PropulsionNode::run(const ShutdownSignal& shutdown) {
     health_.set(msg::HEALTH_OK, "backend " + output_.name() + ", disarmed");
-    TimePoint next = clock_.now();
+    Ticker ticker(clock_, period_);
     bool last_armed = false;
     while (!shutdown.requested()) {
         {
@@ -134,11 +134,7 @@ void PropulsionNode::run(const ShutdownSignal& shutdown) {
                 last_armed = armed;
             }
         }
-        next += period_;
-        if (clock_.now() > next + 10 * period_) {
-            next = clock_.now();
-        }
-        clock_.sleep_until(next);
+        ticker.wait_next();
     }
     std::lock_guard lock(mutex_);
     controller_.disarm("shutdown");

@@ -5,32 +5,21 @@
 
 namespace tritonz::sim {
 
-namespace {
-std::string beside(const std::string& config_path, const std::string& file) {
-    const std::filesystem::path p(file);
-    if (p.is_absolute()) {
-        return file;
-    }
-    return (std::filesystem::path(config_path).parent_path() / p).string();
-}
-}  // namespace
-
 SimConfig load_sim_config(const std::string& path, const std::string& scenario_override) {
     SimConfig c;
     const auto root = ConfigSection::load_file(path);
-    c.frame = load_frame_file(beside(path, root.text("frame_file", "frame.yaml")));
+    c.frame = load_frame_file(root.file_path("frame_file", "frame.yaml"));
     c.vehicle = load_vehicle_params(root.section("physics"));
     c.thruster = load_thruster_params(root.section("thrusters"));
     c.step_s = root.number("step_s", c.step_s, 1e-4, 0.05);
     c.publish_rate_hz = root.number("publish_rate_hz", c.publish_rate_hz, 1.0, 1000.0);
     c.output_timeout_s = root.number("output_timeout_s", c.output_timeout_s, 0.05, 10.0);
     c.start_depth_m = root.number("start_depth_m", c.start_depth_m, 0.0, 100.0);
-    const std::string scenario = root.text("scenario_file", "");
+    const std::string scenario = root.file_path("scenario_file", "");
     root.reject_unknown_keys();
 
     const std::string scenario_path = !scenario_override.empty() ? scenario_override
-                                      : !scenario.empty()        ? beside(path, scenario)
-                                                                 : "";
+                                      : scenario;
     if (!scenario_path.empty()) {
         c.disturbances = load_scenario_file(scenario_path);
     }

@@ -76,7 +76,7 @@ void SimulatorNode::run(const ShutdownSignal& shutdown, double duration_s) {
     const Duration tick = from_seconds(1.0 / cfg.publish_rate_hz);
     const auto steps_per_tick = std::max<long>(1, std::lround(1.0 / cfg.publish_rate_hz / cfg.step_s));
     const TimePoint start = clock_.now();
-    TimePoint next = start;
+    Ticker ticker(clock_, tick);
     health_.set(msg::HEALTH_OK, "running frame " + cfg.frame.name);
     spdlog::info("simulating frame '{}' ({} thrusters), ground truth at {} Hz", cfg.frame.name,
                  cfg.frame.thrusters.size(), cfg.publish_rate_hz);
@@ -105,11 +105,7 @@ void SimulatorNode::run(const ShutdownSignal& shutdown, double duration_s) {
         sim_lock.unlock();
         state_writer_.publish(out);
 
-        next += tick;
-        if (clock_.now() > next + 10 * tick) {
-            next = clock_.now();  // we fell far behind (machine stalled): do not try to catch up
-        }
-        clock_.sleep_until(next);
+        ticker.wait_next();
     }
 }
 

@@ -38,6 +38,19 @@ private:
     TimePoint now_;
 };
 
+// A fixed-rate loop's pacing on any Clock. Ticks are absolute, so the rate does not drift with
+// the loop's own work; after a long stall it starts afresh instead of racing to catch up.
+class Ticker {
+public:
+    Ticker(Clock& clock, Duration period) : clock_(clock), period_(period), next_(clock.now()) {}
+    void wait_next();
+
+private:
+    Clock& clock_;
+    Duration period_;
+    TimePoint next_;
+};
+
 // CLOCK_REALTIME in nanoseconds: the source stamp in every sample header, comparable across hosts.
 std::uint64_t realtime_ns();
 

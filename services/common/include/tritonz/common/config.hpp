@@ -35,6 +35,9 @@ public:
     std::string choice(const std::string& key, const std::string& fallback,
                        const std::vector<std::string>& allowed) const;
     std::vector<double> numbers(const std::string& key, std::size_t count, double min, double max) const;
+    // A file named in the config: relative paths are taken from the config file's folder, so a
+    // config and the files it names move together. Empty stays empty.
+    std::string file_path(const std::string& key, const std::string& fallback) const;
 
     // A missing section reads as empty, so every key in it takes its fallback.
     ConfigSection section(const std::string& key) const;
