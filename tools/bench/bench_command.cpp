@@ -220,7 +220,7 @@ int run_bench(int samples, int startups, const std::string& self, const std::str
     req.action(msg::ARM_ACTION_ARM);
     req.requester("tritonz-bench");
     arm.publish(req);
-    arm.raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+    arm.wait_acknowledged(1s);
     const auto [base, prop_stats] = measure_interleaved(raw, through, samples);
     stop(echo);
     stop(prop);

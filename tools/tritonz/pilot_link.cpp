@@ -92,7 +92,7 @@ ArmResult request_arming(Participant& p, PropulsionView& view, msg::ArmAction ac
     const std::uint32_t id = rd() | 1u;  // never 0, the "no request yet" value
     req.request_id(id);
     writer.publish(req);
-    writer.raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+    writer.wait_acknowledged(std::chrono::seconds(1));
     const auto left = std::max(Duration{0}, std::chrono::duration_cast<Duration>(deadline - std::chrono::steady_clock::now()));
     if (!view.wait_status([id](const msg::PropulsionStatus& s) { return s.last_request_id() == id; }, left, shutdown)) {
         return {false, "propulsion did not answer the request within the timeout"};

@@ -67,7 +67,7 @@ int run_trial(Context& ctx, const TrialOptions& o) {
         c.reset(true);
         c.scenario(o.waves ? "waves" : "still");
         control.publish(c);
-        control.raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+        control.wait_acknowledged(std::chrono::seconds(1));
     } else if (o.waves) {
         std::cout << "no simulator in the data space: make the waves in the pool yourself\n";
     }

@@ -41,12 +41,7 @@ public:
             bool publish() override { return writer.publish(sample); }
             int matched_readers() const override { return writer.matched_readers(); }
             std::string text() const override { return to_text(sample); }
-            bool wait_acknowledged(Duration timeout) override {
-                const auto ns = timeout.count();
-                return writer.raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
-                           static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000))) ==
-                       ReturnCode_t::RETCODE_OK;
-            }
+            bool wait_acknowledged(Duration timeout) override { return writer.wait_acknowledged(timeout); }
         };
         auto pub = std::make_unique<Pub>();
         apply_yaml(values, pub->sample, type_name_, check_ranges);

@@ -73,6 +73,8 @@ public:
     // Stamps hdr (source time, next sequence number) and writes. False when DDS refused it.
     bool publish(T& sample);
     int matched_readers() const;
+    // Reliable writers: true once every matched reader acknowledged all that was written.
+    bool wait_acknowledged(Duration timeout) const;
     std::uint32_t last_seq() const { return seq_; }
     eprosima::fastdds::dds::DataWriter* raw() const { return writer_; }
 
@@ -192,6 +194,14 @@ int Writer<T>::matched_readers() const {
     eprosima::fastdds::dds::PublicationMatchedStatus status;
     writer_->get_publication_matched_status(status);
     return status.current_count;
+}
+
+template <class T>
+bool Writer<T>::wait_acknowledged(Duration timeout) const {
+    const auto ns = timeout.count();
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+               static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000))) ==
+           ReturnCode_t::RETCODE_OK;
 }
 
 template <class T>
