@@ -152,7 +152,7 @@ TEST_F(ControllerTest, SlewLimitRampsUpButNeutralIsImmediate) {
     EXPECT_NEAR(c.update(TimePoint{100ms}).efforts[port], 0.2, 1e-9);
     EXPECT_NEAR(c.update(TimePoint{200ms}).efforts[port], 0.4, 1e-9);
     EXPECT_NEAR(c.update(TimePoint{400ms}).efforts[port], 0.8, 1e-9);
-    c.disarm("test");
+    c.disarm();
     EXPECT_TRUE(all_neutral(c.update(TimePoint{410ms})));
 }
 

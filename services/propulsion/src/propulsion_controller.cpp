@@ -100,7 +100,7 @@ std::optional<std::string> PropulsionController::arm(TimePoint now) {
     return std::nullopt;
 }
 
-void PropulsionController::disarm(const std::string&) {
+void PropulsionController::disarm() {
     status_.armed = false;
     efforts_.setZero();
 }
@@ -115,7 +115,7 @@ Outputs PropulsionController::update(TimePoint now) {
     status_.failsafe_reason = status_.failsafe_active ? FailsafeReason::PilotLoss : FailsafeReason::None;
     if (status_.armed && silence > params_.disarm_timeout) {
         // Stays disarmed when the link returns: re-arming needs a centred stick and a request.
-        disarm("pilot input lost");
+        disarm();
         status_.failsafe_reason = FailsafeReason::PilotLoss;
         status_.failsafe_active = true;
         status_.last_refusal.clear();

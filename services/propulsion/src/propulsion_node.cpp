@@ -64,7 +64,7 @@ void PropulsionNode::on_arm(const msg::ArmRequest& req) {
             spdlog::info("armed by '{}'", req.requester().to_string());
         }
     } else if (req.action() == msg::ARM_ACTION_DISARM) {
-        controller_.disarm("requested");
+        controller_.disarm();
         spdlog::info("disarmed by '{}'", req.requester().to_string());
     }
     cycle_locked(now);
@@ -83,7 +83,7 @@ void PropulsionNode::cycle_locked(TimePoint now) {
         }
     } catch (const OutputError& e) {
         output_fault_ = true;
-        controller_.disarm("output fault");
+        controller_.disarm();
         out = controller_.update(now);
         spdlog::error("thruster output failed, disarmed: {}", e.what());
         health_.set(msg::HEALTH_ERROR, std::string("thruster output failed: ") + e.what());
@@ -137,7 +137,7 @@ void PropulsionNode::run(const ShutdownSignal& shutdown) {
         ticker.wait_next();
     }
     std::lock_guard lock(mutex_);
-    controller_.disarm("shutdown");
+    controller_.disarm();
     cycle_locked(clock_.now());
     publish_status_locked(clock_.now(), true);
     spdlog::info("disarmed for shutdown; all thrusters neutral");

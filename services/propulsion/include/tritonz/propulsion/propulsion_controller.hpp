@@ -69,7 +69,7 @@ public:
     bool on_pilot_input(const PilotInput& input, TimePoint now);
     // Empty when armed; otherwise the refusal, also kept in status().last_refusal.
     std::optional<std::string> arm(TimePoint now);
-    void disarm(const std::string& why);
+    void disarm();
 
     // Advances timeouts and slew to `now` and returns what the thrusters get.
     Outputs update(TimePoint now);
