@@ -50,3 +50,11 @@ set_tests_properties(system_propulsion_loop PROPERTIES LABELS system ENVIRONMENT
 add_test(NAME bench_smoke COMMAND bash -c "\"$0\" command --samples 100 --startups 2; rc=$?; test $rc -eq 0 -o $rc -eq 3"
   $<TARGET_FILE:tritonz-bench>)
 set_tests_properties(bench_smoke PROPERTIES LABELS bench ENVIRONMENT "TRITONZ_DOMAIN=32" TIMEOUT 120)
+
+# A second, strict IDL 4 compiler (Cyclone DDS's idlc): what another vendor's toolchain would
+# reject, e.g. a member named like its struct in another case, fails here, not in the field.
+find_program(IDLC idlc REQUIRED)
+add_test(NAME unit_idl_strict COMMAND bash -c
+  "out=$(mktemp -d) && for f in \"$0\"/*.idl; do \"$1\" -x final -o \"$out\" -I \"$0\" \"$f\" || exit 1; done; rm -rf \"$out\"; echo \"idlc accepts every file\""
+  ${CMAKE_SOURCE_DIR}/idl ${IDLC})
+set_tests_properties(unit_idl_strict PROPERTIES LABELS unit)

@@ -9,6 +9,7 @@ PACKAGES=(
   default-jre-headless
   libeigen3-dev libspdlog-dev libyaml-cpp-dev libcli11-dev
   libgtest-dev libgmock-dev
+  cyclonedds-tools
   libopencv-imgcodecs-dev libopencv-imgproc-dev
   procps
 )

@@ -85,7 +85,7 @@ killed_ns=$(date +%s%N)
 kill -9 "$pilot_pid"; wait "$pilot_pid" 2>/dev/null
 sleep 4
 kill "$rec1" "$rec2"; wait "$rec1" "$rec2" 2>/dev/null
-stamp() { sed -E 's/.*"stamp_ns":([0-9]+).*/\1/'; }
+stamp() { sed -E 's/.*"hdr":\{"stamp_ns":([0-9]+).*/\1/'; }
 since_kill() { awk -v s="$1" -v k="$killed_ns" 'BEGIN { printf "%.3f", (s - k) / 1e9 }'; }
 first_neutral=$(grep -v '"pwm_us":1[0-46-9]' "$TMP/outputs.jsonl" | grep -v '"pwm_us":15[0-9][1-9]' | \
     while read -r line; do s=$(stamp <<< "$line"); [ "$s" -gt "$killed_ns" ] && { echo "$s"; break; }; done)

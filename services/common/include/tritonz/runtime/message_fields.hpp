@@ -133,6 +133,14 @@ template <class V> void visit_fields(V& v, PropulsionStatus& m) {
     v("last_request_id", m.last_request_id());
     v("rejected_commands", m.rejected_commands());
     v("backend", m.backend(), Range{0, 16});
+    v("last_event", m.last_event());
+}
+
+template <class V> void visit_fields(V& v, SafetyEvent& m) {
+    v("stamp_ns", m.stamp_ns());
+    v("reason", m.reason());
+    v("disarmed", m.disarmed());
+    v("detail", m.detail(), Range{0, 64});
 }
 
 template <class V> void visit_fields(V& v, GripperCommand& m) {
@@ -170,7 +178,7 @@ template <class V> void visit_fields(V& v, Battery& m) {
 
 template <class V> void visit_fields(V& v, Leak& m) {
     v("hdr", m.hdr());
-    v("leak", m.leak());
+    v("detected", m.detected());
     v("location", m.location(), Range{0, 32});
 }
 
@@ -214,7 +222,7 @@ template <class V> void visit_fields(V& v, Detection& m) {
 template <class V> void visit_fields(V& v, Detections& m) {
     v("hdr", m.hdr());
     v("frame_seq", m.frame_seq());
-    v("detections", m.detections(), Range{0, 32});
+    v("objects", m.objects(), Range{0, 32});
 }
 
 template <class V> void visit_fields(V& v, LinkStatus& m) {
