@@ -7,7 +7,7 @@ target_link_libraries(tritonz_common
   PRIVATE tritonz_warnings)
 
 # tritonz_runtime: the DDS side every process links (participant, typed writers/readers, health).
-add_library(tritonz_runtime STATIC src/participant.cpp src/health.cpp src/topic_registry.cpp)
+add_library(tritonz_runtime STATIC src/participant.cpp src/health.cpp src/topic_registry.cpp src/discovery.cpp)
 target_include_directories(tritonz_runtime PUBLIC include)
 target_compile_definitions(tritonz_runtime PRIVATE TRITONZ_DEPLOY_DIR="${TRITONZ_DEPLOY_DIR}")
 target_link_libraries(tritonz_runtime

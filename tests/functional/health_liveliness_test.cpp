@@ -66,7 +66,7 @@ TEST(HealthLiveliness, KilledProcessIsSeenDeadWithinAboutASecond) {
     };
     auto reader = p.make_reader(
         topics::system_health,
-        [&](const msg::Health& h, const auto&) {
+        [&](const msg::Health& h) {
             if (h.service().to_string() == "doomed-child" && h.state() == msg::HEALTH_OK) {
                 seen_ok = true;
             }
@@ -104,8 +104,8 @@ TEST(HealthLiveliness, DeadlineNamesWhichOfTwoProcessesDied) {
     setenv("TRITONZ_VEHICLE", testing::unique_vehicle("deadline").c_str(), 1);
     Participant p(options());
     std::mutex m;
-    std::map<std::string, eprosima::fastdds::dds::InstanceHandle_t> instances;
-    std::vector<std::pair<eprosima::fastdds::dds::InstanceHandle_t, Clock::time_point>> missed;
+    std::map<std::string, EntityId> instances;
+    std::vector<std::pair<EntityId, Clock::time_point>> missed;
     ReaderEvents events;
     events.on_deadline_missed = [&](const auto& instance) {
         std::lock_guard lock(m);
@@ -113,9 +113,9 @@ TEST(HealthLiveliness, DeadlineNamesWhichOfTwoProcessesDied) {
     };
     auto reader = p.make_reader(
         topics::system_health,
-        [&](const msg::Health& h, const auto& info) {
+        [&](const msg::Health& h, const SampleMeta& meta) {
             std::lock_guard lock(m);
-            instances[h.service().to_string()] = info.instance_handle;
+            instances[h.service().to_string()] = meta.instance;
         },
         events);
     const pid_t doomed = spawn_child("doomed");

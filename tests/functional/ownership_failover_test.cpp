@@ -51,7 +51,7 @@ TEST(OwnershipFailover, StrongestLivePilotDrivesAndTheNextTakesOver) {
 
     std::atomic<int> from_topside{0};
     std::atomic<int> from_handheld{0};
-    auto reader = vehicle.make_reader(topics::pilot_command, [&](const msg::PilotCommand& c, const auto&) {
+    auto reader = vehicle.make_reader(topics::pilot_command, [&](const msg::PilotCommand& c) {
         (c.source() == msg::PILOT_SOURCE_TOPSIDE ? from_topside : from_handheld)++;
     });
     PilotWriter handheld(handheld_host, msg::PILOT_SOURCE_HANDHELD, 10);

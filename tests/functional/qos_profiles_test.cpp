@@ -74,7 +74,7 @@ TEST(QosProfiles, StateReachesALateJoiner) {
 
     Participant b(options("late"));
     std::atomic<bool> armed{false};
-    auto reader = b.make_reader(topics::propulsion_status, [&](const auto& got, const auto&) { armed = got.armed(); });
+    auto reader = b.make_reader(topics::propulsion_status, [&](const auto& got) { armed = got.armed(); });
     for (int i = 0; i < 100 && !armed; ++i) {
         std::this_thread::sleep_for(50ms);
     }
@@ -86,8 +86,8 @@ TEST(QosProfiles, VehiclesInOnePartitionOnlyMatchEachOther) {
     Participant b(options("bravo"));
     Participant a2(options("alpha"));
     auto writer = a.make_writer(topics::sim_ground_truth);
-    auto other_vehicle = b.make_reader(topics::sim_ground_truth, {});
-    auto same_vehicle = a2.make_reader(topics::sim_ground_truth, {});
+    auto other_vehicle = b.make_reader(topics::sim_ground_truth);
+    auto same_vehicle = a2.make_reader(topics::sim_ground_truth);
     for (int i = 0; i < 100 && same_vehicle.matched_writers() == 0; ++i) {
         std::this_thread::sleep_for(20ms);
     }

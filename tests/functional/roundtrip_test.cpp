@@ -22,7 +22,7 @@ void round_trip(Participant& a, Participant& b, const Spec& spec) {
     std::mutex m;
     std::condition_variable cv;
     std::optional<T> got;
-    auto reader = b.make_reader(spec, [&](const T& s, const auto&) {
+    auto reader = b.make_reader(spec, [&](const T& s) {
         std::lock_guard lock(m);
         got = s;
         cv.notify_all();

@@ -52,7 +52,7 @@ int run_echo(const std::string& vehicle) {
     for (std::size_t i = 0; i < 6; ++i) {
         reply.thrusters()[i].name("thruster" + std::to_string(i));
     }
-    auto in = p.make_reader(kEchoIn, [&](const msg::PilotCommand& c, const auto&) {
+    auto in = p.make_reader(kEchoIn, [&](const msg::PilotCommand& c) {
         std::lock_guard lock(m);
         reply.command_seq(c.hdr().seq());
         reply.thrusters()[0].effort(c.surge());
@@ -94,7 +94,7 @@ public:
         WriterOptions o;
         o.ownership_strength = 100;
         writer_ = p.make_writer(in, o);
-        reader_ = p.make_reader(out, [this](const msg::ThrusterOutputs& o2, const auto&) {
+        reader_ = p.make_reader(out, [this](const msg::ThrusterOutputs& o2) {
             {
                 std::lock_guard lock(m_);
                 last_seq_ = std::max(last_seq_, o2.command_seq());

@@ -37,14 +37,14 @@ void add_arming_verb(CLI::App& app, Context& ctx, const std::string& name, const
 }
 
 PropulsionView::PropulsionView(Participant& p) {
-    status_reader_ = p.make_reader(topics::propulsion_status, [this](const msg::PropulsionStatus& s, const auto&) {
+    status_reader_ = p.make_reader(topics::propulsion_status, [this](const msg::PropulsionStatus& s) {
         {
             std::lock_guard lock(mutex_);
             status_ = s;
         }
         cv_.notify_all();
     });
-    outputs_reader_ = p.make_reader(topics::propulsion_thrusters, [this](const msg::ThrusterOutputs& o, const auto&) {
+    outputs_reader_ = p.make_reader(topics::propulsion_thrusters, [this](const msg::ThrusterOutputs& o) {
         std::lock_guard lock(mutex_);
         outputs_ = o;
     });

@@ -19,20 +19,20 @@ public:
         // missing the 1.5 s deadline. Fast DDS 2.9 can miss a lost lease while another process's
         // writers stay alive, so the deadline is what makes "gone within about a second" hold.
         ReaderEvents events;
-        events.on_liveliness_changed = [this](int, int, const eprosima::fastdds::dds::InstanceHandle_t& writer) {
+        events.on_liveliness_changed = [this](int, int, const EntityId& writer) {
             mark_lost([&](const Entry& e) { return e.writer == writer; });
         };
-        events.on_deadline_missed = [this](const eprosima::fastdds::dds::InstanceHandle_t& instance) {
+        events.on_deadline_missed = [this](const EntityId& instance) {
             mark_lost([&](const Entry& e) { return e.instance == instance; });
         };
         reader_ = p.make_reader(
             topics::system_health,
-            [this](const msg::Health& h, const eprosima::fastdds::dds::SampleInfo& info) {
+            [this](const msg::Health& h, const SampleMeta& meta) {
                 std::lock_guard lock(mutex_);
                 auto& e = entries_[h.service().to_string()];
                 e.health = h;
-                e.writer = info.publication_handle;
-                e.instance = info.instance_handle;
+                e.writer = meta.writer;
+                e.instance = meta.instance;
                 e.lost = false;
             },
             events);
@@ -57,8 +57,8 @@ public:
 private:
     struct Entry {
         msg::Health health;
-        eprosima::fastdds::dds::InstanceHandle_t writer;
-        eprosima::fastdds::dds::InstanceHandle_t instance;
+        EntityId writer;
+        EntityId instance;
         bool lost = false;
     };
     // Alive again shows through the next sample; here only losses matter.

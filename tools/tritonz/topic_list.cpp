@@ -1,110 +1,18 @@
 // tritonz topic list: every topic seen in the domain, with types, endpoints and their QoS.
-#include <fastdds/dds/domain/DomainParticipantListener.hpp>
-#include <fastdds/rtps/builtin/data/ReaderProxyData.h>
-#include <fastdds/rtps/builtin/data/WriterProxyData.h>
-
-#include <chrono>
-#include <iomanip>
+#include <iostream>
 #include <map>
-#include <mutex>
-#include <set>
-#include <sstream>
 
 #include "context.hpp"
+#include "tritonz/runtime/discovery.hpp"
 
 namespace tritonz::cli {
 
 namespace {
 
-using namespace eprosima::fastdds::dds;
-using eprosima::fastrtps::rtps::GUID_t;
-
-struct Endpoint {
-    std::string type;
-    std::string qos;
-};
-
-struct TopicSeen {
-    std::map<GUID_t, Endpoint> writers;
-    std::map<GUID_t, Endpoint> readers;
-};
-
-std::string describe(const ReliabilityQosPolicy& rel, const DurabilityQosPolicy& dur, const OwnershipQosPolicy& own,
-                     const PartitionQosPolicy& part, const DeadlineQosPolicy& deadline, const LivelinessQosPolicy& live,
-                     long strength) {
-    std::ostringstream os;
-    os << (rel.kind == RELIABLE_RELIABILITY_QOS ? "RELIABLE" : "BEST_EFFORT");
-    switch (dur.kind) {
-        case VOLATILE_DURABILITY_QOS: os << " VOLATILE"; break;
-        case TRANSIENT_LOCAL_DURABILITY_QOS: os << " TRANSIENT_LOCAL"; break;
-        case TRANSIENT_DURABILITY_QOS: os << " TRANSIENT"; break;
-        case PERSISTENT_DURABILITY_QOS: os << " PERSISTENT"; break;
-    }
-    if (own.kind == EXCLUSIVE_OWNERSHIP_QOS) {
-        os << " EXCLUSIVE";
-        if (strength >= 0) {
-            os << "(" << strength << ")";
-        }
-    }
-    if (deadline.period != eprosima::fastrtps::c_TimeInfinite) {
-        os << " deadline=" << deadline.period.to_ns() / 1000000 << "ms";
-    }
-    if (live.lease_duration != eprosima::fastrtps::c_TimeInfinite) {
-        os << " lease=" << live.lease_duration.to_ns() / 1000000 << "ms";
-    }
-    std::string parts;
-    for (const auto& n : part.names()) {
-        parts += (parts.empty() ? "" : ",") + n;
-    }
-    os << " [" << (parts.empty() ? "no partition" : parts) << "]";
-    return os.str();
-}
-
-class DiscoveryCollector : public DomainParticipantListener {
-public:
-    void on_publisher_discovery(DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
-        const auto& d = info.info;
-        std::lock_guard lock(mutex_);
-        auto& seen = topics_[d.topicName().to_string()].writers;
-        if (info.status == eprosima::fastrtps::rtps::WriterDiscoveryInfo::REMOVED_WRITER) {
-            seen.erase(d.guid());
-            return;
-        }
-        const auto& q = d.m_qos;
-        seen[d.guid()] = {d.typeName().to_string(),
-                          describe(q.m_reliability, q.m_durability, q.m_ownership, q.m_partition, q.m_deadline,
-                                   q.m_liveliness, static_cast<long>(q.m_ownershipStrength.value))};
-    }
-
-    void on_subscriber_discovery(DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
-        const auto& d = info.info;
-        std::lock_guard lock(mutex_);
-        auto& seen = topics_[d.topicName().to_string()].readers;
-        if (info.status == eprosima::fastrtps::rtps::ReaderDiscoveryInfo::REMOVED_READER) {
-            seen.erase(d.guid());
-            return;
-        }
-        const auto& q = d.m_qos;
-        seen[d.guid()] = {d.typeName().to_string(),
-                          describe(q.m_reliability, q.m_durability, q.m_ownership, q.m_partition, q.m_deadline,
-                                   q.m_liveliness, -1)};
-    }
-
-    std::map<std::string, TopicSeen> snapshot() {
-        std::lock_guard lock(mutex_);
-        return topics_;
-    }
-
-private:
-    std::mutex mutex_;
-    std::map<std::string, TopicSeen> topics_;
-};
-
 int run_list(Context& ctx, double wait_s, bool verbose) {
-    DiscoveryCollector collector;
-    Participant participant(ctx.dds, &collector);
+    DiscoveryMonitor discovery(ctx.dds);
     ctx.shutdown->wait_for(from_seconds(wait_s));
-    const auto topics = collector.snapshot();
+    const auto topics = discovery.topics();
 
     std::size_t shown = 0;
     for (const auto& [name, seen] : topics) {

@@ -1,5 +1,4 @@
 // tritonz topic pub TOPIC VALUES: publishes one sample, or a stream at --rate.
-#include <fastdds/dds/publisher/DataWriter.hpp>
 
 #include <iostream>
 

@@ -31,7 +31,7 @@ int run_trial(Context& ctx, const TrialOptions& o) {
     std::optional<msg::VehicleState> latest;
     std::optional<msg::VehicleState> start;
     bool recording = false;
-    auto truth = p.make_reader(topics::sim_ground_truth, [&](const msg::VehicleState& s, const auto&) {
+    auto truth = p.make_reader(topics::sim_ground_truth, [&](const msg::VehicleState& s) {
         std::lock_guard lock(m);
         latest = s;
         if (recording) {

@@ -9,11 +9,13 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <mutex>
 #include <set>
+#include <thread>
 #include <vector>
 
 #ifndef TRITONZ_DEPLOY_DIR
@@ -229,7 +231,32 @@ void ParticipantCore::delete_reader(DataReader* reader) {
     impl_->subscriber->delete_datareader(reader);
 }
 
+bool wait_until(const std::function<bool()>& done, Duration timeout, const ShutdownSignal* shutdown) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (!done()) {
+        if (std::chrono::steady_clock::now() >= deadline || (shutdown != nullptr && shutdown->requested())) {
+            return false;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return true;
+}
+
+EntityId entity_id(const InstanceHandle_t& handle) {
+    EntityId id;
+    for (std::size_t i = 0; i < id.bytes.size(); ++i) {
+        id.bytes[i] = handle.value[i];
+    }
+    return id;
+}
+
+std::int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
+    return static_cast<std::int64_t>(t.seconds()) * 1000000000 + static_cast<std::int64_t>(t.nanosec());
+}
+
 }  // namespace detail
+
+Participant::Participant(DdsOptions options) : Participant(std::move(options), nullptr) {}
 
 Participant::Participant(DdsOptions options, DomainParticipantListener* listener)
     : core_(std::make_shared<detail::ParticipantCore>(std::move(options), listener)) {}

@@ -23,7 +23,7 @@ public:
             int matched_writers() const override { return reader.matched_writers(); }
         };
         auto sub = std::make_unique<Sub>();
-        sub->reader = p.make_reader(spec_, [format, cb = std::move(cb)](const T& sample, const auto& info) {
+        sub->reader = p.make_reader(spec_, [format, cb = std::move(cb)](const T& sample, const SampleMeta& info) {
             switch (format) {
                 case SampleFormat::None: cb(std::string(), info); break;
                 case SampleFormat::Text: cb(to_text(sample), info); break;

@@ -28,9 +28,9 @@ PropulsionNode::PropulsionNode(Participant& participant, const Frame& frame, Pro
     status_msg_.backend(output.name());
     // Readers last: their callbacks use everything above.
     command_reader_ = participant.make_reader(topics::pilot_command,
-                                              [this](const msg::PilotCommand& c, const auto&) { on_command(c); });
+                                              [this](const msg::PilotCommand& c) { on_command(c); });
     arm_reader_ = participant.make_reader(topics::propulsion_arm,
-                                          [this](const msg::ArmRequest& r, const auto&) { on_arm(r); });
+                                          [this](const msg::ArmRequest& r) { on_arm(r); });
 }
 
 void PropulsionNode::on_command(const msg::PilotCommand& cmd) {

@@ -14,9 +14,9 @@ SimulatorNode::SimulatorNode(Participant& participant, Simulator& simulator, Clo
       state_writer_(participant.make_writer(topics::sim_ground_truth)),
       efforts_(simulator.config().frame.thrusters.size(), 0.0) {
     outputs_reader_ = participant.make_reader(
-        topics::propulsion_thrusters, [this](const msg::ThrusterOutputs& o, const auto&) { on_outputs(o); });
+        topics::propulsion_thrusters, [this](const msg::ThrusterOutputs& o) { on_outputs(o); });
     control_reader_ = participant.make_reader(
-        topics::sim_control, [this](const msg::SimControl& c, const auto&) { on_control(c); });
+        topics::sim_control, [this](const msg::SimControl& c) { on_control(c); });
 }
 
 void SimulatorNode::on_control(const msg::SimControl& control) {

@@ -10,15 +10,19 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 
+#include <array>
 #include <atomic>
+#include <compare>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "tritonz/common/clock.hpp"
+#include "tritonz/common/shutdown.hpp"
 #include "tritonz/runtime/topics.hpp"
 
 namespace tritonz {
@@ -49,12 +53,26 @@ struct WriterOptions {
     std::optional<std::uint32_t> ownership_strength;
 };
 
+// Which remote writer, or which instance of a keyed topic, a sample or event is about. Opaque:
+// compare and order them, nothing more, so node code never holds Fast DDS handles.
+struct EntityId {
+    std::array<std::uint8_t, 16> bytes{};
+    auto operator<=>(const EntityId&) const = default;
+};
+
+// What the few readers that need more than the sample get with it.
+struct SampleMeta {
+    EntityId writer;
+    EntityId instance;
+    std::int64_t source_stamp_ns = 0;     // the writer's clock when it wrote
+    std::int64_t reception_stamp_ns = 0;  // this host's clock when it arrived
+};
+
 struct ReaderEvents {
     // alive / not-alive writer counts after the change, and the writer that changed.
-    std::function<void(int alive, int not_alive, const eprosima::fastdds::dds::InstanceHandle_t& writer)>
-        on_liveliness_changed;
+    std::function<void(int alive, int not_alive, const EntityId& writer)> on_liveliness_changed;
     // The instance (for keyed topics, one per key) that missed its deadline.
-    std::function<void(const eprosima::fastdds::dds::InstanceHandle_t& instance)> on_deadline_missed;
+    std::function<void(const EntityId& instance)> on_deadline_missed;
 };
 
 namespace detail {
@@ -73,6 +91,8 @@ public:
     // Stamps hdr (source time, next sequence number) and writes. False when DDS refused it.
     bool publish(T& sample);
     int matched_readers() const;
+    // True once at least `count` readers matched; false after `timeout` or on shutdown.
+    bool wait_matched(Duration timeout, const ShutdownSignal* shutdown = nullptr, int count = 1) const;
     // Reliable writers: true once every matched reader acknowledged all that was written.
     bool wait_acknowledged(Duration timeout) const;
     std::uint32_t last_seq() const { return seq_; }
@@ -87,7 +107,7 @@ private:
 template <class T>
 class Reader {
 public:
-    using Callback = std::function<void(const T&, const eprosima::fastdds::dds::SampleInfo&)>;
+    using Callback = std::function<void(const T&, const SampleMeta&)>;
 
     Reader() = default;
     Reader(Reader&&) noexcept = default;
@@ -95,6 +115,7 @@ public:
     ~Reader();
 
     int matched_writers() const;
+    bool wait_matched(Duration timeout, const ShutdownSignal* shutdown = nullptr, int count = 1) const;
     std::uint64_t samples_received() const { return listener_ ? listener_->count.load() : 0; }
     eprosima::fastdds::dds::DataReader* raw() const { return reader_; }
 
@@ -117,8 +138,9 @@ private:
 
 class Participant {
 public:
-    explicit Participant(DdsOptions options,
-                         eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr);
+    explicit Participant(DdsOptions options);
+    // For DiscoveryMonitor, the one user of participant-level discovery callbacks.
+    Participant(DdsOptions options, eprosima::fastdds::dds::DomainParticipantListener* listener);
     ~Participant();
     Participant(const Participant&) = delete;
     Participant& operator=(const Participant&) = delete;
@@ -126,9 +148,15 @@ public:
     template <class Spec>
     Writer<typename Spec::Type> make_writer(const Spec& spec, const WriterOptions& options = {});
 
+    // `on_sample` is void(const T&), or void(const T&, const SampleMeta&) where the writer,
+    // instance or stamps matter. Called on a Fast DDS thread: lock what it touches.
+    template <class Spec, class F>
+    Reader<typename Spec::Type> make_reader(const Spec& spec, F on_sample, ReaderEvents events = {});
+    // A reader that only matches (e.g. to be seen by a writer); samples are dropped.
     template <class Spec>
-    Reader<typename Spec::Type> make_reader(const Spec& spec, typename Reader<typename Spec::Type>::Callback cb,
-                                            ReaderEvents events = {});
+    Reader<typename Spec::Type> make_reader(const Spec& spec) {
+        return make_reader(spec, [](const typename Spec::Type&) {});
+    }
 
     const DdsOptions& options() const;
     eprosima::fastdds::dds::DomainParticipant* raw() const;
@@ -196,6 +224,18 @@ int Writer<T>::matched_readers() const {
     return status.current_count;
 }
 
+namespace detail {
+// Polls `done` every few milliseconds until it holds, `timeout` passes or shutdown is asked.
+bool wait_until(const std::function<bool()>& done, Duration timeout, const ShutdownSignal* shutdown);
+EntityId entity_id(const eprosima::fastdds::dds::InstanceHandle_t& handle);
+std::int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t);
+}  // namespace detail
+
+template <class T>
+bool Writer<T>::wait_matched(Duration timeout, const ShutdownSignal* shutdown, int count) const {
+    return detail::wait_until([&] { return matched_readers() >= count; }, timeout, shutdown);
+}
+
 template <class T>
 bool Writer<T>::wait_acknowledged(Duration timeout) const {
     const auto ns = timeout.count();
@@ -219,6 +259,11 @@ int Reader<T>::matched_writers() const {
 }
 
 template <class T>
+bool Reader<T>::wait_matched(Duration timeout, const ShutdownSignal* shutdown, int count) const {
+    return detail::wait_until([&] { return matched_writers() >= count; }, timeout, shutdown);
+}
+
+template <class T>
 void Reader<T>::Listener::on_data_available(eprosima::fastdds::dds::DataReader* reader) {
     T sample;
     eprosima::fastdds::dds::SampleInfo info;
@@ -226,7 +271,10 @@ void Reader<T>::Listener::on_data_available(eprosima::fastdds::dds::DataReader* 
         if (info.valid_data) {
             count.fetch_add(1);
             if (callback) {
-                callback(sample, info);
+                callback(sample, SampleMeta{detail::entity_id(info.publication_handle),
+                                            detail::entity_id(info.instance_handle),
+                                            detail::to_ns(info.source_timestamp),
+                                            detail::to_ns(info.reception_timestamp)});
             }
         }
     }
@@ -236,7 +284,8 @@ template <class T>
 void Reader<T>::Listener::on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
                                                 const eprosima::fastdds::dds::LivelinessChangedStatus& status) {
     if (events.on_liveliness_changed) {
-        events.on_liveliness_changed(status.alive_count, status.not_alive_count, status.last_publication_handle);
+        events.on_liveliness_changed(status.alive_count, status.not_alive_count,
+                                     detail::entity_id(status.last_publication_handle));
     }
 }
 
@@ -244,7 +293,7 @@ template <class T>
 void Reader<T>::Listener::on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
                                                        const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& status) {
     if (events.on_deadline_missed) {
-        events.on_deadline_missed(status.last_instance_handle);
+        events.on_deadline_missed(detail::entity_id(status.last_instance_handle));
     }
 }
 
@@ -254,14 +303,18 @@ Writer<typename Spec::Type> Participant::make_writer(const Spec& spec, const Wri
     return Writer<typename Spec::Type>(core_, writer);
 }
 
-template <class Spec>
-Reader<typename Spec::Type> Participant::make_reader(const Spec& spec,
-                                                     typename Reader<typename Spec::Type>::Callback cb,
-                                                     ReaderEvents events) {
-    Reader<typename Spec::Type> reader;
+template <class Spec, class F>
+Reader<typename Spec::Type> Participant::make_reader(const Spec& spec, F on_sample, ReaderEvents events) {
+    using T = typename Spec::Type;
+    Reader<T> reader;
     reader.core_ = core_;
-    reader.listener_ = std::make_unique<typename Reader<typename Spec::Type>::Listener>();
-    reader.listener_->callback = std::move(cb);
+    reader.listener_ = std::make_unique<typename Reader<T>::Listener>();
+    if constexpr (std::is_invocable_v<F&, const T&, const SampleMeta&>) {
+        reader.listener_->callback = std::move(on_sample);
+    } else {
+        static_assert(std::is_invocable_v<F&, const T&>, "a reader callback is void(const T&) or void(const T&, const SampleMeta&)");
+        reader.listener_->callback = [f = std::move(on_sample)](const T& sample, const SampleMeta&) mutable { f(sample); };
+    }
     reader.listener_->events = std::move(events);
     reader.reader_ = core_->create_reader(spec.name, new typename Spec::Support(), spec.qos, reader.listener_.get());
     return reader;

@@ -32,7 +32,7 @@ public:
 
 class AnyTopic {
 public:
-    using OnSample = std::function<void(const std::string& rendered, const eprosima::fastdds::dds::SampleInfo&)>;
+    using OnSample = std::function<void(const std::string& rendered, const SampleMeta& meta)>;
     virtual ~AnyTopic() = default;
     virtual std::string_view name() const = 0;
     virtual std::string type_name() const = 0;
