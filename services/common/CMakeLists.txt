@@ -1,13 +1,15 @@
 # tritonz_common: plain C++ with no DDS (config, clock, logging, signals, frame), for logic libraries.
 add_library(tritonz_common STATIC
-  src/config.cpp src/clock.cpp src/logging.cpp src/shutdown.cpp src/process_stats.cpp src/frame.cpp src/surge_trial.cpp)
+  src/config.cpp src/clock.cpp src/logging.cpp src/shutdown.cpp src/process_stats.cpp src/frame.cpp src/surge_trial.cpp
+  src/fatal.cpp)
 target_include_directories(tritonz_common PUBLIC include)
 target_link_libraries(tritonz_common
   PUBLIC yaml-cpp spdlog::spdlog Eigen3::Eigen Threads::Threads
   PRIVATE tritonz_warnings)
 
 # tritonz_runtime: the DDS side every process links (participant, typed writers/readers, health).
-add_library(tritonz_runtime STATIC src/participant.cpp src/health.cpp src/topic_registry.cpp src/discovery.cpp)
+add_library(tritonz_runtime STATIC src/participant.cpp src/health.cpp src/topic_registry.cpp src/discovery.cpp
+  src/service_main.cpp)
 target_include_directories(tritonz_runtime PUBLIC include)
 target_compile_definitions(tritonz_runtime PRIVATE TRITONZ_DEPLOY_DIR="${TRITONZ_DEPLOY_DIR}")
 target_link_libraries(tritonz_runtime

@@ -1,60 +1,51 @@
 // tritonz-propulsion: allocation, arming, failsafe and thruster outputs.
-#include <CLI/CLI.hpp>
-
 #include "propulsion_node.hpp"
-#include "tritonz/common/logging.hpp"
-#include "tritonz/runtime/cli_options.hpp"
+#include <spdlog/spdlog.h>
 
-int main(int argc, char** argv) {
-    tritonz::ShutdownSignal shutdown;
-    std::string config = std::string(TRITONZ_DEPLOY_DIR) + "/config/propulsion.yaml";
-    std::string backend;
-    std::string log_level = "info";
-    tritonz::DdsOptions dds;
-    try {
-        dds = tritonz::DdsOptions::from_environment();
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "tritonz-propulsion: %s\n", e.what());
-        return 2;
-    }
-    CLI::App app{"tritonz-propulsion: pilot commands to thruster outputs, with arming and failsafes"};
-    tritonz::add_dds_options(app, dds);
-    app.add_option("--config", config, "propulsion config (YAML)")->capture_default_str();
-    app.add_option("--backend", backend, "override the config's output backend")
-        ->check(CLI::IsMember({"sim", "pca9685", "sysfs-pwm"}));
-    app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
-    CLI11_PARSE(app, argc, argv);
+#include "tritonz/runtime/service_main.hpp"
 
-    tritonz::init_logging("tritonz-propulsion", log_level);
-    try {
-        using namespace tritonz;
-        using namespace tritonz::propulsion;
-        const auto root = ConfigSection::load_file(config);
-        const Frame frame = load_frame_file(root.file_path("frame_file", "frame.yaml"));
-        const auto params = load_controller_params(root, frame);
-        auto outputs = load_output_config(root);
-        const double rate_hz = root.number("rate_hz", 50.0, 5.0, 1000.0);
-        root.reject_unknown_keys();
-        if (!backend.empty()) {
-            outputs.backend = backend;
-        }
-        PropulsionController controller(frame, params);
-        auto stack = make_output(outputs, params.channels, params.pwm);
-        dds.participant_name = "tritonz-propulsion";
-        Participant participant(dds);
-        SteadyClock clock;
-        PropulsionNode node(participant, frame, controller, *stack.output, clock, rate_hz);
-        spdlog::info("frame '{}', backend {}, {} Hz; pilot timeout {:.2f} s, disarm after {:.2f} s", frame.name,
-                     stack.output->name(), rate_hz, to_seconds(params.pilot_timeout), to_seconds(params.disarm_timeout));
-        for (const auto dof : controller.allocator().unachievable()) {
-            static const char* names[] = {"surge", "sway", "heave", "yaw"};
-            spdlog::info("this frame cannot produce {}; commands for it are reported, not faked",
-                         names[static_cast<int>(dof)]);
-        }
-        node.run(shutdown);
-    } catch (const std::exception& e) {
-        spdlog::error("{}", e.what());
-        return 1;
+namespace tritonz::propulsion {
+
+class PropulsionService {
+public:
+    static constexpr ServiceInfo kInfo{"propulsion", "pilot commands to thruster outputs, with arming and failsafes",
+                                       "propulsion.yaml"};
+    struct Options {
+        std::string backend;
+    };
+    static void add_options(CLI::App& app, Options& o) {
+        app.add_option("--backend", o.backend, "override the config's output backend")
+            ->check(CLI::IsMember({"sim", "pca9685", "sysfs-pwm"}));
     }
-    return 0;
-}
+
+    PropulsionService(ServiceEnv& env, const Options& o)
+        : frame_(load_frame_file(env.config().file_path("frame_file", "frame.yaml"))),
+          controller_(frame_, load_controller_params(env.config(), frame_)),
+          rate_hz_(env.config().number("rate_hz", 50.0, 5.0, 1000.0)) {
+        auto outputs = load_output_config(env.config());
+        if (!o.backend.empty()) {
+            outputs.backend = o.backend;
+        }
+        stack_ = make_output(outputs, controller_.params().channels, controller_.params().pwm);
+        node_.emplace(env.participant(), frame_, controller_, *stack_.output, env.clock(), rate_hz_);
+        const auto& p = controller_.params();
+        spdlog::info("frame '{}', backend {}, {} Hz; pilot timeout {:.2f} s, disarm after {:.2f} s", frame_.name,
+                     stack_.output->name(), rate_hz_, to_seconds(p.pilot_timeout), to_seconds(p.disarm_timeout));
+        for (const auto dof : controller_.allocator().unachievable()) {
+            spdlog::info("this frame cannot produce {}; commands for it are reported, not faked", dof_name(dof));
+        }
+    }
+
+    void run(const ShutdownSignal& shutdown) { node_->run(shutdown); }
+
+private:
+    Frame frame_;
+    PropulsionController controller_;
+    double rate_hz_;
+    OutputStack stack_;
+    std::optional<PropulsionNode> node_;  // last: it uses everything above
+};
+
+}  // namespace tritonz::propulsion
+
+int main(int argc, char** argv) { return tritonz::run_service<tritonz::propulsion::PropulsionService>(argc, argv); }

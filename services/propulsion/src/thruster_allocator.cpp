@@ -5,6 +5,16 @@
 
 namespace tritonz::propulsion {
 
+const char* dof_name(DofIndex dof) {
+    switch (dof) {
+        case DofIndex::Surge: return "surge";
+        case DofIndex::Sway: return "sway";
+        case DofIndex::Heave: return "heave";
+        case DofIndex::Yaw: return "yaw";
+    }
+    return "?";
+}
+
 namespace {
 constexpr double kTolerance = 1e-9;
 }

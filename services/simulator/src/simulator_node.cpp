@@ -10,9 +10,9 @@ namespace tritonz::sim {
 SimulatorNode::SimulatorNode(Participant& participant, Simulator& simulator, Clock& clock)
     : sim_(simulator),
       clock_(clock),
+      efforts_(simulator.config().frame.thrusters.size(), 0.0),
       health_(participant, "simulator"),
-      state_writer_(participant.make_writer(topics::sim_ground_truth)),
-      efforts_(simulator.config().frame.thrusters.size(), 0.0) {
+      state_writer_(participant.make_writer(topics::sim_ground_truth)) {
     outputs_reader_ = participant.make_reader(
         topics::propulsion_thrusters, [this](const msg::ThrusterOutputs& o) { on_outputs(o); });
     control_reader_ = participant.make_reader(

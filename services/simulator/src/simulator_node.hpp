@@ -23,20 +23,22 @@ private:
     void on_control(const msg::SimControl& control);
     std::vector<double> current_efforts(TimePoint now);
 
+    // State first (see service_main.hpp for the node shape).
     Simulator& sim_;
     Clock& clock_;
-    HealthReporter health_;
-    Writer<msg::VehicleState> state_writer_;
-    Reader<msg::ThrusterOutputs> outputs_reader_;
-    Reader<msg::SimControl> control_reader_;
     std::mutex sim_mutex_;  // the physics, between the loop and sim/control requests
-
-    std::mutex mutex_;
+    std::mutex mutex_;      // what the outputs reader hands the loop
     std::vector<double> efforts_;
     TimePoint last_outputs_{0};
     bool have_outputs_ = false;
     bool armed_ = false;
     std::vector<std::string> unknown_thrusters_;
+    // Writers next.
+    HealthReporter health_;
+    Writer<msg::VehicleState> state_writer_;
+    // Readers last: created after, and destroyed before, everything their callbacks touch.
+    Reader<msg::ThrusterOutputs> outputs_reader_;
+    Reader<msg::SimControl> control_reader_;
 };
 
 }  // namespace tritonz::sim

@@ -14,6 +14,7 @@
 namespace tritonz::propulsion {
 
 enum class DofIndex { Surge = 0, Sway = 1, Heave = 2, Yaw = 3 };
+const char* dof_name(DofIndex dof);  // "surge", ...
 
 struct Allocation {
     Eigen::VectorXd efforts;   // per thruster, frame order, each in [-1, 1]

@@ -1,0 +1,97 @@
+#include "tritonz/runtime/service_main.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <exception>
+
+#include "tritonz/common/fatal.hpp"
+#include "tritonz/common/logging.hpp"
+#include "tritonz/runtime/cli_options.hpp"
+
+#ifndef TRITONZ_DEPLOY_DIR
+#define TRITONZ_DEPLOY_DIR "/usr/share/tritonz"
+#endif
+
+namespace tritonz {
+
+ServiceEnv::ServiceEnv(std::string name, std::string config_path, DdsOptions dds)
+    : name_(std::move(name)), config_path_(std::move(config_path)), dds_(std::move(dds)) {}
+
+ServiceEnv::~ServiceEnv() = default;
+
+const ConfigSection& ServiceEnv::config() {
+    if (!config_) {
+        config_ = ConfigSection::load_file(config_path_);
+    }
+    return *config_;
+}
+
+Participant& ServiceEnv::participant() {
+    if (!participant_) {
+        if (config_) {
+            config_->reject_unknown_keys();
+        }
+        dds_.participant_name = "tritonz-" + name_;
+        participant_ = std::make_unique<Participant>(dds_);
+    }
+    return *participant_;
+}
+
+namespace detail {
+
+int run_service(int argc, char** argv, const ServiceInfo& info, const std::function<void(CLI::App&)>& add_options,
+                const std::function<void(ServiceEnv&, const ShutdownSignal&)>& body) {
+    const std::string program = "tritonz-" + std::string(info.name);
+    install_fatal_handlers(program);
+    ShutdownSignal shutdown;  // before any thread starts, so every thread inherits the signal mask
+
+    DdsOptions dds;
+    try {
+        dds = DdsOptions::from_environment();
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "%s: %s\n", program.c_str(), e.what());
+        return kExitUsage;
+    }
+    std::string config = std::string(TRITONZ_DEPLOY_DIR) + "/config/" + std::string(info.config_file);
+    std::string log_level = "info";
+    CLI::App app{program + ": " + std::string(info.summary)};
+    add_dds_options(app, dds);
+    app.add_option("--config", config, "config file (YAML)")->capture_default_str();
+    app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off (env TRITONZ_LOG_LEVEL)")
+        ->capture_default_str();
+    add_options(app);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return kExitUsage;
+    }
+    try {
+        init_logging(program, log_level);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "%s: %s\n", program.c_str(), e.what());
+        return kExitUsage;
+    }
+
+    try {
+        ServiceEnv env(std::string(info.name), config, dds);
+        body(env, shutdown);
+    } catch (const std::exception& e) {
+        spdlog::error("{}", e.what());
+        spdlog::default_logger()->flush();
+        return kExitFailure;
+    }
+    if (const int sig = shutdown.signal_number(); sig != 0) {
+        spdlog::info("stopped by signal {}", sig);
+    }
+    return kExitOk;
+}
+
+}  // namespace detail
+
+}  // namespace tritonz
