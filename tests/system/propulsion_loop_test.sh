@@ -97,6 +97,11 @@ check "driving until the kill" awk -v t="$(since_kill "${last_driving:-0}")" 'BE
 check "neutral on the wire 0.4-0.7 s after the kill" awk -v t="$(since_kill "${first_neutral:-0}")" 'BEGIN { exit !(t >= 0.4 && t <= 0.7) }'
 check "failsafe PILOT_LOSS while still armed" awk -v t="$(since_kill "${first_failsafe:-0}")" 'BEGIN { exit !(t >= 0.4 && t <= 0.7) }'
 check "disarmed 2.9-3.3 s after the kill" awk -v t="$(since_kill "${first_disarmed:-0}")" 'BEGIN { exit !(t >= 2.9 && t <= 3.3) }'
+"$CLI" status --once --json > "$TMP/after_loss.json"
+check "status --once --json is one document with propulsion, thrusters and health" \
+    bash -c "test \$(wc -l < '$TMP/after_loss.json') -eq 1 && grep -q '^{\"vehicle\":\"$TRITONZ_VEHICLE\".*\"propulsion\":{.*\"thrusters\":{.*\"health\":\[' '$TMP/after_loss.json'"
+check "the pilot-loss disarm stays visible as the last safety event" \
+    grep -q '"last_event":{"stamp_ns":[1-9][0-9]*,"reason":"FAILSAFE_PILOT_LOSS","disarmed":true,"detail":"pilot input lost for 3.0 s: disarmed"}' "$TMP/after_loss.json"
 pilot '{surge: 1, gain: 1, source: TOPSIDE}'
 sleep 1
 o=$(outputs)
@@ -113,8 +118,12 @@ check "trial writes CSV and PNG" bash -c "test -s '$TMP/trial/trial-1-still.csv'
 s=$(status)
 check "trial disarms at the end" grep -q '"armed":false' <<< "$s"
 
-"$CLI" status --once > "$TMP/status.txt"
-check "status screen shows both services" bash -c "grep -q 'propulsion   OK' '$TMP/status.txt' && grep -q 'simulator    OK' '$TMP/status.txt'"
+"$CLI" status --once --json > "$TMP/status.json"
+check "status shows both services alive and OK" bash -c "grep -q '{\"service\":\"propulsion\",\"lost\":false,\"sample\":{[^}]*}[^}]*\"state\":\"HEALTH_OK\"' '$TMP/status.json' && grep -q '{\"service\":\"simulator\",\"lost\":false,\"sample\":{[^}]*}[^}]*\"state\":\"HEALTH_OK\"' '$TMP/status.json'"
+check "the trial's arm cleared the last safety event" grep -q '"last_event":{"stamp_ns":0,' "$TMP/status.json"
+"$CLI" mode depth-hold 2> "$TMP/mode.err"; rc=$?
+check "depth hold is refused with the reason" bash -c "test $rc -eq 1 && grep -q 'mode refused: depth hold needs a depth sensor' '$TMP/mode.err'"
+check "manual mode is granted" "$CLI" mode manual
 # A process killed outright shows as LOST on the status screen within about a second.
 "$CLI" status > "$TMP/screen.txt" &
 screen_pid=$!

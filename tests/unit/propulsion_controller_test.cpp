@@ -111,6 +111,67 @@ TEST_F(ControllerTest, DisarmsAfterTheLongerTimeoutAndStaysDisarmed) {
     EXPECT_EQ(c.arm(disarm_at + 1s).value_or(""), "pilot input is not centred");
 }
 
+TEST_F(ControllerTest, PilotLossDisarmStaysVisibleAsTheLastEventUntilTheNextArm) {
+    auto c = armed_at(TimePoint{0});
+    c.on_pilot_input(forward(), TimePoint{0});
+    EXPECT_FALSE(c.status().last_event.has_value());
+    c.update(TimePoint{0} + params_.pilot_timeout + period_);
+    ASSERT_TRUE(c.status().last_event.has_value());
+    EXPECT_EQ(c.status().last_event->reason, FailsafeReason::PilotLoss);
+    EXPECT_FALSE(c.status().last_event->disarmed);
+    EXPECT_EQ(c.status().last_event->when, TimePoint{0} + params_.pilot_timeout);  // when it tripped, not when seen
+
+    const TimePoint disarm_at = TimePoint{0} + params_.disarm_timeout;
+    c.update(disarm_at + period_);
+    ASSERT_TRUE(c.status().last_event.has_value());
+    EXPECT_TRUE(c.status().last_event->disarmed);
+    EXPECT_EQ(c.status().last_event->when, disarm_at);
+    EXPECT_EQ(c.status().last_event->detail, "pilot input lost for 3.0 s: disarmed");
+    // Long after, with the failsafe itself over, the pilot still sees why the vehicle stopped.
+    c.on_pilot_input(centred(), disarm_at + 10s);
+    c.update(disarm_at + 10s);
+    EXPECT_FALSE(c.status().failsafe_active);
+    ASSERT_TRUE(c.status().last_event.has_value());
+    EXPECT_TRUE(c.status().last_event->disarmed);
+    // Arming again is the acknowledgement.
+    EXPECT_FALSE(c.arm(disarm_at + 10s).has_value());
+    EXPECT_FALSE(c.status().last_event.has_value());
+}
+
+TEST_F(ControllerTest, OutputFaultDisarmsAndEveryLaterArmSaysWhy) {
+    auto c = armed_at(TimePoint{0});
+    c.on_output_fault("I2C /dev/i2c-1: write to register 6 failed: Remote I/O error", TimePoint{1s});
+    const auto o = c.update(TimePoint{1s});
+    EXPECT_FALSE(o.armed);
+    EXPECT_TRUE(all_neutral(o));
+    EXPECT_EQ(c.status().failsafe_reason, FailsafeReason::OutputFault);
+    ASSERT_TRUE(c.status().last_event.has_value());
+    EXPECT_TRUE(c.status().last_event->disarmed);
+    c.on_pilot_input(centred(), TimePoint{2s});
+    EXPECT_EQ(c.arm(TimePoint{2s}).value_or(""),
+              "thruster output failed: I2C /dev/i2c-1: write to register 6 failed: Remote I/O error");
+    EXPECT_EQ(c.status().last_refusal, c.arm(TimePoint{2s}).value_or(""));
+}
+
+TEST_F(ControllerTest, ModesWithoutTheirSensorAreRefusedWithTheReason) {
+    auto c = make();
+    EXPECT_EQ(c.request_mode(Mode::DepthHold).value_or(""), "depth hold needs a depth sensor, and this vehicle has none");
+    EXPECT_EQ(c.status().mode, Mode::Manual);
+    EXPECT_EQ(c.status().last_refusal, "depth hold needs a depth sensor, and this vehicle has none");
+    EXPECT_THAT(c.request_mode(Mode::HeadingHold).value_or(""), ::testing::HasSubstr("heading sensor"));
+    EXPECT_THAT(c.request_mode(static_cast<Mode>(7)).value_or(""), ::testing::HasSubstr("unknown mode 7"));
+    EXPECT_FALSE(c.request_mode(Mode::Manual).has_value());
+    EXPECT_EQ(c.status().last_refusal, "");
+}
+
+TEST_F(ControllerTest, UnknownSourceIsRejected) {
+    auto c = armed_at(TimePoint{0});
+    auto in = forward();
+    in.source_known = false;
+    EXPECT_FALSE(c.on_pilot_input(in, TimePoint{1ms}));
+    EXPECT_EQ(c.status().rejected_commands, 1u);
+}
+
 TEST_F(ControllerTest, FreshInputBeforeDisarmResumesControl) {
     auto c = armed_at(TimePoint{0});
     c.update(TimePoint{0} + params_.pilot_timeout + period_);

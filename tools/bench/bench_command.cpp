@@ -20,6 +20,7 @@
 
 #include "tritonz/common/shutdown.hpp"
 #include "tritonz/runtime/participant.hpp"
+#include "tritonz/runtime/pilot_client.hpp"
 
 extern char** environ;
 
@@ -92,7 +93,7 @@ public:
     template <class InSpec, class OutSpec>
     RoundTrip(Participant& p, const InSpec& in, const OutSpec& out) {
         WriterOptions o;
-        o.ownership_strength = 100;
+        o.ownership_strength = ownership_strength(msg::PILOT_SOURCE_TOPSIDE) + 60;  // outranks every pilot
         writer_ = p.make_writer(in, o);
         reader_ = p.make_reader(out, [this](const msg::ThrusterOutputs& o2) {
             {
@@ -106,7 +107,9 @@ public:
         cmd_.source(msg::PILOT_SOURCE_TEST);
     }
 
-    bool connected() const { return writer_.matched_readers() > 0 && reader_.matched_writers() > 0; }
+    bool wait_connected(Duration timeout) const {
+        return writer_.wait_matched(timeout) && reader_.wait_matched(timeout);
+    }
 
     // The latency of one command, or nullopt when nothing came back within `timeout`.
     std::optional<double> once(double surge, Duration timeout = 200ms) {
@@ -135,13 +138,14 @@ public:
     }
 
 private:
-    Writer<msg::PilotCommand> writer_;
-    Reader<msg::ThrusterOutputs> reader_;
+    // State first, the reader last (its callback uses the state; see service_main.hpp).
     msg::PilotCommand cmd_;
     std::mutex m_;
     std::condition_variable cv_;
     std::uint32_t last_seq_ = 0;
     Clock::time_point arrived_;
+    Writer<msg::PilotCommand> writer_;
+    Reader<msg::ThrusterOutputs> reader_;
 };
 
 struct Stats {
@@ -184,14 +188,6 @@ std::pair<Stats, Stats> measure_interleaved(RoundTrip& a, RoundTrip& b, int samp
     return {summarise(va, lost_a), summarise(vb, lost_b)};
 }
 
-bool wait_connected(RoundTrip& rt, Duration timeout) {
-    const auto end = Clock::now() + timeout;
-    while (!rt.connected() && Clock::now() < end) {
-        std::this_thread::sleep_for(5ms);
-    }
-    return rt.connected();
-}
-
 int run_bench(int samples, int startups, const std::string& self, const std::string& propulsion) {
     const std::string vehicle = fmt::format("bench{}", getpid());
     const std::string log = "/tmp/tritonz-bench-" + std::to_string(getpid()) + ".log";
@@ -204,23 +200,31 @@ int run_bench(int samples, int startups, const std::string& self, const std::str
     const pid_t prop = spawn({propulsion, "--backend", "sim", "--log-level", "warn"}, log);
     RoundTrip raw(p, kEchoIn, kEchoOut);
     RoundTrip through(p, topics::pilot_command, topics::propulsion_thrusters);
-    if (!wait_connected(raw, 10s) || !wait_connected(through, 10s)) {
+    if (!raw.wait_connected(10s) || !through.wait_connected(10s)) {
         stop(echo);
         stop(prop);
         throw std::runtime_error("the echo or tritonz-propulsion never matched (log: " + log + ")");
     }
-    auto arm = p.make_writer(topics::propulsion_arm);
-    while (arm.matched_readers() == 0) {
-        std::this_thread::sleep_for(5ms);
-    }
+    // Arming needs live, centred input, which the round trips' own writer provides.
+    PilotClient arming(p, msg::PILOT_SOURCE_TEST, "tritonz-bench");
     for (int i = 0; i < 10; ++i) {
         through.once(0.0);
     }
-    msg::ArmRequest req;
-    req.action(msg::ARM_ACTION_ARM);
-    req.requester("tritonz-bench");
-    arm.publish(req);
-    arm.wait_acknowledged(1s);
+    std::atomic<bool> armed_done{false};
+    std::thread keepalive([&] {
+        while (!armed_done) {
+            through.publish(0.0);
+            std::this_thread::sleep_for(20ms);
+        }
+    });
+    const auto armed = arming.arm(5s);
+    armed_done = true;
+    keepalive.join();
+    if (!armed.ok()) {
+        stop(echo);
+        stop(prop);
+        throw std::runtime_error("tritonz-propulsion did not arm: " + armed.message + " (log: " + log + ")");
+    }
     const auto [base, prop_stats] = measure_interleaved(raw, through, samples);
     stop(echo);
     stop(prop);

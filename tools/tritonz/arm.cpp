@@ -1,10 +1,11 @@
 // tritonz arm: asks propulsion to arm; it refuses unless pilot input is live and centred.
-#include "pilot_link.hpp"
+#include "request_verb.hpp"
 
 namespace tritonz::cli {
 
 void add_arm(CLI::App& app, Context& ctx) {
-    add_arming_verb(app, ctx, "arm", "arm the thrusters (needs live, centred pilot input)", msg::ARM_ACTION_ARM);
+    add_request_verb(app, ctx, "arm", "arm the thrusters (needs live, centred pilot input)",
+                     [](PilotClient& pilot, Duration timeout, const ShutdownSignal* s) { return pilot.arm(timeout, s); });
 }
 
 }  // namespace tritonz::cli

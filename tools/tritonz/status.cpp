@@ -1,16 +1,29 @@
 // tritonz status: one refreshing screen with arming, failsafe, the pilot in control, the
 // thruster outputs and every process's health (a process that died shows as LOST within ~1 s).
+// `--once --json` prints the same as one JSON document, for scripts and tests.
 #include <fmt/format.h>
+#include <unistd.h>
 
+#include <ctime>
 #include <iostream>
 #include <map>
 
-#include "pilot_link.hpp"
-#include "tritonz/runtime/message_fields.hpp"
+#include "context.hpp"
+#include "tritonz/runtime/message_codec.hpp"
+#include "tritonz/runtime/pilot_client.hpp"
 
 namespace tritonz::cli {
 
 namespace {
+
+// Propulsion publishes status at 10 Hz and outputs at 50 Hz; older than this, a value is no
+// longer the vehicle's present state (the process is frozen, dead or out of reach).
+constexpr Duration kStaleAfter = std::chrono::milliseconds(1500);
+
+struct HealthRow {
+    msg::Health health;
+    bool lost = false;
+};
 
 class HealthBoard {
 public:
@@ -30,43 +43,35 @@ public:
             [this](const msg::Health& h, const SampleMeta& meta) {
                 std::lock_guard lock(mutex_);
                 auto& e = entries_[h.service().to_string()];
-                e.health = h;
+                e.row.health = h;
+                e.row.lost = false;
                 e.writer = meta.writer;
                 e.instance = meta.instance;
-                e.lost = false;
             },
             events);
     }
 
-    std::string render() const {
+    std::map<std::string, HealthRow> rows() const {
         std::lock_guard lock(mutex_);
-        if (entries_.empty()) {
-            return "  (no process reports health)\n";
-        }
-        std::string out;
+        std::map<std::string, HealthRow> out;
         for (const auto& [name, e] : entries_) {
-            const auto& h = e.health;
-            std::string state = e.lost ? "LOST" : msg::enum_short_name(h.state());
-            out += fmt::format("  {:<12} {:<9} {:<40} cpu {:5.1f}%  rss {:5.1f} MB  pid {}\n", name, state,
-                               e.lost ? "silent: process gone or unreachable" : h.detail().to_string(),
-                               h.cpu_pct(), static_cast<double>(h.rss_bytes()) / 1e6, h.pid());
+            out[name] = e.row;
         }
         return out;
     }
 
 private:
     struct Entry {
-        msg::Health health;
+        HealthRow row;
         EntityId writer;
         EntityId instance;
-        bool lost = false;
     };
     // Alive again shows through the next sample; here only losses matter.
     template <class Pred> void mark_lost(Pred pred) {
         std::lock_guard lock(mutex_);
         for (auto& [name, e] : entries_) {
-            if (pred(e) && e.health.state() != msg::HEALTH_STOPPING) {
-                e.lost = true;
+            if (pred(e) && e.row.health.state() != msg::HEALTH_STOPPING) {
+                e.row.lost = true;
             }
         }
     }
@@ -75,51 +80,138 @@ private:
     Reader<msg::Health> reader_;
 };
 
-std::string render(const Context& ctx, const PropulsionView& view, const HealthBoard& health) {
+struct Snapshot {
+    std::optional<msg::PropulsionStatus> status;
+    std::optional<Duration> status_age;
+    std::optional<msg::ThrusterOutputs> outputs;
+    std::optional<Duration> outputs_age;
+    std::map<std::string, HealthRow> health;
+
+    bool status_stale() const { return status_age && *status_age > kStaleAfter; }
+    bool outputs_stale() const { return outputs_age && *outputs_age > kStaleAfter; }
+};
+
+Snapshot take(const PropulsionView& view, const HealthBoard& board) {
+    return {view.status(), view.status_age(), view.outputs(), view.outputs_age(), board.rows()};
+}
+
+std::string wall_time(std::uint64_t stamp_ns) {
+    const std::time_t t = static_cast<std::time_t>(stamp_ns / 1000000000ull);
+    std::tm tm{};
+    localtime_r(&t, &tm);
+    char buf[16];
+    std::strftime(buf, sizeof(buf), "%H:%M:%S", &tm);
+    return buf;
+}
+
+std::string describe_event(const msg::SafetyEvent& e) {
+    if (e.stamp_ns() == 0) {
+        return "-";
+    }
+    return fmt::format("{} at {}: {}", msg::enum_short_name(e.reason()), wall_time(e.stamp_ns()), e.detail().to_string());
+}
+
+std::string render_text(const Context& ctx, const Snapshot& snap) {
     std::string out = fmt::format("TritonZ vehicle '{}', domain {}\n\n", ctx.dds.vehicle, ctx.dds.domain);
-    if (const auto s = view.status()) {
+    if (const auto& s = snap.status) {
+        const std::string stale =
+            snap.status_stale() ? fmt::format("STALE: last status {:.1f} s ago, not the present state\n            ",
+                                              to_seconds(*snap.status_age))
+                                : "";
         std::string dofs;
         for (const auto d : s->unachievable_dofs()) {
             dofs += (dofs.empty() ? "" : ",") + msg::enum_short_name(d);
         }
-        out += fmt::format("propulsion  {}   failsafe: {}   in control: {}   gain {:.2f}   backend {}\n",
-                           s->armed() ? "ARMED" : "disarmed",
+        out += fmt::format("propulsion  {}{}   mode {}   failsafe: {}   in control: {}   gain {:.2f}   backend {}\n", stale,
+                           s->armed() ? "ARMED" : "disarmed", msg::enum_short_name(s->mode()),
                            s->failsafe_active() ? msg::enum_short_name(s->failsafe_reason()) : std::string("none"),
                            source_name(s->active_source()), s->gain(), s->backend().to_string());
         out += fmt::format("            saturated: {}   cannot produce: {}   rejected commands: {}   last refusal: {}\n",
                            s->saturated() ? "yes" : "no", dofs.empty() ? "-" : dofs, s->rejected_commands(),
                            s->last_refusal().to_string().empty() ? "-" : s->last_refusal().to_string());
+        out += fmt::format("            last safety event: {}\n", describe_event(s->last_event()));
     } else {
         out += "propulsion  no status (tritonz-propulsion not running?)\n";
     }
-    if (const auto o = view.outputs()) {
-        out += "thrusters  ";
+    if (const auto& o = snap.outputs) {
+        out += snap.outputs_stale() ? fmt::format("thrusters   STALE ({:.1f} s old):", to_seconds(*snap.outputs_age))
+                                    : std::string("thrusters  ");
         for (const auto& t : o->thrusters()) {
             out += fmt::format(" {} {:+.2f} {}us{} ", t.name().to_string(), t.effort(), t.pwm_us(), t.saturated() ? "*" : "");
         }
         out += "\n";
     }
-    out += "\nhealth\n" + health.render();
+    out += "\nhealth\n";
+    if (snap.health.empty()) {
+        out += "  (no process reports health)\n";
+    }
+    for (const auto& [name, row] : snap.health) {
+        const auto& h = row.health;
+        out += fmt::format("  {:<12} {:<9} {:<40} cpu {:5.1f}%  rss {:5.1f} MB  pid {}\n", name,
+                           row.lost ? "LOST" : msg::enum_short_name(h.state()),
+                           row.lost ? "silent: process gone or unreachable" : h.detail().to_string(), h.cpu_pct(),
+                           static_cast<double>(h.rss_bytes()) / 1e6, h.pid());
+    }
     return out;
+}
+
+std::string age_json(const std::optional<Duration>& age) {
+    return age ? fmt::format("{:.3f}", to_seconds(*age)) : "null";
+}
+
+std::string render_json(const Context& ctx, const Snapshot& snap) {
+    std::string out = fmt::format("{{\"vehicle\":\"{}\",\"domain\":{}", codec_detail::json_escape(ctx.dds.vehicle), ctx.dds.domain);
+    out += ",\"propulsion\":" + (snap.status ? to_json(*snap.status) : std::string("null"));
+    out += ",\"propulsion_age_s\":" + age_json(snap.status_age);
+    out += std::string(",\"propulsion_stale\":") + (snap.status_stale() ? "true" : "false");
+    out += ",\"thrusters\":" + (snap.outputs ? to_json(*snap.outputs) : std::string("null"));
+    out += ",\"thrusters_age_s\":" + age_json(snap.outputs_age);
+    out += std::string(",\"thrusters_stale\":") + (snap.outputs_stale() ? "true" : "false");
+    out += ",\"health\":[";
+    bool first = true;
+    for (const auto& [name, row] : snap.health) {
+        out += (first ? "" : ",") + fmt::format("{{\"service\":\"{}\",\"lost\":{},\"sample\":{}}}",
+                                                codec_detail::json_escape(name), row.lost ? "true" : "false",
+                                                to_json(row.health));
+        first = false;
+    }
+    return out + "]}";
 }
 
 }  // namespace
 
 void add_status(CLI::App& app, Context& ctx) {
     auto once = std::make_shared<bool>(false);
+    auto json = std::make_shared<bool>(false);
     auto* cmd = app.add_subcommand("status", "one refreshing screen: arming, failsafe, pilot, outputs, health");
-    cmd->add_flag("--once", *once, "print one snapshot after discovery and exit");
-    cmd->callback([&ctx, once] {
+    cmd->add_flag("--once", *once, "print one snapshot after discovery and exit (exit 1 when no propulsion answers)");
+    cmd->add_flag("--json", *json, "with --once: one JSON document (propulsion, thrusters, health, ages)");
+    cmd->callback([&ctx, once, json] {
+        if (*json && !*once) {
+            fail(ctx, "status --json goes with --once");
+            return;
+        }
         Participant p(ctx.dds);
         PropulsionView view(p);
         HealthBoard health(p);
         if (*once) {
             ctx.shutdown->wait_for(std::chrono::milliseconds(1500));
-            std::cout << render(ctx, view, health);
+            const auto snap = take(view, health);
+            std::cout << (*json ? render_json(ctx, snap) + "\n" : render_text(ctx, snap));
+            if (!snap.status) {
+                ctx.exit_code = 1;
+            }
             return;
         }
+        // A terminal gets a refreshing screen; a pipe or file gets one snapshot after another.
+        const bool tty = isatty(STDOUT_FILENO) != 0;
         while (!ctx.shutdown->wait_for(std::chrono::milliseconds(250))) {
-            std::cout << "\033[H\033[2J" << render(ctx, view, health) << "\n(Ctrl-C to quit)" << std::flush;
+            const auto text = render_text(ctx, take(view, health));
+            if (tty) {
+                std::cout << "\033[H\033[2J" << text << "\n(Ctrl-C to quit)" << std::flush;
+            } else {
+                std::cout << text << "\n" << std::flush;
+            }
         }
         std::cout << "\n";
     });

@@ -4,8 +4,11 @@
 #include <unistd.h>
 
 #include <iostream>
+#include <mutex>
+#include <thread>
 
-#include "pilot_link.hpp"
+#include "context.hpp"
+#include "tritonz/runtime/pilot_client.hpp"
 #include "teleop_keys.hpp"
 
 namespace tritonz::cli {
@@ -33,25 +36,37 @@ private:
     termios saved_{};
 };
 
+// The arming thread's answer, shown by the screen loop.
+class Note {
+public:
+    void set(std::string text) {
+        std::lock_guard lock(mutex_);
+        text_ = std::move(text);
+    }
+    std::string get() const {
+        std::lock_guard lock(mutex_);
+        return text_;
+    }
+
+private:
+    mutable std::mutex mutex_;
+    std::string text_;
+};
+
 int run_teleop(Context& ctx, std::uint32_t strength) {
     Participant p(ctx.dds);
-    PropulsionView view(p);
-    WriterOptions wopts;
-    wopts.ownership_strength = strength;
-    auto pilot = p.make_writer(topics::pilot_command, wopts);
+    PilotClient pilot(p, msg::PILOT_SOURCE_TOPSIDE, "tritonz-teleop", strength);
     RawTerminal terminal;
     SteadyClock clock;
     TeleopKeys keys;
     std::cout << "tritonz teleop, vehicle '" << ctx.dds.vehicle << "' (strength " << strength << ")\n"
               << TeleopKeys::help() << "\n";
 
+    Note note;
     std::thread arming;
     const Duration period = std::chrono::milliseconds(50);
     TimePoint next = clock.now();
-    msg::PilotCommand cmd;
-    cmd.source(msg::PILOT_SOURCE_TOPSIDE);
     bool quit = false;
-    std::string note;
     while (!quit && !ctx.shutdown->requested()) {
         pollfd pfd{STDIN_FILENO, POLLIN, 0};
         const auto wait_ms = std::max<long>(0, std::chrono::duration_cast<std::chrono::milliseconds>(next - clock.now()).count());
@@ -67,10 +82,11 @@ int run_teleop(Context& ctx, std::uint32_t strength) {
                     if (arming.joinable()) {
                         arming.join();
                     }
-                    const auto act = action == TeleopAction::Arm ? msg::ARM_ACTION_ARM : msg::ARM_ACTION_DISARM;
-                    arming = std::thread([&p, &view, &ctx, act, &note] {
-                        const auto r = request_arming(p, view, act, "tritonz-teleop", std::chrono::seconds(2), *ctx.shutdown);
-                        note = r.ok ? r.message : r.message;
+                    const bool arm = action == TeleopAction::Arm;
+                    arming = std::thread([&pilot, &ctx, &note, arm] {
+                        const auto timeout = std::chrono::seconds(2);
+                        const auto r = arm ? pilot.arm(timeout, ctx.shutdown) : pilot.disarm(timeout, ctx.shutdown);
+                        note.set(r.message);
                     });
                 }
             }
@@ -80,15 +96,16 @@ int run_teleop(Context& ctx, std::uint32_t strength) {
         }
         next += period;
         const auto c = keys.command(clock.now());
+        msg::PilotCommand cmd;
         cmd.surge(static_cast<float>(c.surge));
         cmd.sway(static_cast<float>(c.sway));
         cmd.heave(static_cast<float>(c.heave));
         cmd.yaw(static_cast<float>(c.yaw));
         cmd.gain(static_cast<float>(c.gain));
-        pilot.publish(cmd);
+        pilot.send(cmd);
 
         std::string line;
-        if (const auto s = view.status()) {
+        if (const auto s = pilot.propulsion().status()) {
             line = fmt::format("{}{} in control: {:<9}", s->armed() ? "ARMED   " : "disarmed",
                                s->failsafe_active() ? " FAILSAFE" : "", source_name(s->active_source()));
         } else {
@@ -96,17 +113,13 @@ int run_teleop(Context& ctx, std::uint32_t strength) {
         }
         line += fmt::format(" | surge {:+.0f} sway {:+.0f} heave {:+.0f} yaw {:+.0f} gain {:.1f}", c.surge, c.sway, c.heave,
                             c.yaw, c.gain);
-        if (!note.empty()) {
-            line += " | " + note;
+        if (const auto n = note.get(); !n.empty()) {
+            line += " | " + n;
         }
         std::cout << "\r\033[K" << line << std::flush;
     }
     // Neutral before leaving, so propulsion does not wait out the failsafe on a held key.
-    cmd.surge(0);
-    cmd.sway(0);
-    cmd.heave(0);
-    cmd.yaw(0);
-    pilot.publish(cmd);
+    pilot.send_neutral(static_cast<float>(keys.gain()));
     if (arming.joinable()) {
         arming.join();
     }
@@ -117,7 +130,7 @@ int run_teleop(Context& ctx, std::uint32_t strength) {
 }  // namespace
 
 void add_teleop(CLI::App& app, Context& ctx) {
-    auto strength = std::make_shared<std::uint32_t>(default_strength(msg::PILOT_SOURCE_TOPSIDE));
+    auto strength = std::make_shared<std::uint32_t>(ownership_strength(msg::PILOT_SOURCE_TOPSIDE));
     auto* cmd = app.add_subcommand("teleop", "fly from the keyboard: " + TeleopKeys::help());
     cmd->add_option("--strength", *strength, "ownership strength on pilot/command")->capture_default_str();
     cmd->callback([&ctx, strength] { ctx.exit_code = run_teleop(ctx, *strength); });

@@ -7,7 +7,8 @@
 #include <iostream>
 #include <mutex>
 
-#include "pilot_link.hpp"
+#include "context.hpp"
+#include "tritonz/runtime/pilot_client.hpp"
 #include "trial_plot.hpp"
 #include "tritonz/common/surge_trial.hpp"
 
@@ -25,7 +26,8 @@ struct TrialOptions {
 
 int run_trial(Context& ctx, const TrialOptions& o) {
     Participant p(ctx.dds);
-    PropulsionView view(p);
+    PilotClient pilot(p, msg::PILOT_SOURCE_AUTOPILOT, "tritonz-trial");
+    const PropulsionView& view = pilot.propulsion();
     std::mutex m;
     std::vector<TrialSample> samples;
     std::optional<msg::VehicleState> latest;
@@ -44,9 +46,6 @@ int run_trial(Context& ctx, const TrialOptions& o) {
             samples.push_back({s.time_s(), d, s.surge_mps()});
         }
     });
-    WriterOptions strength;
-    strength.ownership_strength = default_strength(msg::PILOT_SOURCE_AUTOPILOT);
-    auto pilot = p.make_writer(topics::pilot_command, strength);
     auto control = p.make_writer(topics::sim_control);
 
     // Find the vehicle: ground truth and propulsion must both be there.
@@ -74,22 +73,21 @@ int run_trial(Context& ctx, const TrialOptions& o) {
 
     msg::PilotCommand cmd;
     cmd.gain(1.0f);
-    cmd.source(msg::PILOT_SOURCE_AUTOPILOT);
     std::atomic<bool> stop_sending{false};
     const auto send_for = [&](double seconds) {
         const auto end = std::chrono::steady_clock::now() + from_seconds(seconds);
         while (std::chrono::steady_clock::now() < end && !ctx.shutdown->requested() && !stop_sending) {
-            pilot.publish(cmd);
+            pilot.send(cmd);
             ctx.shutdown->wait_for(std::chrono::milliseconds(50));
         }
     };
     // Centred input first: arming refuses anything else.
     send_for(0.6);
     std::thread keepalive([&] { send_for(4.0); });  // pilot input stays live while the request is answered
-    const auto armed = request_arming(p, view, msg::ARM_ACTION_ARM, "tritonz-trial", std::chrono::seconds(3), *ctx.shutdown);
+    const auto armed = pilot.arm(std::chrono::seconds(3), ctx.shutdown);
     stop_sending = true;
     keepalive.join();
-    if (!armed.ok) {
+    if (!armed.ok()) {
         return fail(ctx, "trial cannot start: arm " + armed.message);
     }
 
@@ -104,7 +102,7 @@ int run_trial(Context& ctx, const TrialOptions& o) {
     double last_print = -1;
     bool done = false;
     while (!done && std::chrono::steady_clock::now() < t_end && !ctx.shutdown->requested()) {
-        pilot.publish(cmd);
+        pilot.send(cmd);
         ctx.shutdown->wait_for(std::chrono::milliseconds(50));
         std::lock_guard lock(m);
         if (!samples.empty()) {
@@ -120,15 +118,15 @@ int run_trial(Context& ctx, const TrialOptions& o) {
         }
     }
     cmd.surge(0.0f);
-    pilot.publish(cmd);
-    const auto disarmed = request_arming(p, view, msg::ARM_ACTION_DISARM, "tritonz-trial", std::chrono::seconds(3), *ctx.shutdown);
+    pilot.send(cmd);
+    const auto disarmed = pilot.disarm(std::chrono::seconds(3), ctx.shutdown);
     std::vector<TrialSample> series;
     {
         std::lock_guard lock(m);
         recording = false;
         series = samples;
     }
-    if (!disarmed.ok) {
+    if (!disarmed.ok()) {
         std::cerr << "tritonz: warning: disarm after the trial: " << disarmed.message << "\n";
     }
     const auto r = analyze_surge_trial(series, o.distance_m);

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <set>
 
+#include <fmt/format.h>
+
 namespace tritonz::propulsion {
 
 ControllerParams load_controller_params(const ConfigSection& root, const Frame& frame) {
@@ -58,7 +60,7 @@ PropulsionController::PropulsionController(const Frame& frame, ControllerParams 
 bool PropulsionController::on_pilot_input(const PilotInput& in, TimePoint now) {
     const auto in_unit = [](double v) { return std::isfinite(v) && v >= -1.0 && v <= 1.0; };
     const bool valid = in_unit(in.surge) && in_unit(in.sway) && in_unit(in.heave) && in_unit(in.yaw) &&
-                       std::isfinite(in.gain) && in.gain >= 0.0 && in.gain <= 1.0;
+                       std::isfinite(in.gain) && in.gain >= 0.0 && in.gain <= 1.0 && in.source_known;
     if (!valid) {
         ++status_.rejected_commands;
         return false;
@@ -83,7 +85,9 @@ bool PropulsionController::pilot_centred() const {
 std::optional<std::string> PropulsionController::arm(TimePoint now) {
     update(now);  // bring timeouts up to date first
     std::optional<std::string> refusal;
-    if (!last_input_ || now - last_input_time_ > params_.pilot_timeout) {
+    if (output_fault_) {
+        refusal = "thruster output failed: " + *output_fault_;
+    } else if (!last_input_ || now - last_input_time_ > params_.pilot_timeout) {
         refusal = "no live pilot input: start a pilot source (tritonz teleop) first";
     } else if (status_.failsafe_active) {
         refusal = "failsafe active: pilot input was lost";
@@ -96,6 +100,7 @@ std::optional<std::string> PropulsionController::arm(TimePoint now) {
     }
     status_.armed = true;
     status_.last_refusal.clear();
+    status_.last_event.reset();  // the pilot has seen it and armed again
     efforts_.setZero();
     return std::nullopt;
 }
@@ -105,20 +110,60 @@ void PropulsionController::disarm() {
     efforts_.setZero();
 }
 
+std::optional<std::string> PropulsionController::request_mode(Mode mode) {
+    // Holding depth or heading needs a depth sensor or a compass; this vehicle has neither yet,
+    // so those modes are refused rather than accepted and flown as manual.
+    std::optional<std::string> refusal;
+    if (mode == Mode::DepthHold) {
+        refusal = "depth hold needs a depth sensor, and this vehicle has none";
+    } else if (mode == Mode::HeadingHold) {
+        refusal = "heading hold needs a heading sensor (IMU or compass), and this vehicle has none";
+    } else if (mode != Mode::Manual) {
+        refusal = "unknown mode " + std::to_string(static_cast<int>(mode));
+    }
+    if (refusal) {
+        status_.last_refusal = *refusal;
+        return refusal;
+    }
+    status_.mode = mode;
+    status_.last_refusal.clear();
+    return std::nullopt;
+}
+
+void PropulsionController::on_output_fault(const std::string& what, TimePoint now) {
+    output_fault_ = what;
+    const bool was_armed = status_.armed;
+    disarm();
+    record_event(now, FailsafeReason::OutputFault, was_armed, "thruster output failed: " + what);
+}
+
+void PropulsionController::record_event(TimePoint when, FailsafeReason reason, bool disarmed, std::string detail) {
+    status_.last_event = SafetyEvent{when, reason, disarmed, std::move(detail)};
+}
+
 Outputs PropulsionController::update(TimePoint now) {
     const double dt = last_update_ ? std::max(0.0, to_seconds(now - *last_update_)) : 0.0;
     last_update_ = now;
 
     const Duration silence = last_input_ ? now - last_input_time_ : Duration::max();
     const bool lost = silence > params_.pilot_timeout;
-    status_.failsafe_active = lost && status_.armed;
-    status_.failsafe_reason = status_.failsafe_active ? FailsafeReason::PilotLoss : FailsafeReason::None;
+    const bool was_failsafe = status_.failsafe_active;
+    status_.failsafe_active = (lost && status_.armed) || output_fault_.has_value();
+    status_.failsafe_reason = output_fault_             ? FailsafeReason::OutputFault
+                              : status_.failsafe_active ? FailsafeReason::PilotLoss
+                                                        : FailsafeReason::None;
+    if (status_.armed && lost && !was_failsafe) {
+        record_event(last_input_time_ + params_.pilot_timeout, FailsafeReason::PilotLoss, false,
+                     fmt::format("pilot input lost for {:.1f} s: thrusters neutral", to_seconds(params_.pilot_timeout)));
+    }
     if (status_.armed && silence > params_.disarm_timeout) {
         // Stays disarmed when the link returns: re-arming needs a centred stick and a request.
         disarm();
         status_.failsafe_reason = FailsafeReason::PilotLoss;
         status_.failsafe_active = true;
         status_.last_refusal.clear();
+        record_event(last_input_time_ + params_.disarm_timeout, FailsafeReason::PilotLoss, true,
+                     fmt::format("pilot input lost for {:.1f} s: disarmed", to_seconds(params_.disarm_timeout)));
     }
     if (lost) {
         status_.active_source = Source::None;

@@ -2,11 +2,36 @@
 
 #include <spdlog/spdlog.h>
 
+#include "tritonz/common/enum_mirror.hpp"
+#include "tritonz/runtime/message_fields.hpp"
+
 namespace tritonz::propulsion {
 
 namespace {
+
 constexpr Duration kStatusPeriod = std::chrono::milliseconds(100);  // status at least at 10 Hz
-}
+
+// The logic's enums mirror the IDL's value for value; a change on either side fails here.
+using std::pair;
+constexpr std::array kSources{pair{Source::None, msg::PILOT_SOURCE_NONE}, pair{Source::Topside, msg::PILOT_SOURCE_TOPSIDE},
+                              pair{Source::Web, msg::PILOT_SOURCE_WEB}, pair{Source::Handheld, msg::PILOT_SOURCE_HANDHELD},
+                              pair{Source::Autopilot, msg::PILOT_SOURCE_AUTOPILOT}, pair{Source::Test, msg::PILOT_SOURCE_TEST}};
+constexpr std::array kReasons{pair{FailsafeReason::None, msg::FAILSAFE_NONE},
+                              pair{FailsafeReason::PilotLoss, msg::FAILSAFE_PILOT_LOSS},
+                              pair{FailsafeReason::Leak, msg::FAILSAFE_LEAK},
+                              pair{FailsafeReason::LowBattery, msg::FAILSAFE_LOW_BATTERY},
+                              pair{FailsafeReason::OverTemperature, msg::FAILSAFE_OVER_TEMPERATURE},
+                              pair{FailsafeReason::OutputFault, msg::FAILSAFE_OUTPUT_FAULT}};
+constexpr std::array kModes{pair{Mode::Manual, msg::VEHICLE_MODE_MANUAL}, pair{Mode::DepthHold, msg::VEHICLE_MODE_DEPTH_HOLD},
+                            pair{Mode::HeadingHold, msg::VEHICLE_MODE_HEADING_HOLD}};
+constexpr std::array kDofs{pair{DofIndex::Surge, msg::DOF_SURGE}, pair{DofIndex::Sway, msg::DOF_SWAY},
+                           pair{DofIndex::Heave, msg::DOF_HEAVE}, pair{DofIndex::Yaw, msg::DOF_YAW}};
+static_assert(enum_mirrors(kSources, msg::kPilotSourceNames.size()));
+static_assert(enum_mirrors(kReasons, msg::kFailsafeReasonNames.size()));
+static_assert(enum_mirrors(kModes, msg::kVehicleModeNames.size()));
+static_assert(enum_mirrors(kDofs, msg::kDofNames.size()));
+
+}  // namespace
 
 PropulsionNode::PropulsionNode(Participant& participant, const Frame& frame, PropulsionController& controller,
                                PwmOutput& output, Clock& clock, double rate_hz)
@@ -23,7 +48,7 @@ PropulsionNode::PropulsionNode(Participant& participant, const Frame& frame, Pro
         outputs_msg_.thrusters()[i].name(frame.thrusters[i].name);
     }
     for (const auto dof : controller.allocator().unachievable()) {
-        status_msg_.unachievable_dofs().push_back(static_cast<msg::Dof>(static_cast<int>(dof)));
+        status_msg_.unachievable_dofs().push_back(mirror<msg::Dof>(dof));
     }
     status_msg_.backend(output.name());
     // Readers last: their callbacks use everything above.
@@ -37,7 +62,9 @@ void PropulsionNode::on_command(const msg::PilotCommand& cmd) {
     std::lock_guard lock(mutex_);
     const TimePoint now = clock_.now();
     PilotInput in{cmd.surge(), cmd.sway(), cmd.heave(), cmd.yaw(), cmd.gain(),
-                  static_cast<Source>(static_cast<int>(cmd.source())), cmd.hdr().seq()};
+                  mirror<Source>(cmd.source()), cmd.hdr().seq()};
+    // A source outside the enum (another vendor's program, a corrupt sample) is invalid input.
+    in.source_known = enum_in_range(cmd.source(), kSources.size());
     if (!controller_.on_pilot_input(in, now)) {
         // A broken source sends at 20-50 Hz: say it once, then every 100th, not every time.
         const auto rejected = controller_.status().rejected_commands;
@@ -55,17 +82,26 @@ void PropulsionNode::on_arm(const msg::ArmRequest& req) {
     std::lock_guard lock(mutex_);
     const TimePoint now = clock_.now();
     status_msg_.last_request_id(req.request_id());
-    if (req.action() == msg::ARM_ACTION_ARM) {
-        if (output_fault_) {
-            spdlog::warn("arm refused: the thruster output has failed");
-        } else if (auto refusal = controller_.arm(now)) {
-            spdlog::warn("arm request from '{}' refused: {}", req.requester().to_string(), *refusal);
-        } else {
-            spdlog::info("armed by '{}'", req.requester().to_string());
-        }
-    } else if (req.action() == msg::ARM_ACTION_DISARM) {
-        controller_.disarm();
-        spdlog::info("disarmed by '{}'", req.requester().to_string());
+    const std::string who = req.requester().to_string();
+    switch (req.action()) {
+        case msg::ARM_ACTION_ARM:
+            if (auto refusal = controller_.arm(now)) {
+                spdlog::warn("arm request from '{}' refused: {}", who, *refusal);
+            } else {
+                spdlog::info("armed by '{}'", who);
+            }
+            break;
+        case msg::ARM_ACTION_DISARM:
+            controller_.disarm();
+            spdlog::info("disarmed by '{}'", who);
+            break;
+        case msg::ARM_ACTION_SET_MODE:
+            if (auto refusal = controller_.request_mode(mirror<Mode>(req.mode()))) {
+                spdlog::warn("mode request from '{}' refused: {}", who, *refusal);
+            } else {
+                spdlog::info("mode {} by '{}'", msg::enum_short_name(req.mode()), who);
+            }
+            break;
     }
     cycle_locked(now);
     publish_status_locked(now, true);
@@ -77,16 +113,16 @@ void PropulsionNode::cycle_locked(TimePoint now) {
     if (was_armed && !out.armed) {
         spdlog::warn("disarmed: pilot input lost for longer than the disarm timeout");
     }
-    try {
-        if (!output_fault_) {
+    if (!output_failed_) {
+        try {
             output_.write(out.pwm_us);
+        } catch (const OutputError& e) {
+            output_failed_ = true;
+            controller_.on_output_fault(e.what(), now);
+            out = controller_.update(now);
+            spdlog::error("thruster output failed, disarmed: {}", e.what());
+            health_.set(msg::HEALTH_ERROR, std::string("thruster output failed: ") + e.what());
         }
-    } catch (const OutputError& e) {
-        output_fault_ = true;
-        controller_.disarm();
-        out = controller_.update(now);
-        spdlog::error("thruster output failed, disarmed: {}", e.what());
-        health_.set(msg::HEALTH_ERROR, std::string("thruster output failed: ") + e.what());
     }
     outputs_msg_.armed(out.armed);
     outputs_msg_.command_seq(out.command_seq);
@@ -108,15 +144,23 @@ void PropulsionNode::publish_status_locked(TimePoint now, bool force) {
     last_status_ = s;
     last_status_publish_ = now;
     status_msg_.armed(s.armed);
-    status_msg_.failsafe_active(s.failsafe_active || output_fault_);
-    status_msg_.failsafe_reason(output_fault_ ? msg::FAILSAFE_OUTPUT_FAULT
-                                : s.failsafe_reason == FailsafeReason::PilotLoss ? msg::FAILSAFE_PILOT_LOSS
-                                                                                 : msg::FAILSAFE_NONE);
-    status_msg_.active_source(static_cast<msg::PilotSource>(static_cast<int>(s.active_source)));
+    status_msg_.mode(mirror<msg::VehicleMode>(s.mode));
+    status_msg_.failsafe_active(s.failsafe_active);
+    status_msg_.failsafe_reason(mirror<msg::FailsafeReason>(s.failsafe_reason));
+    status_msg_.active_source(mirror<msg::PilotSource>(s.active_source));
     status_msg_.gain(static_cast<float>(s.gain));
     status_msg_.saturated(s.saturated);
-    status_msg_.last_refusal(s.last_refusal.substr(0, 96));
+    status_msg_.last_refusal(s.last_refusal);  // the IDL bound truncates
     status_msg_.rejected_commands(s.rejected_commands);
+    msg::SafetyEvent event;
+    if (s.last_event) {
+        // The logic's steady time, as the vehicle's wall clock, for people reading the status.
+        event.stamp_ns(static_cast<std::uint64_t>(realtime_ns() - (now - s.last_event->when).count()));
+        event.reason(mirror<msg::FailsafeReason>(s.last_event->reason));
+        event.disarmed(s.last_event->disarmed);
+        event.detail(s.last_event->detail);
+    }
+    status_msg_.last_event(event);
     status_writer_.publish(status_msg_);
 }
 
@@ -129,7 +173,7 @@ void PropulsionNode::run(const ShutdownSignal& shutdown) {
             std::lock_guard lock(mutex_);
             cycle_locked(clock_.now());
             const bool armed = controller_.status().armed;
-            if (armed != last_armed && !output_fault_) {
+            if (armed != last_armed && !output_failed_) {
                 health_.set(msg::HEALTH_OK, "backend " + output_.name() + (armed ? ", armed" : ", disarmed"));
                 last_armed = armed;
             }

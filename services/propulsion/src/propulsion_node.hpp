@@ -25,20 +25,23 @@ private:
     void cycle_locked(TimePoint now);  // update, write the hardware, publish
     void publish_status_locked(TimePoint now, bool force);
 
+    // State, and the mutex that guards it, first (see service_main.hpp for the node shape).
     const Frame& frame_;
     PropulsionController& controller_;
     PwmOutput& output_;
     Clock& clock_;
     Duration period_;
-    HealthReporter health_;
-    Writer<msg::ThrusterOutputs> outputs_writer_;
-    Writer<msg::PropulsionStatus> status_writer_;
     std::mutex mutex_;
     msg::ThrusterOutputs outputs_msg_;
     msg::PropulsionStatus status_msg_;
     Status last_status_;
     TimePoint last_status_publish_{0};
-    bool output_fault_ = false;
+    bool output_failed_ = false;  // stop writing to hardware that threw
+    // Writers next.
+    HealthReporter health_;
+    Writer<msg::ThrusterOutputs> outputs_writer_;
+    Writer<msg::PropulsionStatus> status_writer_;
+    // Readers last: created after, and destroyed before, everything their callbacks touch.
     Reader<msg::PilotCommand> command_reader_;
     Reader<msg::ArmRequest> arm_reader_;
 };

@@ -17,14 +17,27 @@
 
 namespace tritonz::propulsion {
 
+// These mirror the IDL enums value for value (PilotSource, FailsafeReason, VehicleMode); the node
+// checks that at compile time, so the logic needs no DDS types.
 enum class Source { None, Topside, Web, Handheld, Autopilot, Test };
-enum class FailsafeReason { None, PilotLoss };
+enum class FailsafeReason { None, PilotLoss, Leak, LowBattery, OverTemperature, OutputFault };
+enum class Mode { Manual, DepthHold, HeadingHold };
+
+// What last made propulsion act for safety; kept until the next successful arm.
+struct SafetyEvent {
+    TimePoint when{0};
+    FailsafeReason reason = FailsafeReason::None;
+    bool disarmed = false;
+    std::string detail;
+    bool operator==(const SafetyEvent&) const = default;
+};
 
 struct PilotInput {
     double surge = 0, sway = 0, heave = 0, yaw = 0;
     double gain = 1.0;
     Source source = Source::None;
     std::uint32_t seq = 0;
+    bool source_known = true;  // false: the sample named no source we know; rejected
 };
 
 struct ControllerParams {
@@ -50,14 +63,16 @@ struct Outputs {
 
 struct Status {
     bool armed = false;
+    Mode mode = Mode::Manual;
     bool failsafe_active = false;
     FailsafeReason failsafe_reason = FailsafeReason::None;
     Source active_source = Source::None;
     double gain = 0;
     bool saturated = false;
     bool unachievable_requested = false;
-    std::string last_refusal;
+    std::string last_refusal;      // of the last arm or mode request, "" when it was granted
     std::uint32_t rejected_commands = 0;
+    std::optional<SafetyEvent> last_event;
     bool operator==(const Status&) const = default;
 };
 
@@ -70,6 +85,10 @@ public:
     // Empty when armed; otherwise the refusal, also kept in status().last_refusal.
     std::optional<std::string> arm(TimePoint now);
     void disarm();
+    // Empty when the mode is now `mode`; otherwise why not (kept in status().last_refusal).
+    std::optional<std::string> request_mode(Mode mode);
+    // The thruster output failed: disarm, and refuse to arm from now on (the hardware is gone).
+    void on_output_fault(const std::string& what, TimePoint now);
 
     // Advances timeouts and slew to `now` and returns what the thrusters get.
     Outputs update(TimePoint now);
@@ -80,6 +99,7 @@ public:
 
 private:
     bool pilot_centred() const;
+    void record_event(TimePoint when, FailsafeReason reason, bool disarmed, std::string detail);
 
     ThrusterAllocator allocator_;
     ControllerParams params_;
@@ -88,6 +108,7 @@ private:
     TimePoint last_input_time_{0};
     std::optional<TimePoint> last_update_;
     Eigen::VectorXd efforts_;
+    std::optional<std::string> output_fault_;
 };
 
 }  // namespace tritonz::propulsion

@@ -1,0 +1,90 @@
+#pragma once
+// What every pilot source needs (teleop, trial, the web page, the radio gateway, the bench): its
+// ownership strength on pilot/command, arm / disarm / mode requests answered through
+// propulsion/status with a timeout and the refusal's reason, and a live view of propulsion.
+
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "tritonz/runtime/participant.hpp"
+
+namespace tritonz {
+
+// Ownership strengths on pilot/command and manipulation/command: the topside outranks the web
+// page, which outranks scripted trials, which outrank the handheld. The strongest live writer
+// drives; when it falls silent for the command deadline the next one takes over.
+std::uint32_t ownership_strength(msg::PilotSource source);
+std::string source_name(msg::PilotSource source);  // "TOPSIDE"
+
+// The latest propulsion/status and propulsion/thrusters, as they arrive.
+class PropulsionView {
+public:
+    explicit PropulsionView(Participant& p);
+    std::optional<msg::PropulsionStatus> status() const;
+    std::optional<msg::ThrusterOutputs> outputs() const;
+    // How long ago each last arrived (by this host's steady clock); nullopt when never.
+    std::optional<Duration> status_age() const;
+    std::optional<Duration> outputs_age() const;
+    // Waits until a status satisfies `pred`; false on timeout or shutdown.
+    bool wait_status(const std::function<bool(const msg::PropulsionStatus&)>& pred, Duration timeout,
+                     const ShutdownSignal* shutdown = nullptr) const;
+    int status_writers() const { return status_reader_.matched_writers(); }
+
+private:
+    mutable std::mutex mutex_;
+    mutable std::condition_variable cv_;
+    std::optional<msg::PropulsionStatus> status_;
+    std::optional<msg::ThrusterOutputs> outputs_;
+    std::chrono::steady_clock::time_point status_at_;
+    std::chrono::steady_clock::time_point outputs_at_;
+    Reader<msg::PropulsionStatus> status_reader_;
+    Reader<msg::ThrusterOutputs> outputs_reader_;
+};
+
+// The answer to a request, never a bare bool.
+struct RequestResult {
+    enum class Outcome { Accepted, Refused, NoPropulsion, NoAnswer, Cancelled };
+    Outcome outcome = Outcome::NoAnswer;
+    std::string message;  // "armed", or the refusal's reason, or what went missing
+    bool ok() const { return outcome == Outcome::Accepted; }
+};
+
+class PilotClient {
+public:
+    // `requester` names this tool in propulsion's log (e.g. "tritonz-teleop"). The strength
+    // defaults to the source's.
+    PilotClient(Participant& p, msg::PilotSource source, std::string requester,
+                std::optional<std::uint32_t> strength = std::nullopt);
+
+    // Publishes a pilot command from this source (header and source filled in).
+    bool send(msg::PilotCommand command);
+    // A centred command: zero demand at the current gain.
+    bool send_neutral(float gain = 1.0f);
+
+    RequestResult arm(Duration timeout, const ShutdownSignal* shutdown = nullptr);
+    RequestResult disarm(Duration timeout, const ShutdownSignal* shutdown = nullptr);
+    RequestResult set_mode(msg::VehicleMode mode, Duration timeout, const ShutdownSignal* shutdown = nullptr);
+
+    const PropulsionView& propulsion() const { return view_; }
+    std::uint32_t strength() const { return strength_; }
+    msg::PilotSource source() const { return source_; }
+    std::uint32_t last_command_seq() const { return command_writer_.last_seq(); }
+    int command_readers() const { return command_writer_.matched_readers(); }
+
+private:
+    RequestResult request(msg::ArmAction action, msg::VehicleMode mode, Duration timeout, const ShutdownSignal* shutdown);
+
+    msg::PilotSource source_;
+    std::string requester_;
+    std::uint32_t strength_;
+    std::mutex request_mutex_;  // one request at a time per client
+    Writer<msg::PilotCommand> command_writer_;
+    Writer<msg::ArmRequest> arm_writer_;
+    PropulsionView view_;  // its readers last
+};
+
+}  // namespace tritonz

@@ -1,0 +1,167 @@
+#include "tritonz/runtime/pilot_client.hpp"
+
+#include <random>
+
+#include "tritonz/runtime/message_fields.hpp"
+
+namespace tritonz {
+
+std::uint32_t ownership_strength(msg::PilotSource source) {
+    switch (source) {
+        case msg::PILOT_SOURCE_TOPSIDE: return 40;
+        case msg::PILOT_SOURCE_WEB: return 30;
+        case msg::PILOT_SOURCE_AUTOPILOT: return 20;
+        case msg::PILOT_SOURCE_HANDHELD: return 10;
+        case msg::PILOT_SOURCE_NONE:
+        case msg::PILOT_SOURCE_TEST: break;
+    }
+    return 5;
+}
+
+std::string source_name(msg::PilotSource source) { return msg::enum_short_name(source); }
+
+// ---- PropulsionView ----
+
+PropulsionView::PropulsionView(Participant& p) {
+    status_reader_ = p.make_reader(topics::propulsion_status, [this](const msg::PropulsionStatus& s) {
+        {
+            std::lock_guard lock(mutex_);
+            status_ = s;
+            status_at_ = std::chrono::steady_clock::now();
+        }
+        cv_.notify_all();
+    });
+    outputs_reader_ = p.make_reader(topics::propulsion_thrusters, [this](const msg::ThrusterOutputs& o) {
+        std::lock_guard lock(mutex_);
+        outputs_ = o;
+        outputs_at_ = std::chrono::steady_clock::now();
+    });
+}
+
+std::optional<msg::PropulsionStatus> PropulsionView::status() const {
+    std::lock_guard lock(mutex_);
+    return status_;
+}
+
+std::optional<msg::ThrusterOutputs> PropulsionView::outputs() const {
+    std::lock_guard lock(mutex_);
+    return outputs_;
+}
+
+std::optional<Duration> PropulsionView::status_age() const {
+    std::lock_guard lock(mutex_);
+    if (!status_) {
+        return std::nullopt;
+    }
+    return std::chrono::duration_cast<Duration>(std::chrono::steady_clock::now() - status_at_);
+}
+
+std::optional<Duration> PropulsionView::outputs_age() const {
+    std::lock_guard lock(mutex_);
+    if (!outputs_) {
+        return std::nullopt;
+    }
+    return std::chrono::duration_cast<Duration>(std::chrono::steady_clock::now() - outputs_at_);
+}
+
+bool PropulsionView::wait_status(const std::function<bool(const msg::PropulsionStatus&)>& pred, Duration timeout,
+                                 const ShutdownSignal* shutdown) const {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    std::unique_lock lock(mutex_);
+    while (!(status_ && pred(*status_))) {
+        const auto now = std::chrono::steady_clock::now();
+        if ((shutdown != nullptr && shutdown->requested()) || now >= deadline) {
+            return false;
+        }
+        // Short waits: a shutdown request does not notify this condition variable.
+        cv_.wait_until(lock, std::min(deadline, now + std::chrono::milliseconds(50)));
+    }
+    return true;
+}
+
+// ---- PilotClient ----
+
+namespace {
+WriterOptions with_strength(std::uint32_t strength) {
+    WriterOptions o;
+    o.ownership_strength = strength;
+    return o;
+}
+}  // namespace
+
+PilotClient::PilotClient(Participant& p, msg::PilotSource source, std::string requester,
+                         std::optional<std::uint32_t> strength)
+    : source_(source),
+      requester_(std::move(requester)),
+      strength_(strength.value_or(ownership_strength(source))),
+      command_writer_(p.make_writer(topics::pilot_command, with_strength(strength_))),
+      arm_writer_(p.make_writer(topics::propulsion_arm)),
+      view_(p) {}
+
+bool PilotClient::send(msg::PilotCommand command) {
+    command.source(source_);
+    return command_writer_.publish(command);
+}
+
+bool PilotClient::send_neutral(float gain) {
+    msg::PilotCommand c;
+    c.gain(gain);
+    return send(c);
+}
+
+RequestResult PilotClient::arm(Duration timeout, const ShutdownSignal* shutdown) {
+    return request(msg::ARM_ACTION_ARM, msg::VEHICLE_MODE_MANUAL, timeout, shutdown);
+}
+
+RequestResult PilotClient::disarm(Duration timeout, const ShutdownSignal* shutdown) {
+    return request(msg::ARM_ACTION_DISARM, msg::VEHICLE_MODE_MANUAL, timeout, shutdown);
+}
+
+RequestResult PilotClient::set_mode(msg::VehicleMode mode, Duration timeout, const ShutdownSignal* shutdown) {
+    return request(msg::ARM_ACTION_SET_MODE, mode, timeout, shutdown);
+}
+
+RequestResult PilotClient::request(msg::ArmAction action, msg::VehicleMode mode, Duration timeout,
+                                   const ShutdownSignal* shutdown) {
+    using Outcome = RequestResult::Outcome;
+    std::lock_guard lock(request_mutex_);
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    const auto left = [&] {
+        return std::max(Duration{0}, std::chrono::duration_cast<Duration>(deadline - std::chrono::steady_clock::now()));
+    };
+    if (!arm_writer_.wait_matched(timeout, shutdown)) {
+        if (shutdown != nullptr && shutdown->requested()) {
+            return {Outcome::Cancelled, "cancelled"};
+        }
+        return {Outcome::NoPropulsion, "no propulsion service answers on propulsion/arm (is tritonz-propulsion running?)"};
+    }
+    msg::ArmRequest req;
+    req.action(action);
+    req.mode(mode);
+    req.source(source_);
+    req.requester(requester_);
+    static thread_local std::mt19937 rng{std::random_device{}()};
+    const std::uint32_t id = rng() | 1u;  // never 0, the "no request yet" value
+    req.request_id(id);
+    arm_writer_.publish(req);
+    if (!view_.wait_status([id](const msg::PropulsionStatus& s) { return s.last_request_id() == id; }, left(),
+                           shutdown)) {
+        if (shutdown != nullptr && shutdown->requested()) {
+            return {Outcome::Cancelled, "cancelled"};
+        }
+        return {Outcome::NoAnswer, "propulsion did not answer the request within the timeout"};
+    }
+    const auto s = *view_.status();
+    const bool done = action == msg::ARM_ACTION_SET_MODE ? s.mode() == mode && s.last_refusal().size() == 0
+                                                         : s.armed() == (action == msg::ARM_ACTION_ARM);
+    if (done) {
+        std::string what = action == msg::ARM_ACTION_ARM      ? "armed"
+                           : action == msg::ARM_ACTION_DISARM ? "disarmed"
+                                                              : "mode " + msg::enum_short_name(mode);
+        return {Outcome::Accepted, what};
+    }
+    const std::string reason = s.last_refusal().to_string();
+    return {Outcome::Refused, "refused: " + (reason.empty() ? std::string("propulsion gave no reason") : reason)};
+}
+
+}  // namespace tritonz
