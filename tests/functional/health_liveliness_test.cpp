@@ -118,6 +118,7 @@ TEST(HealthLiveliness, DeadlineNamesWhichOfTwoProcessesDied) {
             instances[h.service().to_string()] = meta.instance;
         },
         events);
+    const auto t_start = Clock::now();
     const pid_t doomed = spawn_child("doomed");
     const pid_t survivor = spawn_child("survivor");
     ASSERT_GT(doomed, 0);
@@ -135,6 +136,10 @@ TEST(HealthLiveliness, DeadlineNamesWhichOfTwoProcessesDied) {
     {
         std::lock_guard lock(m);
         ASSERT_EQ(instances.size(), 2u);
+        for (const auto& [instance, when] : missed) {
+            std::printf("early miss: %s, %.3f s after start\n", instance == instances["doomed"] ? "doomed" : instance == instances["survivor"] ? "survivor" : "other",
+                        std::chrono::duration<double>(when - t_start).count());
+        }
         EXPECT_TRUE(missed.empty());
         missed.clear();
     }

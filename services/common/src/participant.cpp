@@ -254,6 +254,15 @@ std::int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
     return static_cast<std::int64_t>(t.seconds()) * 1000000000 + static_cast<std::int64_t>(t.nanosec());
 }
 
+std::chrono::steady_clock::duration deadline_of(DataReader* reader) {
+    const auto& period = reader->get_qos().deadline().period;
+    if (period == eprosima::fastrtps::c_TimeInfinite) {
+        return std::chrono::steady_clock::duration::max();
+    }
+    // A little short of the period: a genuine miss comes after it, never before.
+    return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::nanoseconds(period.to_ns())) * 9 / 10;
+}
+
 }  // namespace detail
 
 Participant::Participant(DdsOptions options) : Participant(std::move(options), nullptr) {}

@@ -15,6 +15,8 @@
 #include <compare>
 #include <cstdint>
 #include <functional>
+#include <map>
+#include <mutex>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -125,6 +127,13 @@ private:
         Callback callback;
         ReaderEvents events;
         std::atomic<std::uint64_t> count{0};
+        // Fast DDS 2.9 can report a deadline missed for an instance as its first sample arrives
+        // (seen 0.07-0.22 s after a second writer started, before the sample was taken). A miss
+        // is passed on only for an instance that delivered and then stayed silent for the
+        // requested deadline.
+        std::chrono::steady_clock::duration deadline{std::chrono::steady_clock::duration::max()};
+        std::mutex arrivals_mutex;
+        std::map<EntityId, std::chrono::steady_clock::time_point> last_arrival;
         void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
         void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
                                    const eprosima::fastdds::dds::LivelinessChangedStatus& status) override;
@@ -229,6 +238,7 @@ namespace detail {
 bool wait_until(const std::function<bool()>& done, Duration timeout, const ShutdownSignal* shutdown);
 EntityId entity_id(const eprosima::fastdds::dds::InstanceHandle_t& handle);
 std::int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t);
+std::chrono::steady_clock::duration deadline_of(eprosima::fastdds::dds::DataReader* reader);
 }  // namespace detail
 
 template <class T>
@@ -270,6 +280,10 @@ void Reader<T>::Listener::on_data_available(eprosima::fastdds::dds::DataReader* 
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
         if (info.valid_data) {
             count.fetch_add(1);
+            if (events.on_deadline_missed) {
+                std::lock_guard lock(arrivals_mutex);
+                last_arrival[detail::entity_id(info.instance_handle)] = std::chrono::steady_clock::now();
+            }
             if (callback) {
                 callback(sample, SampleMeta{detail::entity_id(info.publication_handle),
                                             detail::entity_id(info.instance_handle),
@@ -292,9 +306,18 @@ void Reader<T>::Listener::on_liveliness_changed(eprosima::fastdds::dds::DataRead
 template <class T>
 void Reader<T>::Listener::on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
                                                        const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& status) {
-    if (events.on_deadline_missed) {
-        events.on_deadline_missed(detail::entity_id(status.last_instance_handle));
+    if (!events.on_deadline_missed) {
+        return;
     }
+    const EntityId instance = detail::entity_id(status.last_instance_handle);
+    {
+        std::lock_guard lock(arrivals_mutex);
+        const auto it = last_arrival.find(instance);
+        if (it == last_arrival.end() || std::chrono::steady_clock::now() - it->second < deadline) {
+            return;  // spurious: nothing delivered yet, or delivered within the deadline
+        }
+    }
+    events.on_deadline_missed(instance);
 }
 
 template <class Spec>
@@ -317,6 +340,7 @@ Reader<typename Spec::Type> Participant::make_reader(const Spec& spec, F on_samp
     }
     reader.listener_->events = std::move(events);
     reader.reader_ = core_->create_reader(spec.name, new typename Spec::Support(), spec.qos, reader.listener_.get());
+    reader.listener_->deadline = detail::deadline_of(reader.reader_);
     return reader;
 }
 
