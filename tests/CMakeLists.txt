@@ -9,7 +9,7 @@ function(tritonz_test name domain)
     target_link_libraries(${name} PRIVATE GTest::gtest_main)
   endif()
   target_compile_definitions(${name} PRIVATE TRITONZ_DEPLOY_DIR="${TRITONZ_DEPLOY_DIR}"
-    TRITONZ_BIN_DIR="${CMAKE_BINARY_DIR}")
+    TRITONZ_BIN_DIR="${CMAKE_BINARY_DIR}" TRITONZ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "TRITONZ_DOMAIN=${domain}" TIMEOUT 180)
 endfunction()
@@ -27,7 +27,7 @@ tritonz_test(unit_teleop 14 LABELS unit
   SOURCES unit/teleop_keys_test.cpp
   LIBS tritonz_cli_logic)
 tritonz_test(unit_codec 12 LABELS unit
-  SOURCES unit/message_codec_test.cpp
+  SOURCES unit/message_codec_test.cpp unit/idl_contract_test.cpp
   LIBS tritonz_runtime)
 tritonz_test(functional_dds 20 LABELS functional
   SOURCES functional/roundtrip_test.cpp functional/qos_profiles_test.cpp functional/ownership_failover_test.cpp

@@ -55,8 +55,8 @@ TEST(RoundTrip, EveryTopicTypeCrossesDdsIntact) {
     o.vehicle = testing::unique_vehicle("roundtrip");
     Participant a(o);
     Participant b(o);
-#define TRITONZ_ROUND_TRIP(spec) round_trip(a, b, spec);
-    TRITONZ_FOR_EACH_TOPIC(TRITONZ_ROUND_TRIP)
+#define TRITONZ_ROUND_TRIP(id, ...) round_trip(a, b, topics::id);
+    TRITONZ_TOPIC_LIST(TRITONZ_ROUND_TRIP)
 #undef TRITONZ_ROUND_TRIP
 }
 
@@ -70,9 +70,9 @@ void json_round_trip(const Spec& spec) {
 }
 
 TEST(RoundTrip, JsonEchoOutputIsValidPubInput) {
-#define TRITONZ_JSON_ROUND_TRIP(spec) \
-    if (spec.name != topics::video_frame.name) json_round_trip(spec);
-    TRITONZ_FOR_EACH_TOPIC(TRITONZ_JSON_ROUND_TRIP)
+#define TRITONZ_JSON_ROUND_TRIP(id, ...) \
+    if (topics::id.name != topics::video_frame.name) json_round_trip(topics::id);
+    TRITONZ_TOPIC_LIST(TRITONZ_JSON_ROUND_TRIP)
 #undef TRITONZ_JSON_ROUND_TRIP
 }
 

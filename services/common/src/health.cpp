@@ -8,12 +8,12 @@ namespace tritonz {
 
 HealthReporter::HealthReporter(Participant& participant, std::string service, Duration period)
     : writer_(participant.make_writer(topics::system_health)), period_(period) {
-    sample_.service(service.substr(0, 32));
+    sample_.service(service);  // the IDL bound (fixed_string) truncates
     sample_.state(msg::HEALTH_STARTING);
     sample_.pid(static_cast<std::uint32_t>(getpid()));
     char host[64] = {};
     gethostname(host, sizeof(host) - 1);
-    sample_.host(std::string(host).substr(0, 32));
+    sample_.host(host);
     {
         std::lock_guard lock(mutex_);
         publish_locked();
@@ -35,9 +35,11 @@ HealthReporter::~HealthReporter() {
 
 void HealthReporter::set(msg::HealthState state, const std::string& detail) {
     std::lock_guard lock(mutex_);
-    const bool changed = state != sample_.state() || detail != sample_.detail();
+    auto bounded = sample_.detail();
+    bounded = detail;  // as the IDL bound truncates it, so a long detail is not "changed" every time
+    const bool changed = state != sample_.state() || bounded != sample_.detail();
     sample_.state(state);
-    sample_.detail(detail.substr(0, 128));
+    sample_.detail(bounded);
     if (changed) {
         publish_locked();
     }

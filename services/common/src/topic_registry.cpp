@@ -62,8 +62,9 @@ private:
 
 std::vector<std::unique_ptr<AnyTopic>> make_all() {
     std::vector<std::unique_ptr<AnyTopic>> out;
-#define TRITONZ_ADD_TOPIC(spec) out.push_back(std::make_unique<TypedTopic<std::remove_cvref_t<decltype(spec)>>>(spec));
-    TRITONZ_FOR_EACH_TOPIC(TRITONZ_ADD_TOPIC)
+#define TRITONZ_ADD_TOPIC(id, ...) \
+    out.push_back(std::make_unique<TypedTopic<std::remove_cvref_t<decltype(topics::id)>>>(topics::id));
+    TRITONZ_TOPIC_LIST(TRITONZ_ADD_TOPIC)
 #undef TRITONZ_ADD_TOPIC
     return out;
 }

@@ -37,6 +37,9 @@ template <class T> constexpr bool is_list_v = is_vector<T>::value || is_array<T>
 template <class T> struct is_fixed_string : std::false_type {};
 template <std::size_t N> struct is_fixed_string<eprosima::fastrtps::fixed_string<N>> : std::true_type {};
 template <class T> constexpr bool is_text_v = std::is_same_v<T, std::string> || is_fixed_string<T>::value;
+// The IDL bound of a string member lives in its type: string<32> becomes fixed_string<32>.
+template <class T> struct text_bound {};
+template <std::size_t N> struct text_bound<eprosima::fastrtps::fixed_string<N>> : std::integral_constant<std::size_t, N> {};
 
 template <class E> std::string enum_text(E value) {
     const auto names = enum_names(value);
@@ -250,8 +253,9 @@ struct YamlReader {
                 check(path, static_cast<double>(v), range);
                 value = static_cast<F>(v);
             } else {
-                if (range && static_cast<double>(text.size()) > range->max) {
-                    throw ValueError(path + ": text is longer than its bound of " + fmt::format("{}", range->max));
+                static_assert(is_fixed_string<F>::value, "bounded IDL strings come out of fastddsgen as fixed_string<N>");
+                if (text.size() > text_bound<F>::value) {
+                    throw ValueError(path + ": text is longer than its bound of " + std::to_string(text_bound<F>::value));
                 }
                 value = text;
             }

@@ -1,10 +1,12 @@
 #pragma once
 // Field-by-field description of every IDL type, for code that handles samples generically
 // (`tritonz topic echo/pub`, tests). One visit_fields per struct, found by ADL; a visitor is
-// called as v(name, member) or v(name, member, Range) where the IDL comment gives a range or bound.
+// called as v(name, member) or v(name, member, Range): the Range is the IDL comment's [min, max]
+// for numbers, or the IDL bound of a sequence. String bounds are in the generated type
+// (fixed_string<N>) and not repeated here.
 //
-// When a field is added to an .idl file, add it here too: the round-trip test of every type
-// fills each field through these functions and would miss it.
+// When a field is added to an .idl file, add it here too: tests/unit/idl_contract_test.cpp reads
+// idl/*.idl and fails on any member, range, bound or enumerator that differs from this file.
 
 #include <array>
 #include <string>
@@ -101,12 +103,12 @@ template <class V> void visit_fields(V& v, ArmRequest& m) {
     v("action", m.action());
     v("mode", m.mode());
     v("source", m.source());
-    v("requester", m.requester(), Range{0, 32});
+    v("requester", m.requester());
     v("request_id", m.request_id());
 }
 
 template <class V> void visit_fields(V& v, ThrusterOutput& m) {
-    v("name", m.name(), Range{0, 16});
+    v("name", m.name());
     v("effort", m.effort(), kUnit);
     v("pwm_us", m.pwm_us());
     v("saturated", m.saturated());
@@ -129,10 +131,10 @@ template <class V> void visit_fields(V& v, PropulsionStatus& m) {
     v("gain", m.gain(), kFraction);
     v("saturated", m.saturated());
     v("unachievable_dofs", m.unachievable_dofs(), Range{0, 4});
-    v("last_refusal", m.last_refusal(), Range{0, 96});
+    v("last_refusal", m.last_refusal());
     v("last_request_id", m.last_request_id());
     v("rejected_commands", m.rejected_commands());
-    v("backend", m.backend(), Range{0, 16});
+    v("backend", m.backend());
     v("last_event", m.last_event());
 }
 
@@ -140,7 +142,7 @@ template <class V> void visit_fields(V& v, SafetyEvent& m) {
     v("stamp_ns", m.stamp_ns());
     v("reason", m.reason());
     v("disarmed", m.disarmed());
-    v("detail", m.detail(), Range{0, 64});
+    v("detail", m.detail());
 }
 
 template <class V> void visit_fields(V& v, GripperCommand& m) {
@@ -179,7 +181,7 @@ template <class V> void visit_fields(V& v, Battery& m) {
 template <class V> void visit_fields(V& v, Leak& m) {
     v("hdr", m.hdr());
     v("detected", m.detected());
-    v("location", m.location(), Range{0, 32});
+    v("location", m.location());
 }
 
 template <class V> void visit_fields(V& v, VehicleState& m) {
@@ -198,7 +200,7 @@ template <class V> void visit_fields(V& v, VehicleState& m) {
 template <class V> void visit_fields(V& v, SimControl& m) {
     v("hdr", m.hdr());
     v("reset", m.reset());
-    v("scenario", m.scenario(), Range{0, 32});
+    v("scenario", m.scenario());
 }
 
 template <class V> void visit_fields(V& v, VideoFrame& m) {
@@ -211,7 +213,7 @@ template <class V> void visit_fields(V& v, VideoFrame& m) {
 }
 
 template <class V> void visit_fields(V& v, Detection& m) {
-    v("label", m.label(), Range{0, 32});
+    v("label", m.label());
     v("confidence", m.confidence(), kFraction);
     v("x", m.x(), kFraction);
     v("y", m.y(), kFraction);
@@ -227,7 +229,7 @@ template <class V> void visit_fields(V& v, Detections& m) {
 
 template <class V> void visit_fields(V& v, LinkStatus& m) {
     v("hdr", m.hdr());
-    v("link", m.link(), Range{0, 32});
+    v("link", m.link());
     v("connected", m.connected());
     v("loss_pct", m.loss_pct(), Range{0, 100});
     v("rtt_ms", m.rtt_ms());
@@ -238,14 +240,14 @@ template <class V> void visit_fields(V& v, LinkStatus& m) {
 }
 
 template <class V> void visit_fields(V& v, Health& m) {
-    v("service", m.service(), Range{0, 32});
+    v("service", m.service());
     v("hdr", m.hdr());
     v("state", m.state());
-    v("detail", m.detail(), Range{0, 128});
+    v("detail", m.detail());
     v("cpu_pct", m.cpu_pct());
     v("rss_bytes", m.rss_bytes());
     v("pid", m.pid());
-    v("host", m.host(), Range{0, 32});
+    v("host", m.host());
 }
 
 }  // namespace tritonz::msg

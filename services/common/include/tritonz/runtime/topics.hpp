@@ -28,34 +28,32 @@ struct TopicSpec {
     QosClass qos;
 };
 
-namespace topics {
-using namespace tritonz::msg;
-inline constexpr TopicSpec<PilotCommand, PilotCommandPubSubType> pilot_command{"pilot/command", QosClass::Command};
-inline constexpr TopicSpec<ArmRequest, ArmRequestPubSubType> propulsion_arm{"propulsion/arm", QosClass::Request};
-inline constexpr TopicSpec<ThrusterOutputs, ThrusterOutputsPubSubType> propulsion_thrusters{"propulsion/thrusters", QosClass::Telemetry};
-inline constexpr TopicSpec<PropulsionStatus, PropulsionStatusPubSubType> propulsion_status{"propulsion/status", QosClass::State};
-inline constexpr TopicSpec<GripperCommand, GripperCommandPubSubType> manipulation_command{"manipulation/command", QosClass::Command};
-inline constexpr TopicSpec<GripperState, GripperStatePubSubType> manipulation_state{"manipulation/state", QosClass::Telemetry};
-inline constexpr TopicSpec<Environment, EnvironmentPubSubType> sensing_environment{"sensing/environment", QosClass::Telemetry};
-inline constexpr TopicSpec<Battery, BatteryPubSubType> sensing_battery{"sensing/battery", QosClass::Telemetry};
-inline constexpr TopicSpec<Leak, LeakPubSubType> sensing_leak{"sensing/leak", QosClass::State};
-inline constexpr TopicSpec<VideoFrame, VideoFramePubSubType> video_frame{"video/frame", QosClass::Video};
-inline constexpr TopicSpec<Detections, DetectionsPubSubType> video_detections{"video/detections", QosClass::Telemetry};
-inline constexpr TopicSpec<LinkStatus, LinkStatusPubSubType> gateway_link{"gateway/link", QosClass::Telemetry};
-inline constexpr TopicSpec<Health, HealthPubSubType> system_health{"system/health", QosClass::Health};
-inline constexpr TopicSpec<VehicleState, VehicleStatePubSubType> sim_ground_truth{"sim/ground_truth", QosClass::Telemetry};
-inline constexpr TopicSpec<SimControl, SimControlPubSubType> sim_control{"sim/control", QosClass::Request};
+// The one list of topics: X(constant, "name", IDL type, QoS class). Everything else (the
+// constants below, the CLI's registry, the tests over every topic) is derived from it.
+#define TRITONZ_TOPIC_LIST(X)                                                          \
+    X(pilot_command, "pilot/command", PilotCommand, Command)                           \
+    X(propulsion_arm, "propulsion/arm", ArmRequest, Request)                           \
+    X(propulsion_thrusters, "propulsion/thrusters", ThrusterOutputs, Telemetry)        \
+    X(propulsion_status, "propulsion/status", PropulsionStatus, State)                 \
+    X(manipulation_command, "manipulation/command", GripperCommand, Command)           \
+    X(manipulation_state, "manipulation/state", GripperState, Telemetry)               \
+    X(sensing_environment, "sensing/environment", Environment, Telemetry)              \
+    X(sensing_battery, "sensing/battery", Battery, Telemetry)                          \
+    X(sensing_leak, "sensing/leak", Leak, State)                                       \
+    X(video_frame, "video/frame", VideoFrame, Video)                                   \
+    X(video_detections, "video/detections", Detections, Telemetry)                     \
+    X(gateway_link, "gateway/link", LinkStatus, Telemetry)                             \
+    X(system_health, "system/health", Health, Health)                                  \
+    X(sim_ground_truth, "sim/ground_truth", VehicleState, Telemetry)                   \
+    X(sim_control, "sim/control", SimControl, Request)
 
-// Expands X(spec) for every topic above, for code that must handle all of them (CLI, tests).
-#define TRITONZ_FOR_EACH_TOPIC(X)                                                                            \
-    X(::tritonz::topics::pilot_command) X(::tritonz::topics::propulsion_arm)                                 \
-    X(::tritonz::topics::propulsion_thrusters) X(::tritonz::topics::propulsion_status)                       \
-    X(::tritonz::topics::manipulation_command) X(::tritonz::topics::manipulation_state)                      \
-    X(::tritonz::topics::sensing_environment) X(::tritonz::topics::sensing_battery)                          \
-    X(::tritonz::topics::sensing_leak) X(::tritonz::topics::video_frame)                                     \
-    X(::tritonz::topics::video_detections) X(::tritonz::topics::gateway_link)                                \
-    X(::tritonz::topics::system_health) X(::tritonz::topics::sim_ground_truth)                               \
-    X(::tritonz::topics::sim_control)
+namespace topics {
+#define TRITONZ_DECLARE_TOPIC(id, topic_name, type, qos) \
+    inline constexpr TopicSpec<::tritonz::msg::type, ::tritonz::msg::type##PubSubType> id{topic_name, QosClass::qos};
+TRITONZ_TOPIC_LIST(TRITONZ_DECLARE_TOPIC)
+#undef TRITONZ_DECLARE_TOPIC
 }  // namespace topics
+
+
 
 }  // namespace tritonz
