@@ -31,6 +31,7 @@ set(TRITONZ_DEPLOY_DIR "${CMAKE_CURRENT_SOURCE_DIR}/deploy")
 
 add_subdirectory(idl)
 add_subdirectory(services/common)
+add_subdirectory(services/hardware)
 add_subdirectory(services/simulator)
 add_subdirectory(services/propulsion)
 add_subdirectory(tools)

@@ -23,6 +23,9 @@ tritonz_test(unit_sim 11 LABELS unit
 tritonz_test(unit_propulsion 13 LABELS unit
   SOURCES unit/propulsion_allocation_test.cpp unit/propulsion_controller_test.cpp unit/propulsion_backends_test.cpp
   LIBS tritonz_propulsion)
+tritonz_test(unit_hardware 15 LABELS unit
+  SOURCES unit/pca9685_sharing_test.cpp
+  LIBS tritonz_hardware)
 tritonz_test(unit_teleop 14 LABELS unit
   SOURCES unit/teleop_keys_test.cpp
   LIBS tritonz_cli_logic)

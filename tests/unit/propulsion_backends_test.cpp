@@ -8,41 +8,15 @@
 #include <fstream>
 #include <map>
 
+#include "tritonz/hardware/fake_pca9685.hpp"
 #include "tritonz/propulsion/pwm_output.hpp"
 
 namespace tritonz::propulsion {
 namespace {
 
-// Models the PCA9685 register file: auto-increment, and PRE_SCALE writable only in sleep.
-class FakePca9685Bus final : public I2cBus {
-public:
-    static constexpr std::uint8_t kAddress = 0x40;
-    std::array<std::uint8_t, 256> regs{};
-    std::vector<std::string> log;
-
-    FakePca9685Bus() { regs[Pca9685Output::kMode1] = 0x11; regs[Pca9685Output::kPrescale] = 0x1E; }  // power-on values
-
-    void write_registers(std::uint8_t address, std::uint8_t reg, const std::vector<std::uint8_t>& bytes) override {
-        if (address != kAddress) {
-            throw OutputError("no device at address");
-        }
-        const bool auto_increment = (regs[Pca9685Output::kMode1] & Pca9685Output::kMode1AutoIncrement) != 0;
-        for (std::size_t i = 0; i < bytes.size(); ++i) {
-            const auto r = static_cast<std::uint8_t>(auto_increment ? reg + i : reg);
-            if (r == Pca9685Output::kPrescale && (regs[Pca9685Output::kMode1] & Pca9685Output::kMode1Sleep) == 0) {
-                log.push_back("prescale write ignored: not sleeping");
-                continue;
-            }
-            regs[r] = bytes[i];
-        }
-    }
-    std::uint8_t read_register(std::uint8_t, std::uint8_t reg) override { return regs[reg]; }
-
-    std::uint16_t off_count(int channel) const {
-        const int base = Pca9685Output::kLed0OnL + 4 * channel;
-        return static_cast<std::uint16_t>(regs[static_cast<std::size_t>(base + 2)] | ((regs[static_cast<std::size_t>(base + 3)] & 0x0F) << 8));
-    }
-};
+using hardware::FakePca9685Bus;
+using hardware::LinuxI2cBus;
+using hardware::Pca9685;
 
 std::vector<ThrusterChannel> two_channels() { return {{"h_port", 0, false}, {"h_stbd", 5, true}}; }
 
@@ -50,10 +24,10 @@ TEST(Pca9685, InitialisesFiftyHertzAndStartsAtNeutral) {
     FakePca9685Bus bus;
     Pca9685Output out(bus, FakePca9685Bus::kAddress, two_channels());
     EXPECT_TRUE(bus.log.empty()) << bus.log.front();
-    EXPECT_EQ(bus.regs[Pca9685Output::kPrescale], 121);  // 25 MHz / (4096 * 50 Hz) - 1
-    EXPECT_EQ(bus.regs[Pca9685Output::kMode1] & Pca9685Output::kMode1Sleep, 0);
-    EXPECT_NE(bus.regs[Pca9685Output::kMode1] & Pca9685Output::kMode1AutoIncrement, 0);
-    EXPECT_EQ(bus.regs[Pca9685Output::kMode2], Pca9685Output::kMode2OutDrv);
+    EXPECT_EQ(bus.regs[Pca9685::kPrescale], 121);  // 25 MHz / (4096 * 50 Hz) - 1
+    EXPECT_EQ(bus.regs[Pca9685::kMode1] & Pca9685::kMode1Sleep, 0);
+    EXPECT_NE(bus.regs[Pca9685::kMode1] & Pca9685::kMode1AutoIncrement, 0);
+    EXPECT_EQ(bus.regs[Pca9685::kMode2], Pca9685::kMode2OutDrv);
     // 1500 us of a 19.99 ms period (prescale 121) is 307 counts of 4096.
     EXPECT_EQ(bus.off_count(0), 307);
     EXPECT_EQ(bus.off_count(5), 307);
@@ -64,18 +38,18 @@ TEST(Pca9685, WritesEachPulseToItsChannel) {
     FakePca9685Bus bus;
     Pca9685Output out(bus, FakePca9685Bus::kAddress, two_channels());
     out.write({1900, 1100});
-    EXPECT_EQ(bus.off_count(0), out.counts_for(1900));
-    EXPECT_EQ(bus.off_count(5), out.counts_for(1100));
-    EXPECT_NEAR(out.counts_for(1900), 389, 1);
-    EXPECT_NEAR(out.counts_for(1100), 225, 1);
-    EXPECT_EQ(bus.regs[Pca9685Output::kLed0OnL], 0);  // pulses start at count 0
+    EXPECT_EQ(bus.off_count(0), out.chip().counts_for(1900));
+    EXPECT_EQ(bus.off_count(5), out.chip().counts_for(1100));
+    EXPECT_NEAR(out.chip().counts_for(1900), 389, 1);
+    EXPECT_NEAR(out.chip().counts_for(1100), 225, 1);
+    EXPECT_EQ(bus.regs[Pca9685::kLed0OnL], 0);  // pulses start at count 0
 }
 
 TEST(Pca9685, PrescaleFollowsTheDatasheetFormula) {
-    EXPECT_EQ(Pca9685Output::prescale_for(50), 121);
-    EXPECT_EQ(Pca9685Output::prescale_for(200), 30);
-    EXPECT_EQ(Pca9685Output::prescale_for(1526), 3);  // the chip's maximum rate
-    EXPECT_EQ(Pca9685Output::prescale_for(10), 255);  // clamped to the register
+    EXPECT_EQ(Pca9685::prescale_for(50), 121);
+    EXPECT_EQ(Pca9685::prescale_for(200), 30);
+    EXPECT_EQ(Pca9685::prescale_for(1526), 3);  // the chip's maximum rate
+    EXPECT_EQ(Pca9685::prescale_for(10), 255);  // clamped to the register
 }
 
 TEST(Pca9685, WrongAddressFailsAtStart) {

@@ -1,0 +1,39 @@
+#pragma once
+// Raw register access to devices on one I2C bus. The Linux backend uses i2c-dev; tests use a fake
+// register model (fake_pca9685.hpp).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "tritonz/hardware/hardware_error.hpp"
+
+namespace tritonz::hardware {
+
+class I2cBus {
+public:
+    virtual ~I2cBus() = default;
+    // Writes `bytes` starting at register `reg` in one transaction (the device auto-increments
+    // where it can). Throws HardwareError.
+    virtual void write_registers(std::uint8_t address, std::uint8_t reg, const std::vector<std::uint8_t>& bytes) = 0;
+    virtual std::uint8_t read_register(std::uint8_t address, std::uint8_t reg) = 0;
+};
+
+class LinuxI2cBus final : public I2cBus {
+public:
+    explicit LinuxI2cBus(const std::string& device);  // e.g. /dev/i2c-1; throws when it cannot be opened
+    ~LinuxI2cBus() override;
+    LinuxI2cBus(const LinuxI2cBus&) = delete;
+    LinuxI2cBus& operator=(const LinuxI2cBus&) = delete;
+    void write_registers(std::uint8_t address, std::uint8_t reg, const std::vector<std::uint8_t>& bytes) override;
+    std::uint8_t read_register(std::uint8_t address, std::uint8_t reg) override;
+    int fd() const { return fd_; }
+
+private:
+    void select(std::uint8_t address);
+    std::string device_;
+    int fd_ = -1;
+    int selected_ = -1;
+};
+
+}  // namespace tritonz::hardware

@@ -1,0 +1,26 @@
+#pragma once
+// The kernel's PWM class (/sys/class/pwm/pwmchipN), e.g. the Pi's two hardware PWM channels.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "tritonz/hardware/hardware_error.hpp"
+
+namespace tritonz::hardware {
+
+class SysfsPwmChip {
+public:
+    // `chip` is a pwmchip folder. Each channel is exported if needed (the kernel creates pwmN
+    // asynchronously), set to the period at `initial_us` and enabled. Throws HardwareError.
+    SysfsPwmChip(std::string chip, const std::vector<int>& channels, std::uint16_t initial_us, double frequency_hz = 50.0);
+    void set_pulse_us(int channel, std::uint16_t us) const;
+    std::string duty_cycle_path(int channel) const;
+    const std::string& chip() const { return chip_; }
+
+private:
+    void put(const std::string& path, const std::string& value) const;
+    std::string chip_;
+};
+
+}  // namespace tritonz::hardware

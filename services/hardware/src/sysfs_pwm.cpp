@@ -1,0 +1,56 @@
+#include "tritonz/hardware/sysfs_pwm.hpp"
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+namespace tritonz::hardware {
+
+SysfsPwmChip::SysfsPwmChip(std::string chip, const std::vector<int>& channels, std::uint16_t initial_us,
+                           double frequency_hz)
+    : chip_(std::move(chip)) {
+    namespace fs = std::filesystem;
+    if (!fs::is_directory(chip_) || !fs::exists(chip_ + "/export")) {
+        throw HardwareError("PWM chip " + chip_ + " not found (is the PWM overlay enabled?)");
+    }
+    const long period_ns = std::lround(1e9 / frequency_hz);
+    for (const int c : channels) {
+        const std::string dir = chip_ + "/pwm" + std::to_string(c);
+        if (!fs::is_directory(dir)) {
+            put(chip_ + "/export", std::to_string(c));
+            // The kernel creates the folder asynchronously (udev may also fix permissions).
+            for (int i = 0; i < 100 && !fs::is_directory(dir); ++i) {
+                std::this_thread::sleep_for(std::chrono::milliseconds(10));
+            }
+            if (!fs::is_directory(dir)) {
+                throw HardwareError("PWM channel " + dir + " did not appear after export");
+            }
+        }
+        put(dir + "/period", std::to_string(period_ns));
+        set_pulse_us(c, initial_us);
+        put(dir + "/enable", "1");
+    }
+}
+
+std::string SysfsPwmChip::duty_cycle_path(int channel) const {
+    return chip_ + "/pwm" + std::to_string(channel) + "/duty_cycle";
+}
+
+void SysfsPwmChip::set_pulse_us(int channel, std::uint16_t us) const {
+    put(duty_cycle_path(channel), std::to_string(static_cast<long>(us) * 1000));
+}
+
+void SysfsPwmChip::put(const std::string& path, const std::string& value) const {
+    std::ofstream out(path);
+    out << value;
+    out.flush();
+    if (!out) {
+        throw HardwareError("cannot write '" + value + "' to " + path + ": " + std::strerror(errno));
+    }
+}
+
+}  // namespace tritonz::hardware
