@@ -10,6 +10,13 @@ endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(TRITONZ_BUILD_TESTS "Build the test suites" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer over everything we compile (Fast DDS itself is
+# Debian's, uninstrumented). tools/test.sh --sanitize builds this into build-asan/.
+option(TRITONZ_SANITIZE "Build with ASan and UBSan" OFF)
+if(TRITONZ_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)

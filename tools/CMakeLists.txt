@@ -14,6 +14,7 @@ add_executable(tritonz
   tritonz/request_verb.cpp tritonz/arm.cpp tritonz/disarm.cpp tritonz/mode.cpp tritonz/status.cpp tritonz/teleop.cpp
   tritonz/trial_surge.cpp tritonz/trial_plot.cpp)
 target_include_directories(tritonz SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
+target_compile_definitions(tritonz PRIVATE TRITONZ_VERSION="${PROJECT_VERSION}")
 target_link_libraries(tritonz PRIVATE tritonz_runtime tritonz_cli_logic
   ${OPENCV_IMGCODECS} ${OPENCV_IMGPROC} ${OPENCV_CORE} tritonz_warnings)
 

@@ -42,10 +42,14 @@ check "topic list shows QoS" grep -q "writer x1: RELIABLE TRANSIENT_LOCAL deadli
 "$CLI" topic echo sim/ground_truth --json --once --timeout 5 > "$TMP/gt0.json"
 check "echo gives ground truth" grep -q '"north_m":0' "$TMP/gt0.json"
 
-# 3. Drive it: full surge on both horizontal thrusters for 4 s, as propulsion would.
+# 3. Drive it: full surge on both horizontal thrusters for 4 s, as propulsion would. A vehicle-
+# only topic is refused from the CLI unless asked for explicitly.
+"$CLI" topic pub propulsion/thrusters '{armed: true}' --rate 20 --duration 1 2> "$TMP/vehicle_only.err"; rc=$?
+check "vehicle-only topic refused without --as-vehicle" \
+    bash -c "test $rc -eq 1 && grep -q \"'propulsion/thrusters' is written only by vehicle services\" '$TMP/vehicle_only.err'"
 "$CLI" topic pub propulsion/thrusters \
     '{armed: true, thrusters: [{name: h_port, effort: 1.0, pwm_us: 1900}, {name: h_stbd, effort: 1.0, pwm_us: 1900}]}' \
-    --rate 20 --duration 4 --quiet
+    --rate 20 --duration 4 --quiet --as-vehicle
 "$CLI" topic echo sim/ground_truth --json --once --timeout 5 > "$TMP/gt1.json"
 north=$(json_field north_m < "$TMP/gt1.json")
 surge=$(json_field surge_mps < "$TMP/gt1.json")
@@ -62,7 +66,7 @@ check "vehicle slows once outputs stop" awk -v a="$surge" -v b="$surge2" 'BEGIN 
 # 5. Disarmed outputs move nothing, whatever their efforts.
 north_before=$(json_field north_m < "$TMP/gt2.json")
 "$CLI" topic pub propulsion/thrusters '{armed: false, thrusters: [{name: h_port, effort: 1.0}, {name: h_stbd, effort: 1.0}]}' \
-    --rate 20 --duration 2 --quiet
+    --rate 20 --duration 2 --quiet --as-vehicle
 "$CLI" topic echo sim/ground_truth --json --once --timeout 5 > "$TMP/gt3.json"
 surge3=$(json_field surge_mps < "$TMP/gt3.json")
 check "disarmed outputs do not drive" awk -v a="$surge2" -v b="$surge3" 'BEGIN { exit !(b <= a) }'
@@ -74,6 +78,22 @@ check "unknown topic exits 1 with a sentence" bash -c "test $rc -eq 1 && grep -q
 check "out-of-range value is refused" bash -c "test $rc -eq 1 && grep -q 'surge: 2 is out of range' '$TMP/e2'"
 "$CLI" topic echo gateway/link --once --timeout 1 2> "$TMP/e3"; rc=$?
 check "no writer within timeout" bash -c "test $rc -eq 1 && grep -q \"no writer of 'gateway/link' seen within 1 s\" '$TMP/e3'"
+
+"$CLI" topic pub pilot/command '{surge: 0.5}' --count 5 2> "$TMP/e4"; rc=$?
+check "--count without --rate is a usage error" bash -c "test $rc -eq 1 && grep -q -- '--count and --duration go with --rate' '$TMP/e4'"
+"$CLI" topic pub pilot/command '{}' --rate nan 2> /dev/null; rc=$?
+check "--rate nan is refused as usage, exit 2" test "$rc" -eq 2
+"$CLI" topic pub pilot/command '{surge: 0.1, surge: 0.9}' 2> "$TMP/e5"; rc=$?
+check "a field given twice is refused" bash -c "test $rc -eq 1 && grep -q 'surge: given twice' '$TMP/e5'"
+"$CLI" topic pub pilot/command '{surge: 0.5, source: TOPSIDE}' --wait 0 --quiet 2> /dev/null
+"$CLI" topic pub pilot/command '{surge: 0.5, source: TOPSIDE}' --wait 0 2> "$TMP/e6" > /dev/null
+check "a pilot command with gain 0 warns" grep -q "gain 0, so it asks for no thrust" "$TMP/e6"
+"$CLI" frobnicate 2> "$TMP/e7"; rc=$?
+check "unknown verb: exit 2, named, with the verbs there are" \
+    bash -c "test $rc -eq 2 && grep -q 'frobnicate' '$TMP/e7' && grep -q 'the verbs here are: topic, arm, disarm' '$TMP/e7'"
+check "global options work after the verb, and a leading / on the topic" \
+    "$CLI" topic echo /sim/ground_truth --once --timeout 5 --vehicle "$TRITONZ_VEHICLE"
+check "--version" bash -c "'$CLI' --version | grep -q '^tritonz [0-9]'"
 
 # 7. Ctrl-C ends the simulator cleanly.
 kill -INT "${pids[0]}"

@@ -26,6 +26,16 @@ TEST(Config, ReadsValuesAndFallbacks) {
     EXPECT_NO_THROW(c.reject_unknown_keys());
 }
 
+TEST(Config, DuplicateKeysAreRejectedNotSilentlyFirstWins) {
+    EXPECT_EQ(error_of([] { ConfigSection::from_string("rate_hz: 50\nrate_hz: 10\n", "p.yaml"); }),
+              "p.yaml:2: rate_hz: given twice (first on line 1)");
+    EXPECT_EQ(error_of([] { ConfigSection::from_string("control:\n  a: 1\n  b: 2\n  a: 3\n", "p.yaml"); }),
+              "p.yaml:4: control.a: given twice (first on line 2)");
+    EXPECT_EQ(error_of([] { ConfigSection::from_string("thrusters:\n  - {name: x, name: y}\n", "p.yaml"); }),
+              "p.yaml:2: thrusters[0].name: given twice (first on line 2)");
+    EXPECT_EQ(error_of([] { ConfigSection::from_string("a: {x: 1}\nb: {x: 1}\n", "p.yaml"); }), "<no error>");
+}
+
 TEST(Config, UnknownKeyNamesFileLineAndPath) {
     const auto c = ConfigSection::from_string("a: 1\nphysics:\n  mass_kg: 11\n  mas_kg: 12\n", "veh.yaml");
     c.number("a", 0, 0, 10);

@@ -69,6 +69,7 @@ TEST(MessageCodec, UnknownFieldsAndBadValuesAreNamed) {
                 HasSubstr("hdr.seq: '-1' does not fit a unsigned 32-bit integer"));
     EXPECT_THAT(error_of([&] { apply_yaml("[1, 2]", c, "PilotCommand"); }), HasSubstr("must be a mapping"));
     EXPECT_THAT(error_of([&] { apply_yaml("{surge: [1}", c, "PilotCommand"); }), HasSubstr("not valid YAML"));
+    EXPECT_EQ(error_of([&] { apply_yaml("{surge: 0.1, surge: 0.9}", c, "PilotCommand"); }), "surge: given twice");
 }
 
 TEST(MessageCodec, BoundsOnStringsAndSequences) {

@@ -32,8 +32,8 @@ using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
 // The echo's topics: the same types and QoS classes as pilot/command and propulsion/thrusters.
-constexpr TopicSpec<msg::PilotCommand, msg::PilotCommandPubSubType> kEchoIn{"bench/command", QosClass::Command};
-constexpr TopicSpec<msg::ThrusterOutputs, msg::ThrusterOutputsPubSubType> kEchoOut{"bench/outputs", QosClass::Telemetry};
+constexpr TopicSpec<msg::PilotCommand, msg::PilotCommandPubSubType> kEchoIn{"bench/command", QosClass::Command, Writers::Pilot};
+constexpr TopicSpec<msg::ThrusterOutputs, msg::ThrusterOutputsPubSubType> kEchoOut{"bench/outputs", QosClass::Telemetry, Writers::Vehicle};
 
 DdsOptions bench_options(const std::string& vehicle) {
     DdsOptions o = DdsOptions::from_environment();

@@ -8,7 +8,8 @@
 namespace tritonz::cli {
 
 const AnyTopic* topic_or_explain(Context& ctx, const std::string& name) {
-    if (const AnyTopic* t = find_topic(name)) {
+    // ROS 2 habit: "/pilot/command" names the same topic.
+    if (const AnyTopic* t = find_topic(!name.empty() && name.front() == '/' ? name.substr(1) : name)) {
         return t;
     }
     std::string known;
@@ -37,10 +38,14 @@ int main(int argc, char** argv) {
 
     CLI::App app{"tritonz: topside tools for the TritonZ ROV data space"};
     app.require_subcommand(1);
+    app.set_version_flag("--version", std::string("tritonz ") + TRITONZ_VERSION);
     tritonz::add_dds_options(app, ctx.dds);
+    // Global options may come after the verb too (`tritonz topic list --vehicle rov2`).
+    app.fallthrough();
 
     auto* topic = app.add_subcommand("topic", "inspect and drive DDS topics");
     topic->require_subcommand(1);
+    topic->fallthrough();
     tritonz::cli::add_topic_list(*topic, ctx);
     tritonz::cli::add_topic_echo(*topic, ctx);
     tritonz::cli::add_topic_hz(*topic, ctx);
@@ -54,8 +59,33 @@ int main(int argc, char** argv) {
 
     try {
         app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
+    } catch (const CLI::CallForHelp& e) {
         return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::RequiredError& e) {
+        // A missing or unknown verb: name it and the verbs there are, at the level it was given.
+        const CLI::App* level = &app;
+        while (!level->get_subcommands().empty()) {
+            level = level->get_subcommands().front();
+        }
+        if (level->get_subcommands({}).empty()) {
+            app.exit(e);
+            return 2;
+        }
+        std::string verbs;
+        for (const auto* sub : level->get_subcommands({})) {
+            verbs += (verbs.empty() ? "" : ", ") + sub->get_name();
+        }
+        const auto rest = app.remaining();
+        std::cerr << "tritonz: " << (rest.empty() ? std::string("a verb is needed") : "unknown verb '" + rest.front() + "'")
+                  << "; the verbs here are: " << verbs << "\n";
+        return 2;
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return 2;  // usage errors exit 2, as every TritonZ program
     } catch (const tritonz::ValueError& e) {
         return tritonz::cli::fail(ctx, e.what());
     } catch (const std::exception& e) {

@@ -38,6 +38,7 @@ int run_hz(Context& ctx, const HzOptions& o) {
     });
 
     const TimePoint start = clock.now();
+    bool measured = false;
     while (!ctx.shutdown->wait_for(std::chrono::seconds(1))) {
         const double elapsed = to_seconds(clock.now() - start);
         std::lock_guard lock(mutex);
@@ -48,6 +49,7 @@ int run_hz(Context& ctx, const HzOptions& o) {
             }
             std::cout << "waiting for samples of " << o.topic << " (" << total << " so far)\n";
         } else {
+            measured = true;
             std::vector<double> gaps;
             for (std::size_t i = 1; i < arrivals.size(); ++i) {
                 gaps.push_back(to_seconds(arrivals[i] - arrivals[i - 1]));
@@ -70,6 +72,10 @@ int run_hz(Context& ctx, const HzOptions& o) {
         if (o.duration_s > 0 && elapsed >= o.duration_s) {
             break;
         }
+    }
+    // Scripts must be able to tell "no samples" from a rate.
+    if (!measured) {
+        return fail(ctx, "no rate measured for '" + o.topic + "': " + std::to_string(total) + " samples");
     }
     return 0;
 }

@@ -40,7 +40,7 @@ int run_list(Context& ctx, double wait_s, bool verbose) {
         }
     }
     if (shown == 0) {
-        std::cout << "no topics seen on domain " << ctx.dds.domain << " within " << wait_s << " s\n";
+        return fail(ctx, "no topics seen on domain " + std::to_string(ctx.dds.domain) + " within " + fmt::format("{}", wait_s) + " s");
     }
     return 0;
 }

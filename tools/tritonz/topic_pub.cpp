@@ -1,12 +1,27 @@
 // tritonz topic pub TOPIC VALUES: publishes one sample, or a stream at --rate.
 
+#include <cmath>
 #include <iostream>
 
 #include "context.hpp"
+#include "tritonz/runtime/message_codec.hpp"
 
 namespace tritonz::cli {
 
 namespace {
+
+// CLI11's Range lets NaN through (every comparison with NaN is false).
+std::string finite_number(const std::string& text) {
+    try {
+        std::size_t used = 0;
+        const double v = std::stod(text, &used);
+        if (used == text.size() && std::isfinite(v)) {
+            return "";
+        }
+    } catch (const std::exception&) {
+    }
+    return "'" + text + "' is not a finite number";
+}
 
 struct PubOptions {
     std::string topic;
@@ -16,6 +31,7 @@ struct PubOptions {
     double duration_s = 0;
     double wait_s = 2.0;
     bool unchecked = false;
+    bool as_vehicle = false;
     bool quiet = false;
     long strength = -1;
 };
@@ -25,8 +41,28 @@ int run_pub(Context& ctx, const PubOptions& o) {
     if (topic == nullptr) {
         return 1;
     }
-    // Values are checked before DDS starts, so a typo costs no discovery time.
+    // Until DDS Security enforces who may write what, the CLI is the guard: a vehicle-only topic
+    // written from here would drive the thrusters around propulsion, or fool the pilot.
+    if (topic->writers() == Writers::Vehicle) {
+        if (!o.as_vehicle) {
+            return fail(ctx, "'" + o.topic + "' is written only by vehicle services; a sample from here would " +
+                                 "act on the vehicle around them. Give --as-vehicle to publish it anyway (tests, fault injection)");
+        }
+        std::cerr << "tritonz: warning: publishing vehicle-only topic '" << o.topic
+                  << "' (--as-vehicle): readers will take it for the vehicle's own\n";
+    }
+    // Values and options are checked before DDS starts, so a typo costs no discovery time.
+    if (o.rate_hz <= 0 && (o.count > 0 || o.duration_s > 0)) {
+        return fail(ctx, "--count and --duration go with --rate: without it one sample is sent");
+    }
     topic->render_values(o.values, !o.unchecked);
+    if (topic->name() == topics::pilot_command.name && !o.quiet) {
+        msg::PilotCommand c;
+        apply_yaml(o.values, c, topic->type_name(), false);
+        if (c.gain() == 0.0f && (c.surge() != 0.0f || c.sway() != 0.0f || c.heave() != 0.0f || c.yaw() != 0.0f)) {
+            std::cerr << "tritonz: warning: this pilot command has gain 0, so it asks for no thrust; add 'gain: 1'\n";
+        }
+    }
     WriterOptions wopts;
     if (o.strength >= 0) {
         wopts.ownership_strength = static_cast<std::uint32_t>(o.strength);
@@ -94,6 +130,7 @@ void add_topic_pub(CLI::App& topic, Context& ctx) {
     cmd->add_option("topic", o->topic, "topic name")->required();
     cmd->add_option("values", o->values, "fields to set, as YAML: '{surge: 0.5, source: TOPSIDE}'; unset fields are 0");
     cmd->add_option("--rate", o->rate_hz, "publish repeatedly at this rate (Hz) until Ctrl-C, --count or --duration")
+        ->check(CLI::Validator([](std::string& v) { return finite_number(v); }, "FINITE"))
         ->check(CLI::Range(0.01, 10000.0));
     cmd->add_option("--count", o->count, "with --rate: stop after this many samples")->check(CLI::PositiveNumber);
     cmd->add_option("--duration", o->duration_s, "with --rate: stop after this many seconds")->check(CLI::PositiveNumber);
@@ -102,6 +139,8 @@ void add_topic_pub(CLI::App& topic, Context& ctx) {
     cmd->add_option("--strength", o->strength, "ownership strength of this writer (command topics)")
         ->check(CLI::Range(0L, 2147483647L));
     cmd->add_flag("--unchecked", o->unchecked, "send out-of-range values as given (fault injection)");
+    cmd->add_flag("--as-vehicle", o->as_vehicle,
+                  "allow a topic only vehicle services write (thrusters, status, telemetry): tests and fault injection");
     cmd->add_flag("--quiet", o->quiet, "print nothing but errors");
     cmd->callback([&ctx, o] { ctx.exit_code = run_pub(ctx, *o); });
 }

@@ -1,5 +1,7 @@
 #include "tritonz/common/config.hpp"
 
+#include "tritonz/common/yaml_strict.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -41,6 +43,10 @@ ConfigSection ConfigSection::from_string(const std::string& text, const std::str
     }
     if (!shared->root.IsMap()) {
         throw ConfigError(origin + ":1: the top level must be a mapping of keys to values");
+    }
+    if (const auto d = find_duplicate_key(shared->root)) {
+        throw ConfigError(origin + ":" + std::to_string(d->second_line) + ": " + d->path + ": given twice (first on line " +
+                          std::to_string(d->first_line) + ")");
     }
     YAML::Node root = shared->root;
     return ConfigSection(std::move(shared), root, "");

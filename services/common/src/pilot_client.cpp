@@ -141,7 +141,7 @@ RequestResult PilotClient::request(msg::ArmAction action, msg::VehicleMode mode,
     req.source(source_);
     req.requester(requester_);
     static thread_local std::mt19937 rng{std::random_device{}()};
-    const std::uint32_t id = rng() | 1u;  // never 0, the "no request yet" value
+    const auto id = static_cast<std::uint32_t>(rng() | 1u);  // never 0, the "no request yet" value
     req.request_id(id);
     arm_writer_.publish(req);
     if (!view_.wait_status([id](const msg::PropulsionStatus& s) { return s.last_request_id() == id; }, left(),

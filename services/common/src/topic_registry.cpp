@@ -16,6 +16,7 @@ public:
     std::string_view name() const override { return spec_.name; }
     std::string type_name() const override { return type_name_; }
     QosClass qos() const override { return spec_.qos; }
+    Writers writers() const override { return spec_.writers; }
 
     std::unique_ptr<AnySubscription> subscribe(Participant& p, SampleFormat format, OnSample cb) const override {
         struct Sub final : AnySubscription {

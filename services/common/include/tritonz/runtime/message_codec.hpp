@@ -17,6 +17,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "tritonz/common/yaml_strict.hpp"
 #include "tritonz/runtime/message_fields.hpp"
 
 namespace tritonz {
@@ -327,6 +328,9 @@ template <class T> void apply_yaml(const std::string& text, T& sample, const std
     }
     if (!node.IsMap()) {
         throw ValueError("values must be a mapping such as '{surge: 0.5}'");
+    }
+    if (const auto d = find_duplicate_key(node)) {
+        throw ValueError(d->path + ": given twice");
     }
     codec_detail::YamlReader reader{node, "", check_ranges, {}};
     visit_fields(reader, sample);

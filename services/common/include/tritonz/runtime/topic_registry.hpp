@@ -37,6 +37,7 @@ public:
     virtual std::string_view name() const = 0;
     virtual std::string type_name() const = 0;
     virtual QosClass qos() const = 0;
+    virtual Writers writers() const = 0;
     virtual std::unique_ptr<AnySubscription> subscribe(Participant& p, SampleFormat format, OnSample cb) const = 0;
     // `values` is YAML applied over a default sample; throws ValueError naming the bad field.
     virtual std::unique_ptr<AnyPublication> publication(Participant& p, const std::string& values, bool check_ranges,

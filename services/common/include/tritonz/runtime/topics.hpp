@@ -20,40 +20,43 @@ enum class QosClass { Command, Request, State, Telemetry, Video, Health };
 
 std::string_view profile_stem(QosClass c);
 
+// Who writes a topic: vehicle services only (outputs, status, telemetry: a sample from anyone
+// else would drive or fool the vehicle around its services), or pilot tools (commands, requests).
+enum class Writers { Vehicle, Pilot };
+
 template <class T, class TypeSupportT>
 struct TopicSpec {
     using Type = T;
     using Support = TypeSupportT;
     std::string_view name;
     QosClass qos;
+    Writers writers;
 };
 
-// The one list of topics: X(constant, "name", IDL type, QoS class). Everything else (the
+// The one list of topics: X(constant, "name", IDL type, QoS class, writers). Everything else (the
 // constants below, the CLI's registry, the tests over every topic) is derived from it.
-#define TRITONZ_TOPIC_LIST(X)                                                          \
-    X(pilot_command, "pilot/command", PilotCommand, Command)                           \
-    X(propulsion_arm, "propulsion/arm", ArmRequest, Request)                           \
-    X(propulsion_thrusters, "propulsion/thrusters", ThrusterOutputs, Telemetry)        \
-    X(propulsion_status, "propulsion/status", PropulsionStatus, State)                 \
-    X(manipulation_command, "manipulation/command", GripperCommand, Command)           \
-    X(manipulation_state, "manipulation/state", GripperState, Telemetry)               \
-    X(sensing_environment, "sensing/environment", Environment, Telemetry)              \
-    X(sensing_battery, "sensing/battery", Battery, Telemetry)                          \
-    X(sensing_leak, "sensing/leak", Leak, State)                                       \
-    X(video_frame, "video/frame", VideoFrame, Video)                                   \
-    X(video_detections, "video/detections", Detections, Telemetry)                     \
-    X(gateway_link, "gateway/link", LinkStatus, Telemetry)                             \
-    X(system_health, "system/health", Health, Health)                                  \
-    X(sim_ground_truth, "sim/ground_truth", VehicleState, Telemetry)                   \
-    X(sim_control, "sim/control", SimControl, Request)
+#define TRITONZ_TOPIC_LIST(X)                                                               \
+    X(pilot_command, "pilot/command", PilotCommand, Command, Pilot)                         \
+    X(propulsion_arm, "propulsion/arm", ArmRequest, Request, Pilot)                         \
+    X(propulsion_thrusters, "propulsion/thrusters", ThrusterOutputs, Telemetry, Vehicle)    \
+    X(propulsion_status, "propulsion/status", PropulsionStatus, State, Vehicle)             \
+    X(manipulation_command, "manipulation/command", GripperCommand, Command, Pilot)         \
+    X(manipulation_state, "manipulation/state", GripperState, Telemetry, Vehicle)           \
+    X(sensing_environment, "sensing/environment", Environment, Telemetry, Vehicle)          \
+    X(sensing_battery, "sensing/battery", Battery, Telemetry, Vehicle)                      \
+    X(sensing_leak, "sensing/leak", Leak, State, Vehicle)                                   \
+    X(video_frame, "video/frame", VideoFrame, Video, Vehicle)                               \
+    X(video_detections, "video/detections", Detections, Telemetry, Vehicle)                 \
+    X(gateway_link, "gateway/link", LinkStatus, Telemetry, Vehicle)                         \
+    X(system_health, "system/health", Health, Health, Vehicle)                              \
+    X(sim_ground_truth, "sim/ground_truth", VehicleState, Telemetry, Vehicle)               \
+    X(sim_control, "sim/control", SimControl, Request, Pilot)
 
 namespace topics {
-#define TRITONZ_DECLARE_TOPIC(id, topic_name, type, qos) \
-    inline constexpr TopicSpec<::tritonz::msg::type, ::tritonz::msg::type##PubSubType> id{topic_name, QosClass::qos};
+#define TRITONZ_DECLARE_TOPIC(id, topic_name, type, qos, writers) \
+    inline constexpr TopicSpec<::tritonz::msg::type, ::tritonz::msg::type##PubSubType> id{topic_name, QosClass::qos, Writers::writers};
 TRITONZ_TOPIC_LIST(TRITONZ_DECLARE_TOPIC)
 #undef TRITONZ_DECLARE_TOPIC
 }  // namespace topics
-
-
 
 }  // namespace tritonz
