@@ -48,6 +48,10 @@ add_test(NAME system_propulsion_loop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sy
   ${CMAKE_BINARY_DIR} ${TRITONZ_DEPLOY_DIR})
 set_tests_properties(system_propulsion_loop PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=31" TIMEOUT 180)
 
+add_test(NAME system_duplicate_service COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/duplicate_service_test.sh
+  ${CMAKE_BINARY_DIR})
+set_tests_properties(system_duplicate_service PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=33" TIMEOUT 120)
+
 # The benchmark runs end to end (figures are read from its output, not asserted here: exit 3
 # means it ran but this machine missed a target, which is a finding, not a broken build).
 add_test(NAME bench_smoke COMMAND bash -c "\"$0\" command --samples 100 --startups 2; rc=$?; test $rc -eq 0 -o $rc -eq 3"

@@ -119,7 +119,7 @@ s=$(status)
 check "trial disarms at the end" grep -q '"armed":false' <<< "$s"
 
 "$CLI" status --once --json > "$TMP/status.json"
-check "status shows both services alive and OK" bash -c "grep -q '{\"service\":\"propulsion\",\"lost\":false,\"sample\":{[^}]*}[^}]*\"state\":\"HEALTH_OK\"' '$TMP/status.json' && grep -q '{\"service\":\"simulator\",\"lost\":false,\"sample\":{[^}]*}[^}]*\"state\":\"HEALTH_OK\"' '$TMP/status.json'"
+check "status shows both services alive and OK" bash -c "grep -q '{\"service\":\"propulsion\",\"lost\":false,\"processes\":1,\"sample\":{[^}]*}[^}]*\"state\":\"HEALTH_OK\"' '$TMP/status.json' && grep -q '{\"service\":\"simulator\",\"lost\":false,\"processes\":1,\"sample\":{[^}]*}[^}]*\"state\":\"HEALTH_OK\"' '$TMP/status.json'"
 check "the trial's arm cleared the last safety event" grep -q '"last_event":{"stamp_ns":0,' "$TMP/status.json"
 "$CLI" mode depth-hold 2> "$TMP/mode.err"; rc=$?
 check "depth hold is refused with the reason" bash -c "test $rc -eq 1 && grep -q 'mode refused: depth hold needs a depth sensor' '$TMP/mode.err'"

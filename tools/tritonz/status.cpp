@@ -6,6 +6,7 @@
 
 #include <ctime>
 #include <iostream>
+#include <algorithm>
 #include <map>
 
 #include "context.hpp"
@@ -23,7 +24,11 @@ constexpr Duration kStaleAfter = std::chrono::milliseconds(1500);
 struct HealthRow {
     msg::Health health;
     bool lost = false;
+    int processes = 1;  // more than one: the same service runs twice on this vehicle
 };
+
+// Health comes at 1 Hz; a process heard within this long still counts as running.
+constexpr auto kProcessWindow = std::chrono::seconds(3);
 
 class HealthBoard {
 public:
@@ -45,6 +50,7 @@ public:
                 auto& e = entries_[h.service().to_string()];
                 e.row.health = h;
                 e.row.lost = false;
+                e.seen[{h.host().to_string(), h.pid()}] = std::chrono::steady_clock::now();
                 e.writer = meta.writer;
                 e.instance = meta.instance;
             },
@@ -54,8 +60,11 @@ public:
     std::map<std::string, HealthRow> rows() const {
         std::lock_guard lock(mutex_);
         std::map<std::string, HealthRow> out;
+        const auto now = std::chrono::steady_clock::now();
         for (const auto& [name, e] : entries_) {
             out[name] = e.row;
+            out[name].processes = static_cast<int>(std::count_if(
+                e.seen.begin(), e.seen.end(), [&](const auto& kv) { return now - kv.second < kProcessWindow; }));
         }
         return out;
     }
@@ -65,6 +74,7 @@ private:
         HealthRow row;
         EntityId writer;
         EntityId instance;
+        std::map<std::pair<std::string, std::uint32_t>, std::chrono::steady_clock::time_point> seen;  // (host, pid)
     };
     // Alive again shows through the next sample; here only losses matter.
     template <class Pred> void mark_lost(Pred pred) {
@@ -147,9 +157,11 @@ std::string render_text(const Context& ctx, const Snapshot& snap) {
     }
     for (const auto& [name, row] : snap.health) {
         const auto& h = row.health;
-        out += fmt::format("  {:<12} {:<9} {:<40} cpu {:5.1f}%  rss {:5.1f} MB  pid {}\n", name,
-                           row.lost ? "LOST" : msg::enum_short_name(h.state()),
-                           row.lost ? "silent: process gone or unreachable" : h.detail().to_string(), h.cpu_pct(),
+        const std::string state = row.processes > 1 ? "DUPLICATE" : row.lost ? "LOST" : msg::enum_short_name(h.state());
+        const std::string detail = row.processes > 1 ? fmt::format("{} processes of this service on one vehicle!", row.processes)
+                                   : row.lost        ? "silent: process gone or unreachable"
+                                                     : h.detail().to_string();
+        out += fmt::format("  {:<12} {:<9} {:<40} cpu {:5.1f}%  rss {:5.1f} MB  pid {}\n", name, state, detail, h.cpu_pct(),
                            static_cast<double>(h.rss_bytes()) / 1e6, h.pid());
     }
     return out;
@@ -170,9 +182,9 @@ std::string render_json(const Context& ctx, const Snapshot& snap) {
     out += ",\"health\":[";
     bool first = true;
     for (const auto& [name, row] : snap.health) {
-        out += (first ? "" : ",") + fmt::format("{{\"service\":\"{}\",\"lost\":{},\"sample\":{}}}",
+        out += (first ? "" : ",") + fmt::format("{{\"service\":\"{}\",\"lost\":{},\"processes\":{},\"sample\":{}}}",
                                                 codec_detail::json_escape(name), row.lost ? "true" : "false",
-                                                to_json(row.health));
+                                                row.processes, to_json(row.health));
         first = false;
     }
     return out + "]}";

@@ -2,18 +2,31 @@
 
 #include <unistd.h>
 
+#include <tuple>
+
 #include "tritonz/common/process_stats.hpp"
 
 namespace tritonz {
 
+std::string DuplicateService::describe() const {
+    return "another " + service + " (pid " + std::to_string(pid) + " on " + host + ") serves this vehicle";
+}
+
+bool yields_to(const msg::Health& self, const msg::Health& other) {
+    return std::tuple(self.started_ns(), self.host().to_string(), self.pid()) >
+           std::tuple(other.started_ns(), other.host().to_string(), other.pid());
+}
+
 HealthReporter::HealthReporter(Participant& participant, std::string service, Duration period)
-    : writer_(participant.make_writer(topics::system_health)), period_(period) {
+    : period_(period), writer_(participant.make_writer(topics::system_health)) {
     sample_.service(service);  // the IDL bound (fixed_string) truncates
     sample_.state(msg::HEALTH_STARTING);
     sample_.pid(static_cast<std::uint32_t>(getpid()));
     char host[64] = {};
     gethostname(host, sizeof(host) - 1);
     sample_.host(host);
+    sample_.started_ns(static_cast<std::uint64_t>(realtime_ns()));
+    identity_ = sample_;
     {
         std::lock_guard lock(mutex_);
         publish_locked();
@@ -21,7 +34,13 @@ HealthReporter::HealthReporter(Participant& participant, std::string service, Du
     thread_ = std::thread([this] { run(); });
 }
 
+void HealthReporter::watch_for_duplicates(Participant& participant, OnDuplicate on_duplicate) {
+    on_duplicate_ = std::move(on_duplicate);
+    peers_ = participant.make_reader(topics::system_health, [this](const msg::Health& h) { on_peer(h); });
+}
+
 HealthReporter::~HealthReporter() {
+    peers_.reset();  // no peer callback from here on
     {
         std::lock_guard lock(mutex_);
         stop_ = true;
@@ -31,6 +50,23 @@ HealthReporter::~HealthReporter() {
     }
     cv_.notify_all();
     thread_.join();
+}
+
+void HealthReporter::on_peer(const msg::Health& h) {
+    if (h.service() != identity_.service() || (h.pid() == identity_.pid() && h.host() == identity_.host()) ||
+        h.state() == msg::HEALTH_STOPPING) {
+        return;
+    }
+    {
+        std::lock_guard lock(peers_mutex_);
+        if (!duplicates_told_.insert({h.host().to_string(), h.pid()}).second) {
+            return;
+        }
+    }
+    const DuplicateService d{identity_.service().to_string(), h.host().to_string(), h.pid(), yields_to(identity_, h)};
+    if (on_duplicate_) {
+        on_duplicate_(d);
+    }
 }
 
 void HealthReporter::set(msg::HealthState state, const std::string& detail) {

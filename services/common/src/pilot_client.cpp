@@ -23,11 +23,12 @@ std::string source_name(msg::PilotSource source) { return msg::enum_short_name(s
 // ---- PropulsionView ----
 
 PropulsionView::PropulsionView(Participant& p) {
-    status_reader_ = p.make_reader(topics::propulsion_status, [this](const msg::PropulsionStatus& s) {
+    status_reader_ = p.make_reader(topics::propulsion_status, [this](const msg::PropulsionStatus& s, const SampleMeta& meta) {
         {
             std::lock_guard lock(mutex_);
             status_ = s;
             status_at_ = std::chrono::steady_clock::now();
+            by_writer_[meta.writer] = {s, status_at_};
         }
         cv_.notify_all();
     });
@@ -77,6 +78,47 @@ bool PropulsionView::wait_status(const std::function<bool(const msg::PropulsionS
         cv_.wait_until(lock, std::min(deadline, now + std::chrono::milliseconds(50)));
     }
     return true;
+}
+
+namespace {
+// Status comes at 10 Hz: a writer silent for a second is gone (or frozen), not a voter.
+constexpr auto kLiveStatus = std::chrono::seconds(1);
+}  // namespace
+
+std::vector<msg::PropulsionStatus> PropulsionView::live_statuses() const {
+    std::lock_guard lock(mutex_);
+    std::vector<msg::PropulsionStatus> out;
+    const auto now = std::chrono::steady_clock::now();
+    for (const auto& [writer, entry] : by_writer_) {
+        if (now - entry.second < kLiveStatus) {
+            out.push_back(entry.first);
+        }
+    }
+    return out;
+}
+
+bool PropulsionView::wait_every_status(const std::function<bool(const msg::PropulsionStatus&)>& pred, int writers,
+                                       Duration timeout, const ShutdownSignal* shutdown) const {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    std::unique_lock lock(mutex_);
+    for (;;) {
+        const auto now = std::chrono::steady_clock::now();
+        int live = 0;
+        bool all = true;
+        for (const auto& [writer, entry] : by_writer_) {
+            if (now - entry.second < kLiveStatus) {
+                ++live;
+                all = all && pred(entry.first);
+            }
+        }
+        if (live >= writers && all) {
+            return true;
+        }
+        if ((shutdown != nullptr && shutdown->requested()) || now >= deadline) {
+            return false;
+        }
+        cv_.wait_until(lock, std::min(deadline, now + std::chrono::milliseconds(50)));
+    }
 }
 
 // ---- PilotClient ----
@@ -143,15 +185,29 @@ RequestResult PilotClient::request(msg::ArmAction action, msg::VehicleMode mode,
     static thread_local std::mt19937 rng{std::random_device{}()};
     const auto id = static_cast<std::uint32_t>(rng() | 1u);  // never 0, the "no request yet" value
     req.request_id(id);
+    // Every matched propulsion gets it (reliable) and must answer: a second one on the vehicle
+    // is a fault that no request may paper over.
+    const int propulsions = std::max(1, arm_writer_.matched_readers());
     arm_writer_.publish(req);
-    if (!view_.wait_status([id](const msg::PropulsionStatus& s) { return s.last_request_id() == id; }, left(),
-                           shutdown)) {
+    const auto answered = [id](const msg::PropulsionStatus& s) { return s.last_request_id() == id; };
+    if (!view_.wait_every_status(answered, propulsions, left(), shutdown)) {
         if (shutdown != nullptr && shutdown->requested()) {
             return {Outcome::Cancelled, "cancelled"};
         }
-        return {Outcome::NoAnswer, "propulsion did not answer the request within the timeout"};
+        return {Outcome::NoAnswer, propulsions > 1 ? "not every one of the " + std::to_string(propulsions) +
+                                                         " propulsion services on this vehicle answered within the timeout"
+                                                   : "propulsion did not answer the request within the timeout"};
     }
-    const auto s = *view_.status();
+    const auto all = view_.live_statuses();
+    if (all.size() > 1) {
+        int armed = 0;
+        for (const auto& st : all) {
+            armed += st.armed() ? 1 : 0;
+        }
+        return {Outcome::Conflict, std::to_string(all.size()) + " propulsion services answer for this vehicle (" +
+                                       std::to_string(armed) + " armed); there must be one: stop the extra one"};
+    }
+    const auto s = all.empty() ? *view_.status() : all.front();
     const bool done = action == msg::ARM_ACTION_SET_MODE ? s.mode() == mode && s.last_refusal().size() == 0
                                                          : s.armed() == (action == msg::ARM_ACTION_ARM);
     if (done) {

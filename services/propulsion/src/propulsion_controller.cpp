@@ -87,6 +87,8 @@ std::optional<std::string> PropulsionController::arm(TimePoint now) {
     std::optional<std::string> refusal;
     if (output_fault_) {
         refusal = "thruster output failed: " + *output_fault_;
+    } else if (arming_blocked_) {
+        refusal = *arming_blocked_;
     } else if (!last_input_ || now - last_input_time_ > params_.pilot_timeout) {
         refusal = "no live pilot input: start a pilot source (tritonz teleop) first";
     } else if (status_.failsafe_active) {
@@ -128,6 +130,12 @@ std::optional<std::string> PropulsionController::request_mode(Mode mode) {
     status_.mode = mode;
     status_.last_refusal.clear();
     return std::nullopt;
+}
+
+void PropulsionController::safety_disarm(FailsafeReason reason, std::string detail, TimePoint now) {
+    const bool was_armed = status_.armed;
+    disarm();
+    record_event(now, reason, was_armed, std::move(detail));
 }
 
 void PropulsionController::on_output_fault(const std::string& what, TimePoint now) {

@@ -10,6 +10,9 @@ namespace tritonz::propulsion {
 namespace {
 
 constexpr Duration kStatusPeriod = std::chrono::milliseconds(100);  // status at least at 10 Hz
+// A propulsion that yields to an older one stays, disarmed and in error, long enough for the other
+// and for `tritonz status` to see it (health is 1 Hz), then exits.
+constexpr Duration kYieldLinger = std::chrono::seconds(2);
 
 // The logic's enums mirror the IDL's value for value; a change on either side fails here.
 using std::pair;
@@ -21,7 +24,8 @@ constexpr std::array kReasons{pair{FailsafeReason::None, msg::FAILSAFE_NONE},
                               pair{FailsafeReason::Leak, msg::FAILSAFE_LEAK},
                               pair{FailsafeReason::LowBattery, msg::FAILSAFE_LOW_BATTERY},
                               pair{FailsafeReason::OverTemperature, msg::FAILSAFE_OVER_TEMPERATURE},
-                              pair{FailsafeReason::OutputFault, msg::FAILSAFE_OUTPUT_FAULT}};
+                              pair{FailsafeReason::OutputFault, msg::FAILSAFE_OUTPUT_FAULT},
+                              pair{FailsafeReason::DuplicateService, msg::FAILSAFE_DUPLICATE_SERVICE}};
 constexpr std::array kModes{pair{Mode::Manual, msg::VEHICLE_MODE_MANUAL}, pair{Mode::DepthHold, msg::VEHICLE_MODE_DEPTH_HOLD},
                             pair{Mode::HeadingHold, msg::VEHICLE_MODE_HEADING_HOLD}};
 constexpr std::array kDofs{pair{DofIndex::Surge, msg::DOF_SURGE}, pair{DofIndex::Sway, msg::DOF_SWAY},
@@ -52,6 +56,7 @@ PropulsionNode::PropulsionNode(Participant& participant, const Frame& frame, Pro
     }
     status_msg_.backend(output.name());
     // Readers last: their callbacks use everything above.
+    health_.watch_for_duplicates(participant, [this](const DuplicateService& d) { on_duplicate(d); });
     command_reader_ = participant.make_reader(topics::pilot_command,
                                               [this](const msg::PilotCommand& c) { on_command(c); });
     arm_reader_ = participant.make_reader(topics::propulsion_arm,
@@ -76,6 +81,24 @@ void PropulsionNode::on_command(const msg::PilotCommand& cmd) {
         return;
     }
     cycle_locked(now);
+}
+
+void PropulsionNode::on_duplicate(const DuplicateService& d) {
+    std::lock_guard lock(mutex_);
+    const TimePoint now = clock_.now();
+    if (d.yields) {
+        // Two propulsions fighting over one vehicle's thrusters: this one came second, so it goes.
+        spdlog::error("{}; this one started later and stops", d.describe());
+        yield_reason_ = d.describe() + "; this one started later and stopped";
+        yield_at_ = now;
+        controller_.block_arming("this propulsion is stopping: " + d.describe());
+        health_.set(msg::HEALTH_ERROR, "duplicate: " + d.describe() + "; stopping");
+    } else {
+        spdlog::error("{}: disarmed; the newer one stops by itself", d.describe());
+    }
+    controller_.safety_disarm(FailsafeReason::DuplicateService, "second propulsion (pid " + std::to_string(d.pid) + ")", now);
+    cycle_locked(now);
+    publish_status_locked(now, true);
 }
 
 void PropulsionNode::on_arm(const msg::ArmRequest& req) {
@@ -171,6 +194,9 @@ void PropulsionNode::run(const ShutdownSignal& shutdown) {
     while (!shutdown.requested()) {
         {
             std::lock_guard lock(mutex_);
+            if (!yield_reason_.empty() && clock_.now() - yield_at_ > kYieldLinger) {
+                break;
+            }
             cycle_locked(clock_.now());
             const bool armed = controller_.status().armed;
             if (armed != last_armed && !output_failed_) {
@@ -185,6 +211,9 @@ void PropulsionNode::run(const ShutdownSignal& shutdown) {
     cycle_locked(clock_.now());
     publish_status_locked(clock_.now(), true);
     spdlog::info("disarmed for shutdown; all thrusters neutral");
+    if (!yield_reason_.empty()) {
+        throw std::runtime_error(yield_reason_);
+    }
 }
 
 }  // namespace tritonz::propulsion

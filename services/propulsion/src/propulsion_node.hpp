@@ -22,6 +22,7 @@ public:
 private:
     void on_command(const msg::PilotCommand& cmd);
     void on_arm(const msg::ArmRequest& req);
+    void on_duplicate(const DuplicateService& d);
     void cycle_locked(TimePoint now);  // update, write the hardware, publish
     void publish_status_locked(TimePoint now, bool force);
 
@@ -37,6 +38,8 @@ private:
     Status last_status_;
     TimePoint last_status_publish_{0};
     bool output_failed_ = false;  // stop writing to hardware that threw
+    std::string yield_reason_;    // set when a second propulsion older than this one is found
+    TimePoint yield_at_{0};
     // Writers next.
     HealthReporter health_;
     Writer<msg::ThrusterOutputs> outputs_writer_;

@@ -13,6 +13,15 @@ SimulatorNode::SimulatorNode(Participant& participant, Simulator& simulator, Clo
       efforts_(simulator.config().frame.thrusters.size(), 0.0),
       health_(participant, "simulator"),
       state_writer_(participant.make_writer(topics::sim_ground_truth)) {
+    health_.watch_for_duplicates(participant, [this](const DuplicateService& d) {
+        // Two simulators would interleave two worlds on sim/ground_truth.
+        spdlog::error("{}{}", d.describe(), d.yields ? "; this one started later and stops" : "; the newer one stops");
+        if (d.yields) {
+            health_.set(msg::HEALTH_ERROR, "duplicate: " + d.describe() + "; stopping");
+            std::lock_guard lock(mutex_);
+            yield_reason_ = d.describe() + "; this one started later and stopped";
+        }
+    });
     outputs_reader_ = participant.make_reader(
         topics::propulsion_thrusters, [this](const msg::ThrusterOutputs& o) { on_outputs(o); });
     control_reader_ = participant.make_reader(
@@ -83,6 +92,16 @@ void SimulatorNode::run(const ShutdownSignal& shutdown, double duration_s) {
 
     msg::VehicleState out;
     while (!shutdown.requested()) {
+        std::string yielding;
+        {
+            std::lock_guard lock(mutex_);
+            yielding = yield_reason_;
+        }
+        if (!yielding.empty()) {
+            // No more ground truth from this world; stay visible in health a moment, then go.
+            shutdown.wait_for(std::chrono::seconds(2));
+            throw std::runtime_error(yielding);
+        }
         const TimePoint now = clock_.now();
         if (duration_s > 0 && to_seconds(now - start) >= duration_s) {
             break;

@@ -1,9 +1,16 @@
 #pragma once
 // Publishes system/health for one service at a fixed period. The health writer's liveliness
 // (deploy/profiles) lets readers see a dead process within about a second, even after kill -9.
+//
+// It also watches system/health for its own service name from another process on the same
+// vehicle: two propulsions (or two simulators) on one vehicle is never right. Of the two, the one
+// that started later yields (on_duplicate with yields = true: the service stops with an error);
+// the older one is told too (yields = false: it goes to its safe state and says so, loudly).
 
 #include <condition_variable>
+#include <functional>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -11,8 +18,22 @@
 
 namespace tritonz {
 
+struct DuplicateService {
+    std::string service;
+    std::string host;  // the other process
+    std::uint32_t pid = 0;
+    bool yields = false;  // true: this process is the newer one and must stop
+    std::string describe() const;  // "another propulsion (pid 123 on rov) serves this vehicle"
+};
+
+// Which of two processes with one service name yields: the later start, then host, then pid, so
+// both decide the same way without talking.
+bool yields_to(const msg::Health& self, const msg::Health& other);
+
 class HealthReporter {
 public:
+    using OnDuplicate = std::function<void(const DuplicateService&)>;
+
     HealthReporter(Participant& participant, std::string service, Duration period = std::chrono::seconds(1));
     ~HealthReporter();  // publishes HEALTH_STOPPING once, then stops
     HealthReporter(const HealthReporter&) = delete;
@@ -21,17 +42,29 @@ public:
     // Published at once, not only at the next period, so a fault shows immediately.
     void set(msg::HealthState state, const std::string& detail);
 
+    // Starts watching for another process under this service name. Call it where the node makes
+    // its readers (last): `on_duplicate` runs on a DDS thread and may use all of the node.
+    void watch_for_duplicates(Participant& participant, OnDuplicate on_duplicate);
+
 private:
     void publish_locked();
     void run();
+    void on_peer(const msg::Health& h);
 
-    Writer<msg::Health> writer_;
+    OnDuplicate on_duplicate_;
+    msg::Health identity_;  // service, pid, host, start: fixed at construction, read without mutex_
     msg::Health sample_;
     Duration period_;
     std::mutex mutex_;
     std::condition_variable cv_;
     bool stop_ = false;
+    // Own samples reach our own reader synchronously inside publish (intraprocess delivery), so
+    // the peer check must not take mutex_, which publish_locked holds.
+    std::mutex peers_mutex_;
+    std::set<std::pair<std::string, std::uint32_t>> duplicates_told_;  // (host, pid) already reported
+    Writer<msg::Health> writer_;
     std::thread thread_;
+    Reader<msg::Health> peers_;  // last: its callback uses everything above
 };
 
 }  // namespace tritonz

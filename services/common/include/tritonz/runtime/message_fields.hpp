@@ -39,9 +39,9 @@ inline constexpr std::array<std::string_view, 3> kArmActionNames{
     "ARM_ACTION_DISARM", "ARM_ACTION_ARM", "ARM_ACTION_SET_MODE"};
 inline std::span<const std::string_view> enum_names(ArmAction) { return kArmActionNames; }
 
-inline constexpr std::array<std::string_view, 6> kFailsafeReasonNames{
+inline constexpr std::array<std::string_view, 7> kFailsafeReasonNames{
     "FAILSAFE_NONE", "FAILSAFE_PILOT_LOSS", "FAILSAFE_LEAK",
-    "FAILSAFE_LOW_BATTERY", "FAILSAFE_OVER_TEMPERATURE", "FAILSAFE_OUTPUT_FAULT"};
+    "FAILSAFE_LOW_BATTERY", "FAILSAFE_OVER_TEMPERATURE", "FAILSAFE_OUTPUT_FAULT", "FAILSAFE_DUPLICATE_SERVICE"};
 inline std::span<const std::string_view> enum_names(FailsafeReason) { return kFailsafeReasonNames; }
 
 inline constexpr std::array<std::string_view, 4> kDofNames{"DOF_SURGE", "DOF_SWAY", "DOF_HEAVE", "DOF_YAW"};
@@ -248,6 +248,7 @@ template <class V> void visit_fields(V& v, Health& m) {
     v("rss_bytes", m.rss_bytes());
     v("pid", m.pid());
     v("host", m.host());
+    v("started_ns", m.started_ns());
 }
 
 }  // namespace tritonz::msg

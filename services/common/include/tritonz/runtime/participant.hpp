@@ -22,6 +22,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "tritonz/common/clock.hpp"
 #include "tritonz/common/shutdown.hpp"
@@ -86,9 +87,11 @@ class Writer {
 public:
     Writer() = default;
     Writer(std::shared_ptr<detail::ParticipantCore> core, eprosima::fastdds::dds::DataWriter* writer);
-    Writer(Writer&&) noexcept = default;
-    Writer& operator=(Writer&&) noexcept = default;
-    ~Writer();
+    Writer(Writer&& other) noexcept { *this = std::move(other); }
+    // Deletes the writer held before taking `other`'s (a defaulted move would leak it).
+    Writer& operator=(Writer&& other) noexcept;
+    ~Writer() { reset(); }
+    void reset();
 
     // Stamps hdr (source time, next sequence number) and writes. False when DDS refused it.
     bool publish(T& sample);
@@ -112,9 +115,12 @@ public:
     using Callback = std::function<void(const T&, const SampleMeta&)>;
 
     Reader() = default;
-    Reader(Reader&&) noexcept = default;
-    Reader& operator=(Reader&&) noexcept = default;
-    ~Reader();
+    Reader(Reader&& other) noexcept { *this = std::move(other); }
+    // Deletes the reader held before taking `other`'s: a defaulted move would free the listener
+    // while Fast DDS still calls it.
+    Reader& operator=(Reader&& other) noexcept;
+    ~Reader() { reset(); }
+    void reset();
 
     int matched_writers() const;
     bool wait_matched(Duration timeout, const ShutdownSignal* shutdown = nullptr, int count = 1) const;
@@ -211,10 +217,23 @@ Writer<T>::Writer(std::shared_ptr<detail::ParticipantCore> core, eprosima::fastd
     : core_(std::move(core)), writer_(writer) {}
 
 template <class T>
-Writer<T>::~Writer() {
+void Writer<T>::reset() {
     if (core_ && writer_ != nullptr) {
         core_->delete_writer(writer_);
     }
+    writer_ = nullptr;
+    core_.reset();
+}
+
+template <class T>
+Writer<T>& Writer<T>::operator=(Writer&& other) noexcept {
+    if (this != &other) {
+        reset();
+        core_ = std::move(other.core_);
+        writer_ = std::exchange(other.writer_, nullptr);
+        seq_ = other.seq_;
+    }
+    return *this;
 }
 
 template <class T>
@@ -255,10 +274,24 @@ bool Writer<T>::wait_acknowledged(Duration timeout) const {
 }
 
 template <class T>
-Reader<T>::~Reader() {
+void Reader<T>::reset() {
     if (core_ && reader_ != nullptr) {
-        core_->delete_reader(reader_);
+        core_->delete_reader(reader_);  // first: no callback after this
     }
+    reader_ = nullptr;
+    listener_.reset();
+    core_.reset();
+}
+
+template <class T>
+Reader<T>& Reader<T>::operator=(Reader&& other) noexcept {
+    if (this != &other) {
+        reset();
+        core_ = std::move(other.core_);
+        listener_ = std::move(other.listener_);
+        reader_ = std::exchange(other.reader_, nullptr);
+    }
+    return *this;
 }
 
 template <class T>

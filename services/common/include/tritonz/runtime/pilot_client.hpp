@@ -6,9 +6,11 @@
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "tritonz/runtime/participant.hpp"
 
@@ -32,12 +34,19 @@ public:
     // Waits until a status satisfies `pred`; false on timeout or shutdown.
     bool wait_status(const std::function<bool(const msg::PropulsionStatus&)>& pred, Duration timeout,
                      const ShutdownSignal* shutdown = nullptr) const;
+    // Waits until at least `writers` propulsion processes are heard from (within the last
+    // second) and the latest status of every one of them satisfies `pred`.
+    bool wait_every_status(const std::function<bool(const msg::PropulsionStatus&)>& pred, int writers, Duration timeout,
+                           const ShutdownSignal* shutdown = nullptr) const;
+    // The latest status of each propulsion heard from within the last second.
+    std::vector<msg::PropulsionStatus> live_statuses() const;
     int status_writers() const { return status_reader_.matched_writers(); }
 
 private:
     mutable std::mutex mutex_;
     mutable std::condition_variable cv_;
     std::optional<msg::PropulsionStatus> status_;
+    std::map<EntityId, std::pair<msg::PropulsionStatus, std::chrono::steady_clock::time_point>> by_writer_;
     std::optional<msg::ThrusterOutputs> outputs_;
     std::chrono::steady_clock::time_point status_at_;
     std::chrono::steady_clock::time_point outputs_at_;
@@ -47,7 +56,8 @@ private:
 
 // The answer to a request, never a bare bool.
 struct RequestResult {
-    enum class Outcome { Accepted, Refused, NoPropulsion, NoAnswer, Cancelled };
+    // Conflict: more than one propulsion answers for this vehicle; never reported as success.
+    enum class Outcome { Accepted, Refused, NoPropulsion, NoAnswer, Conflict, Cancelled };
     Outcome outcome = Outcome::NoAnswer;
     std::string message;  // "armed", or the refusal's reason, or what went missing
     bool ok() const { return outcome == Outcome::Accepted; }

@@ -20,7 +20,7 @@ namespace tritonz::propulsion {
 // These mirror the IDL enums value for value (PilotSource, FailsafeReason, VehicleMode); the node
 // checks that at compile time, so the logic needs no DDS types.
 enum class Source { None, Topside, Web, Handheld, Autopilot, Test };
-enum class FailsafeReason { None, PilotLoss, Leak, LowBattery, OverTemperature, OutputFault };
+enum class FailsafeReason { None, PilotLoss, Leak, LowBattery, OverTemperature, OutputFault, DuplicateService };
 enum class Mode { Manual, DepthHold, HeadingHold };
 
 // What last made propulsion act for safety; kept until the next successful arm.
@@ -87,6 +87,10 @@ public:
     void disarm();
     // Empty when the mode is now `mode`; otherwise why not (kept in status().last_refusal).
     std::optional<std::string> request_mode(Mode mode);
+    // Something outside the pilot loop makes flying unsafe: disarm now and record why.
+    void safety_disarm(FailsafeReason reason, std::string detail, TimePoint now);
+    // From now on every arm request is refused with `reason` (e.g. this process is stopping).
+    void block_arming(std::string reason) { arming_blocked_ = std::move(reason); }
     // The thruster output failed: disarm, and refuse to arm from now on (the hardware is gone).
     void on_output_fault(const std::string& what, TimePoint now);
 
@@ -109,6 +113,7 @@ private:
     std::optional<TimePoint> last_update_;
     Eigen::VectorXd efforts_;
     std::optional<std::string> output_fault_;
+    std::optional<std::string> arming_blocked_;
 };
 
 }  // namespace tritonz::propulsion

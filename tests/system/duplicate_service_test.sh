@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# System tier: a second propulsion (or simulator) on the same vehicle is never silently accepted.
+# The newer one stops with a sentence naming the older; the older disarms and says why; a request
+# tool never reports success while two propulsions answer.
+set -uo pipefail
+BUILD=$(cd "$1" && pwd)
+SIM=$BUILD/services/simulator/tritonz-sim
+PROP=$BUILD/services/propulsion/tritonz-propulsion
+CLI=$BUILD/tools/tritonz
+export TRITONZ_VEHICLE=duptest$$
+source "$(dirname "$0")/lib.sh"
+
+"$SIM" > "$TMP/sim1.log" 2>&1 &
+pids+=($!)
+"$PROP" > "$TMP/prop1.log" 2>&1 &
+prop1=$!
+pids+=($prop1)
+"$CLI" topic pub pilot/command '{gain: 1, source: TOPSIDE}' --rate 20 --strength 40 --quiet &
+pids+=($!)
+sleep 1.5
+check "the first propulsion arms" "$CLI" arm
+
+# A second propulsion on the same vehicle: it stops, naming the first; the first disarms.
+"$PROP" > "$TMP/prop2.log" 2>&1 &
+prop2=$!
+for _ in $(seq 50); do kill -0 "$prop2" 2>/dev/null || break; sleep 0.1; done
+if kill -0 "$prop2" 2>/dev/null; then kill "$prop2"; rc=running; else wait "$prop2"; rc=$?; fi
+cat "$TMP/prop2.log"
+check "the second propulsion exits 1 within 5 s" test "$rc" = 1
+check "it names the one already running" grep -q "another propulsion (pid $prop1 on .*) serves this vehicle; this one started later" "$TMP/prop2.log"
+check "the first one is still running" kill -0 "$prop1"
+check "the first one said so, loudly" grep -q "error another propulsion (pid $prop2 on [^)]*) serves this vehicle: disarmed" "$TMP/prop1.log"
+s=$("$CLI" topic echo propulsion/status --json --once --timeout 3)
+check "the first one disarmed" grep -q '^{"hdr":{[^}]*},"armed":false' <<< "$s"
+check "and shows why in the last safety event" grep -q '"reason":"FAILSAFE_DUPLICATE_SERVICE","disarmed":true' <<< "$s"
+check "with one propulsion left, arming works again" "$CLI" arm
+
+# A second simulator: it stops too; ground truth stays one world.
+"$SIM" > "$TMP/sim2.log" 2>&1 &
+sim2=$!
+for _ in $(seq 50); do kill -0 "$sim2" 2>/dev/null || break; sleep 0.1; done
+if kill -0 "$sim2" 2>/dev/null; then kill "$sim2"; rc=running; else wait "$sim2"; rc=$?; fi
+check "the second simulator exits 1 naming the first" \
+    bash -c "test '$rc' = 1 && grep -q 'another simulator (pid .*) serves this vehicle; this one started later' '$TMP/sim2.log'"
+"$CLI" disarm > /dev/null
+finish
