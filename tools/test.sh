@@ -19,8 +19,9 @@ if [ "$sanitize" -eq 1 ]; then
   cmake -S "$ROOT" -B "$ROOT/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRITONZ_SANITIZE=ON > /dev/null
   cmake --build "$ROOT/build-asan" -j "$(nproc)"
   cd "$ROOT/build-asan"
-  # Leaks inside Debian's (uninstrumented) Fast DDS at exit are not ours to fix; everything else
-  # (overflows, use after free, UB) fails the run.
-  ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  # One check is off: Debian's Fast DDS 2.9 deletes its statistics writers and readers through a
+  # base class of another size (new-delete-type-mismatch inside libfastrtps, not our code).
+  # Everything else, leaks included, fails the run.
+  ASAN_OPTIONS=new_delete_type_mismatch=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --output-on-failure -j 2 -L 'unit|functional'
 fi
