@@ -12,6 +12,9 @@ add_library(tritonz_runtime STATIC src/participant.cpp src/health.cpp src/topic_
   src/service_main.cpp src/pilot_client.cpp)
 target_include_directories(tritonz_runtime PUBLIC include)
 target_compile_definitions(tritonz_runtime PRIVATE TRITONZ_DEPLOY_DIR="${TRITONZ_DEPLOY_DIR}")
+# tinyxml2 is the XML parser Fast DDS itself uses (libfastrtps-dev depends on it); we ask it why a
+# profiles file does not parse, which Fast DDS only reports as "Error opening".
+find_library(TINYXML2 tinyxml2 REQUIRED)
 target_link_libraries(tritonz_runtime
   PUBLIC tritonz_common tritonz_msgs CLI11::CLI11
-  PRIVATE tritonz_warnings)
+  PRIVATE ${TINYXML2} tritonz_warnings)

@@ -22,6 +22,17 @@ echo '<dds><profiles>' > "$TMP/bad.xml"
 check "broken profile exits 1" test "$rc" -eq 1
 check "broken profile error is one line naming the file" \
     bash -c "test \$(grep -c . '$TMP/badxml.err') -eq 1 && grep -q 'bad.xml' '$TMP/badxml.err'"
+check "malformed XML says so, with the parser's reason" grep -q "bad.xml' is not valid XML: Error=XML_ERROR" "$TMP/badxml.err"
+mkdir -p "$TMP/profiles.d"
+"$SIM" --profiles "$TMP/profiles.d" --duration 1 2> "$TMP/dir.err"; rc=$?
+check "a directory is named as one" bash -c "test $rc -eq 1 && grep -q \"profiles.d' is a directory, not a file\" '$TMP/dir.err'"
+"$SIM" --log-level loud --duration 1 2> "$TMP/level.err"; rc=$?
+check "an unknown log level is a usage error, not silence" \
+    bash -c "test $rc -eq 2 && grep -q \"unknown log level 'loud'\" '$TMP/level.err'"
+TRITONZ_DOMAIN=x "$SIM" --duration 1 2> "$TMP/env.err"; rc=$?
+check "a bad TRITONZ_DOMAIN is a sentence and exit 2" bash -c "test $rc -eq 2 && grep -q 'TRITONZ_DOMAIN must be' '$TMP/env.err'"
+"$SIM" --log-level WARN --config "$TMP/bad.yaml" 2> "$TMP/warn.err"; rc=$?
+check "--log-level WARN still shows a fatal config error" bash -c "test $rc -eq 1 && grep -q mass_kg '$TMP/warn.err'"
 cat > "$TMP/other.xml" <<'XML'
 <?xml version="1.0"?>
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles>

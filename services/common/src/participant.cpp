@@ -8,9 +8,13 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <tinyxml2.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -90,8 +94,14 @@ void load_profiles(const std::string& path) {
     // Fast DDS would load FASTDDS_DEFAULT_PROFILES_FILE again by itself and only log a failure;
     // we load it explicitly, so a broken file stops the process with its reason.
     unsetenv("FASTDDS_DEFAULT_PROFILES_FILE");
-    if (!std::filesystem::is_regular_file(path)) {
+    if (std::filesystem::is_directory(path)) {
+        throw DdsError("QoS profiles file '" + path + "' is a directory, not a file");
+    }
+    if (!std::filesystem::exists(path)) {
         throw DdsError("QoS profiles file '" + path + "' does not exist");
+    }
+    if (std::ifstream probe(path); !probe) {
+        throw DdsError("QoS profiles file '" + path + "' cannot be read: " + std::strerror(errno));
     }
     std::vector<std::string> messages;
     Log::ClearConsumers();
@@ -101,6 +111,11 @@ void load_profiles(const std::string& path) {
     Log::ClearConsumers();
     Log::RegisterConsumer(std::make_unique<StdoutErrConsumer>());
     if (rc != ReturnCode_t::RETCODE_OK) {
+        // Fast DDS says "Error opening" for a file it can open but not parse: ask its parser why.
+        tinyxml2::XMLDocument doc;
+        if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) {
+            throw DdsError("QoS profiles file '" + path + "' is not valid XML: " + doc.ErrorStr());
+        }
         std::string reason = messages.empty() ? "not a valid Fast DDS XML profiles file" : messages.front();
         throw DdsError("QoS profiles file '" + path + "' cannot be loaded: " + reason);
     }
