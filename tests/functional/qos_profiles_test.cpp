@@ -88,9 +88,7 @@ TEST(QosProfiles, VehiclesInOnePartitionOnlyMatchEachOther) {
     auto writer = a.make_writer(topics::sim_ground_truth);
     auto other_vehicle = b.make_reader(topics::sim_ground_truth);
     auto same_vehicle = a2.make_reader(topics::sim_ground_truth);
-    for (int i = 0; i < 100 && same_vehicle.matched_writers() == 0; ++i) {
-        std::this_thread::sleep_for(20ms);
-    }
+    same_vehicle.wait_matched(2s);
     msg::VehicleState s;
     for (int i = 0; i < 20; ++i) {
         writer.publish(s);
@@ -111,7 +109,7 @@ TEST(QosProfiles, BrokenAndMissingProfileFilesAreRefusedWithAReason) {
         Participant p(o);
         FAIL() << "a broken profile file was accepted";
     } catch (const DdsError& e) {
-        EXPECT_THAT(e.what(), ::testing::HasSubstr("broken_profiles.xml' cannot be loaded"));
+        EXPECT_THAT(e.what(), ::testing::HasSubstr("broken_profiles.xml' is not valid XML: Error=XML_ERROR"));
     }
     o.profiles_file = "/nonexistent/profiles.xml";
     try {

@@ -72,11 +72,7 @@ int run_pub(Context& ctx, const PubOptions& o) {
 
     // Give discovery a moment so a single sample is not sent into the void.
     SteadyClock clock;
-    const TimePoint wait_end = clock.now() + from_seconds(o.wait_s);
-    while (pub->matched_readers() == 0 && clock.now() < wait_end && !ctx.shutdown->requested()) {
-        ctx.shutdown->wait_for(std::chrono::milliseconds(20));
-    }
-    if (pub->matched_readers() == 0 && !o.quiet) {
+    if (!pub->wait_matched(from_seconds(o.wait_s), ctx.shutdown) && !o.quiet) {
         std::cerr << "tritonz: warning: no reader of '" << o.topic << "' seen within " << o.wait_s
                   << " s; publishing anyway\n";
     }

@@ -41,6 +41,9 @@ public:
             T sample;
             bool publish() override { return writer.publish(sample); }
             int matched_readers() const override { return writer.matched_readers(); }
+            bool wait_matched(Duration timeout, const ShutdownSignal* shutdown) const override {
+                return writer.wait_matched(timeout, shutdown);
+            }
             std::string text() const override { return to_text(sample); }
             bool wait_acknowledged(Duration timeout) override { return writer.wait_acknowledged(timeout); }
         };

@@ -25,6 +25,7 @@ public:
     virtual ~AnyPublication() = default;
     virtual bool publish() = 0;  // stamps a fresh header each time
     virtual int matched_readers() const = 0;
+    virtual bool wait_matched(Duration timeout, const ShutdownSignal* shutdown) const = 0;
     virtual std::string text() const = 0;
     // Reliable writers: true once every matched reader acknowledged what was written.
     virtual bool wait_acknowledged(Duration timeout) = 0;
