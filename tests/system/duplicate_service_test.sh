@@ -33,6 +33,7 @@ check "the first one said so, loudly" grep -q "error another propulsion (pid $pr
 s=$("$CLI" topic echo propulsion/status --json --once --timeout 3)
 check "the first one disarmed" grep -q '^{"hdr":{[^}]*},"armed":false' <<< "$s"
 check "and shows why in the last safety event" grep -q '"reason":"FAILSAFE_DUPLICATE_SERVICE","disarmed":true' <<< "$s"
+sleep 1  # the departed one's last status ages out of every pilot tool's view
 check "with one propulsion left, arming works again" "$CLI" arm
 
 # A second simulator: it stops too; ground truth stays one world.

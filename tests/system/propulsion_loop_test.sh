@@ -114,7 +114,8 @@ kill "$pilot_pid"; wait "$pilot_pid" 2>/dev/null
 cat "$TMP/trial.txt"
 check "short trial completes" test "$rc" -eq 0
 check "trial prints the paper's table" grep -q "Average Velocity (cm/s)" "$TMP/trial.txt"
-check "trial writes CSV and PNG" bash -c "test -s '$TMP/trial/trial-1-still.csv' && test -s '$TMP/trial/trial-1-still.png'"
+check "trial writes CSV and PNG, named by number and time" \
+    bash -c "ls '$TMP'/trial/trial-1-still-2*.csv > /dev/null && test -s \$(ls '$TMP'/trial/trial-1-still-2*.png | head -1)"
 s=$(status)
 check "trial disarms at the end" grep -q '"armed":false' <<< "$s"
 

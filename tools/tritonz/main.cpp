@@ -1,6 +1,4 @@
 // tritonz: the topside command line, `tritonz <noun> <verb>`.
-#include <fastdds/dds/log/Log.hpp>
-
 #include "context.hpp"
 #include "tritonz/runtime/cli_options.hpp"
 #include "tritonz/runtime/message_codec.hpp"
@@ -30,11 +28,11 @@ int main(int argc, char** argv) {
         ctx.dds = tritonz::DdsOptions::from_environment();
     } catch (const std::exception& e) {
         std::cerr << "tritonz: " << e.what() << "\n";
-        return 2;
+        return tritonz::kExitUsage;
     }
     ctx.dds.participant_name = "tritonz-cli";
     // The CLI's output is for people; Fast DDS warnings about e.g. deadlines would clutter it.
-    eprosima::fastdds::dds::Log::SetVerbosity(eprosima::fastdds::dds::Log::Error);
+    tritonz::dds_log_errors_only();
 
     CLI::App app{"tritonz: topside tools for the TritonZ ROV data space"};
     app.require_subcommand(1);
@@ -59,12 +57,6 @@ int main(int argc, char** argv) {
 
     try {
         app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForAllHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForVersion& e) {
-        return app.exit(e);
     } catch (const CLI::RequiredError& e) {
         // A missing or unknown verb: name it and the verbs there are, at the level it was given.
         const CLI::App* level = &app;
@@ -72,8 +64,7 @@ int main(int argc, char** argv) {
             level = level->get_subcommands().front();
         }
         if (level->get_subcommands({}).empty()) {
-            app.exit(e);
-            return 2;
+            return tritonz::usage_exit(app, e);
         }
         std::string verbs;
         for (const auto* sub : level->get_subcommands({})) {
@@ -82,10 +73,9 @@ int main(int argc, char** argv) {
         const auto rest = app.remaining();
         std::cerr << "tritonz: " << (rest.empty() ? std::string("a verb is needed") : "unknown verb '" + rest.front() + "'")
                   << "; the verbs here are: " << verbs << "\n";
-        return 2;
+        return tritonz::kExitUsage;
     } catch (const CLI::ParseError& e) {
-        app.exit(e);
-        return 2;  // usage errors exit 2, as every TritonZ program
+        return tritonz::usage_exit(app, e);
     } catch (const tritonz::ValueError& e) {
         return tritonz::cli::fail(ctx, e.what());
     } catch (const std::exception& e) {

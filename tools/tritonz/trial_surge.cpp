@@ -2,6 +2,7 @@
 // space: arm, full surge until 400 cm by ground truth, disarm, print the table, write CSV and PNG.
 #include <atomic>
 #include <cmath>
+#include <ctime>
 #include <thread>
 #include <filesystem>
 #include <iostream>
@@ -21,10 +22,23 @@ struct TrialOptions {
     double distance_m = 4.0;
     double timeout_s = 90.0;
     std::string out_dir = "trial-results";
-    int number = 1;
+    int number = 0;  // 0: as in the paper's Table II, 1 for still water, 4 for the wave-induced trial
 };
 
-int run_trial(Context& ctx, const TrialOptions& o) {
+// A stamp for file names, so a second run never overwrites the first one's CSV and PNG.
+std::string file_stamp() {
+    const std::time_t t = std::time(nullptr);
+    std::tm tm{};
+    localtime_r(&t, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof(buf), "%Y%m%d-%H%M%S", &tm);
+    return buf;
+}
+
+int run_trial(Context& ctx, TrialOptions o) {
+    if (o.number == 0) {
+        o.number = o.waves ? 4 : 1;
+    }
     Participant p(ctx.dds);
     PilotClient pilot(p, msg::PILOT_SOURCE_AUTOPILOT, "tritonz-trial");
     const PropulsionView& view = pilot.propulsion();
@@ -141,7 +155,8 @@ int run_trial(Context& ctx, const TrialOptions& o) {
               << "paper, Table II: still water 400 cm in 30-33 s (13-14 cm/s); with waves 39 s\n";
 
     std::filesystem::create_directories(o.out_dir);
-    const std::string stem = o.out_dir + "/trial-" + std::to_string(o.number) + (o.waves ? "-waves" : "-still");
+    const std::string stem =
+        o.out_dir + "/trial-" + std::to_string(o.number) + (o.waves ? "-waves-" : "-still-") + file_stamp();
     write_trial_csv(stem + ".csv", series);
     write_trial_png(stem + ".png", series,
                     "TritonZ surge trial " + label + (simulated ? ", simulator" : ", vehicle"), r);
@@ -163,7 +178,8 @@ void add_trial(CLI::App& app, Context& ctx) {
     surge->add_option("--distance", o->distance_m, "metres to cover")->check(CLI::Range(0.1, 100.0))->capture_default_str();
     surge->add_option("--timeout", o->timeout_s, "give up after this many seconds")->check(CLI::Range(1.0, 3600.0))->capture_default_str();
     surge->add_option("--out", o->out_dir, "folder for the CSV and PNG")->capture_default_str();
-    surge->add_option("--number", o->number, "trial number, for the table and file names")->check(CLI::Range(1, 999));
+    surge->add_option("--number", o->number, "trial number, for the table and file names (default: 1, or 4 with --waves, as in the paper)")
+        ->check(CLI::Range(1, 999));
     surge->callback([&ctx, o] { ctx.exit_code = run_trial(ctx, *o); });
 }
 

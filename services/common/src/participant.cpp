@@ -67,6 +67,8 @@ std::set<std::string> g_loaded_profiles;
 
 std::string default_profiles_file() { return std::string(TRITONZ_DEPLOY_DIR) + "/profiles/lan.xml"; }
 
+void dds_log_errors_only() { Log::SetVerbosity(Log::Error); }
+
 DdsOptions DdsOptions::from_environment() {
     DdsOptions o;
     if (const char* d = std::getenv("TRITONZ_DOMAIN"); d != nullptr && *d != '\0') {

@@ -81,8 +81,8 @@ bool PropulsionView::wait_status(const std::function<bool(const msg::PropulsionS
 }
 
 namespace {
-// Status comes at 10 Hz: a writer silent for a second is gone (or frozen), not a voter.
-constexpr auto kLiveStatus = std::chrono::seconds(1);
+// Status comes at 10 Hz: a writer silent for five periods is gone (or frozen), not a voter.
+constexpr auto kLiveStatus = std::chrono::milliseconds(500);
 }  // namespace
 
 std::vector<msg::PropulsionStatus> PropulsionView::live_statuses() const {

@@ -63,13 +63,8 @@ int run_service(int argc, char** argv, const ServiceInfo& info, const std::funct
     add_options(app);
     try {
         app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForAllHelp& e) {
-        return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        app.exit(e);
-        return kExitUsage;
+        return usage_exit(app, e);
     }
     try {
         init_logging(program, log_level);

@@ -13,11 +13,6 @@ namespace tritonz::hardware {
 
 namespace {
 std::string errno_text() { return std::strerror(errno); }
-std::string hex(std::uint8_t v) {
-    char buf[8];
-    std::snprintf(buf, sizeof(buf), "0x%02x", v);
-    return buf;
-}
 }  // namespace
 
 LinuxI2cBus::LinuxI2cBus(const std::string& device) : device_(device) {
@@ -39,7 +34,7 @@ void LinuxI2cBus::select(std::uint8_t address) {
         return;
     }
     if (::ioctl(fd_, I2C_SLAVE, address) < 0) {
-        throw HardwareError("I2C " + device_ + ": cannot address device " + hex(address) + ": " + errno_text());
+        throw HardwareError("I2C " + device_ + ": cannot address device " + hex_byte(address) + ": " + errno_text());
     }
     selected_ = address;
 }

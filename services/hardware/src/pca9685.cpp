@@ -9,13 +9,6 @@
 
 namespace tritonz::hardware {
 
-namespace {
-std::string hex(std::uint8_t v) {
-    char buf[8];
-    std::snprintf(buf, sizeof(buf), "0x%02x", v);
-    return buf;
-}
-}  // namespace
 
 std::uint8_t Pca9685::prescale_for(double frequency_hz) {
     // Datasheet equation 1: prescale = round(osc / (4096 * rate)) - 1, limited to 3..255.
@@ -34,13 +27,13 @@ Pca9685::Pca9685(I2cBus& bus, std::uint8_t address, double frequency_hz) : bus_(
         const std::uint8_t current = bus_.read_register(address_, kPrescale);
         if (current != prescale) {
             const double current_hz = kOscillatorHz / (4096.0 * (current + 1));
-            throw HardwareError("PCA9685 at " + hex(address_) + " already runs at " +
+            throw HardwareError("PCA9685 at " + hex_byte(address_) + " already runs at " +
                                 std::to_string(std::lround(current_hz)) + " Hz (prescale " + std::to_string(current) +
                                 "), not the " + std::to_string(std::lround(frequency_hz)) +
                                 " Hz configured here; another process drives it: give both the same frequency");
         }
         if ((mode1 & kMode1AutoIncrement) == 0) {
-            throw HardwareError("PCA9685 at " + hex(address_) +
+            throw HardwareError("PCA9685 at " + hex_byte(address_) +
                                 " runs without register auto-increment; it was configured by something else");
         }
         return;  // joined: only our channels' registers are ever written

@@ -7,6 +7,21 @@
 
 namespace tritonz {
 
+// Exit codes of every TritonZ program.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitUsage = 2;
+
+// Prints CLI11's message for a parse error and gives the exit code: 0 for --help and --version,
+// kExitUsage for every usage error (CLI11's own codes are 105-114).
+inline int usage_exit(const CLI::App& app, const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+}
+
+// Fast DDS logs only errors from here on (its warnings, e.g. about deadlines, would clutter a
+// tool's output meant for people).
+void dds_log_errors_only();
+
 // Adds --domain, --vehicle and --profiles to `app`, with defaults from the environment.
 inline void add_dds_options(CLI::App& app, DdsOptions& options) {
     app.add_option("--domain", options.domain, "DDS domain id (env TRITONZ_DOMAIN)")

@@ -35,10 +35,10 @@ public:
     bool wait_status(const std::function<bool(const msg::PropulsionStatus&)>& pred, Duration timeout,
                      const ShutdownSignal* shutdown = nullptr) const;
     // Waits until at least `writers` propulsion processes are heard from (within the last
-    // second) and the latest status of every one of them satisfies `pred`.
+    // 0.5 s) and the latest status of every one of them satisfies `pred`.
     bool wait_every_status(const std::function<bool(const msg::PropulsionStatus&)>& pred, int writers, Duration timeout,
                            const ShutdownSignal* shutdown = nullptr) const;
-    // The latest status of each propulsion heard from within the last second.
+    // The latest status of each propulsion heard from within the last 0.5 s.
     std::vector<msg::PropulsionStatus> live_statuses() const;
     int status_writers() const { return status_reader_.matched_writers(); }
 

@@ -37,13 +37,10 @@
 #include "tritonz/common/clock.hpp"
 #include "tritonz/common/config.hpp"
 #include "tritonz/common/shutdown.hpp"
+#include "tritonz/runtime/cli_options.hpp"
 #include "tritonz/runtime/participant.hpp"
 
 namespace tritonz {
-
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;
-inline constexpr int kExitUsage = 2;
 
 struct ServiceInfo {
     std::string_view name;         // "propulsion": binary tritonz-propulsion, health key "propulsion"
