@@ -67,7 +67,9 @@ gt=$("$CLI" topic echo sim/ground_truth --json --once --timeout 3)
 check "the simulated vehicle moves" awk -v u="$(json_field surge_mps <<< "$gt")" 'BEGIN { exit !(u > 0.05) }'
 
 # A NaN command is rejected and counted; the outputs do not change.
-"$CLI" topic pub pilot/command '{surge: .nan, gain: 1, source: TOPSIDE}' --unchecked --strength 50 --quiet --wait 1
+# Two samples, not one: a single best-effort sample sent as the writer matches can be lost by
+# design; two 50 ms apart keep the pilot (strength 40) shut out well under the 0.5 s timeout.
+"$CLI" topic pub pilot/command '{surge: .nan, gain: 1, source: TOPSIDE}' --unchecked --strength 50 --quiet --wait 1 --rate 20 --count 2
 s=$(status)
 check "NaN command counted as rejected" awk -v n="$(json_field rejected_commands <<< "$s")" 'BEGIN { exit !(n >= 1) }'
 o=$(outputs)
