@@ -63,33 +63,18 @@ std::string guid_text(const eprosima::fastrtps::rtps::GUID_t& guid) {
 class DiscoveryMonitor::Listener : public DomainParticipantListener {
 public:
     void on_publisher_discovery(DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
-        const auto& d = info.info;
-        std::lock_guard lock(mutex_);
-        auto& seen = topics_[d.topicName().to_string()].writers;
-        if (info.status == eprosima::fastrtps::rtps::WriterDiscoveryInfo::REMOVED_WRITER) {
-            seen.erase(guid_text(d.guid()));
-            return;
-        }
-        const auto& q = d.m_qos;
-        seen[guid_text(d.guid())] = {d.typeName().to_string(),
-                                     describe(q.m_reliability, q.m_durability, q.m_ownership, q.m_partition,
-                                              q.m_deadline, q.m_liveliness, static_cast<long>(q.m_ownershipStrength.value)),
-                                     partition_names(q.m_partition)};
+        const auto& q = info.info.m_qos;
+        record(info.info, &TopicEndpoints::writers,
+               info.status == eprosima::fastrtps::rtps::WriterDiscoveryInfo::REMOVED_WRITER,
+               describe(q.m_reliability, q.m_durability, q.m_ownership, q.m_partition, q.m_deadline, q.m_liveliness,
+                        static_cast<long>(q.m_ownershipStrength.value)));
     }
 
     void on_subscriber_discovery(DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
-        const auto& d = info.info;
-        std::lock_guard lock(mutex_);
-        auto& seen = topics_[d.topicName().to_string()].readers;
-        if (info.status == eprosima::fastrtps::rtps::ReaderDiscoveryInfo::REMOVED_READER) {
-            seen.erase(guid_text(d.guid()));
-            return;
-        }
-        const auto& q = d.m_qos;
-        seen[guid_text(d.guid())] = {d.typeName().to_string(),
-                                     describe(q.m_reliability, q.m_durability, q.m_ownership, q.m_partition,
-                                              q.m_deadline, q.m_liveliness, -1),
-                                     partition_names(q.m_partition)};
+        const auto& q = info.info.m_qos;
+        record(info.info, &TopicEndpoints::readers,
+               info.status == eprosima::fastrtps::rtps::ReaderDiscoveryInfo::REMOVED_READER,
+               describe(q.m_reliability, q.m_durability, q.m_ownership, q.m_partition, q.m_deadline, q.m_liveliness, -1));
     }
 
     std::map<std::string, TopicEndpoints> snapshot() const {
@@ -98,6 +83,19 @@ public:
     }
 
 private:
+    // Writer and reader proxies have the same fields for what we keep.
+    template <class ProxyData>
+    void record(const ProxyData& d, std::map<std::string, EndpointInfo> TopicEndpoints::*side, bool removed,
+                std::string qos) {
+        std::lock_guard lock(mutex_);
+        auto& seen = topics_[d.topicName().to_string()].*side;
+        if (removed) {
+            seen.erase(guid_text(d.guid()));
+            return;
+        }
+        seen[guid_text(d.guid())] = {d.typeName().to_string(), std::move(qos), partition_names(d.m_qos.m_partition)};
+    }
+
     mutable std::mutex mutex_;
     std::map<std::string, TopicEndpoints> topics_;
 };

@@ -65,21 +65,6 @@ std::optional<Duration> PropulsionView::outputs_age() const {
     return std::chrono::duration_cast<Duration>(std::chrono::steady_clock::now() - outputs_at_);
 }
 
-bool PropulsionView::wait_status(const std::function<bool(const msg::PropulsionStatus&)>& pred, Duration timeout,
-                                 const ShutdownSignal* shutdown) const {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    std::unique_lock lock(mutex_);
-    while (!(status_ && pred(*status_))) {
-        const auto now = std::chrono::steady_clock::now();
-        if ((shutdown != nullptr && shutdown->requested()) || now >= deadline) {
-            return false;
-        }
-        // Short waits: a shutdown request does not notify this condition variable.
-        cv_.wait_until(lock, std::min(deadline, now + std::chrono::milliseconds(50)));
-    }
-    return true;
-}
-
 namespace {
 // Status comes at 10 Hz: a writer silent for five periods is gone (or frozen), not a voter.
 constexpr auto kLiveStatus = std::chrono::milliseconds(500);

@@ -31,16 +31,12 @@ public:
     // How long ago each last arrived (by this host's steady clock); nullopt when never.
     std::optional<Duration> status_age() const;
     std::optional<Duration> outputs_age() const;
-    // Waits until a status satisfies `pred`; false on timeout or shutdown.
-    bool wait_status(const std::function<bool(const msg::PropulsionStatus&)>& pred, Duration timeout,
-                     const ShutdownSignal* shutdown = nullptr) const;
     // Waits until at least `writers` propulsion processes are heard from (within the last
     // 0.5 s) and the latest status of every one of them satisfies `pred`.
     bool wait_every_status(const std::function<bool(const msg::PropulsionStatus&)>& pred, int writers, Duration timeout,
                            const ShutdownSignal* shutdown = nullptr) const;
     // The latest status of each propulsion heard from within the last 0.5 s.
     std::vector<msg::PropulsionStatus> live_statuses() const;
-    int status_writers() const { return status_reader_.matched_writers(); }
 
 private:
     mutable std::mutex mutex_;
@@ -82,8 +78,6 @@ public:
     const PropulsionView& propulsion() const { return view_; }
     std::uint32_t strength() const { return strength_; }
     msg::PilotSource source() const { return source_; }
-    std::uint32_t last_command_seq() const { return command_writer_.last_seq(); }
-    int command_readers() const { return command_writer_.matched_readers(); }
 
 private:
     RequestResult request(msg::ArmAction action, msg::VehicleMode mode, Duration timeout, const ShutdownSignal* shutdown);
