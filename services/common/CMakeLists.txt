@@ -1,7 +1,7 @@
 # tritonz_common: plain C++ with no DDS (config, clock, logging, signals, frame), for logic libraries.
 add_library(tritonz_common STATIC
   src/config.cpp src/clock.cpp src/logging.cpp src/shutdown.cpp src/process_stats.cpp src/frame.cpp src/surge_trial.cpp
-  src/fatal.cpp src/yaml_strict.cpp)
+  src/fatal.cpp src/yaml_strict.cpp src/rtps_guard.cpp)
 target_include_directories(tritonz_common PUBLIC include)
 target_link_libraries(tritonz_common
   PUBLIC yaml-cpp spdlog::spdlog Eigen3::Eigen Threads::Threads
@@ -9,7 +9,7 @@ target_link_libraries(tritonz_common
 
 # tritonz_runtime: the DDS side every process links (participant, typed writers/readers, health).
 add_library(tritonz_runtime STATIC src/participant.cpp src/health.cpp src/topic_registry.cpp src/discovery.cpp
-  src/service_main.cpp src/pilot_client.cpp)
+  src/service_main.cpp src/pilot_client.cpp src/rtps_guard_transport.cpp)
 target_include_directories(tritonz_runtime PUBLIC include)
 target_compile_definitions(tritonz_runtime PRIVATE TRITONZ_DEPLOY_DIR="${TRITONZ_DEPLOY_DIR}")
 # tinyxml2 is the XML parser Fast DDS itself uses (libfastrtps-dev depends on it); we ask it why a

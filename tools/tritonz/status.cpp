@@ -161,8 +161,9 @@ std::string render_text(const Context& ctx, const Snapshot& snap) {
         const std::string detail = row.processes > 1 ? fmt::format("{} processes of this service on one vehicle!", row.processes)
                                    : row.lost        ? "silent: process gone or unreachable"
                                                      : h.detail().to_string();
-        out += fmt::format("  {:<12} {:<9} {:<40} cpu {:5.1f}%  rss {:5.1f} MB  pid {}\n", name, state, detail, h.cpu_pct(),
+        out += fmt::format("  {:<12} {:<9} {:<40} cpu {:5.1f}%  rss {:5.1f} MB  pid {}", name, state, detail, h.cpu_pct(),
                            static_cast<double>(h.rss_bytes()) / 1e6, h.pid());
+        out += h.rtps_dropped() == 0 ? "\n" : fmt::format("  MALFORMED DATAGRAMS DROPPED: {}\n", h.rtps_dropped());
     }
     return out;
 }

@@ -1,5 +1,7 @@
 #include "tritonz/runtime/health.hpp"
 
+#include "tritonz/runtime/rtps_guard_transport.hpp"
+
 #include <unistd.h>
 
 #include <tuple>
@@ -83,6 +85,7 @@ void HealthReporter::set(msg::HealthState state, const std::string& detail) {
 
 void HealthReporter::publish_locked() {
     sample_.rss_bytes(ProcessStats::rss_bytes());
+    sample_.rtps_dropped(rtps_guard_counts().dropped);
     writer_.publish(sample_);
 }
 

@@ -1,5 +1,7 @@
 #include "tritonz/runtime/participant.hpp"
 
+#include "tritonz/runtime/rtps_guard_transport.hpp"
+
 #include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/log/Log.hpp>
@@ -175,6 +177,9 @@ ParticipantCore::ParticipantCore(DdsOptions opts, DomainParticipantListener* lis
     auto* factory = DomainParticipantFactory::get_instance();
     DomainParticipantQos pqos;
     factory->get_participant_qos_from_profile(kParticipantProfile, pqos);
+    if (options.rtps_guard) {
+        guard_transports(pqos);
+    }
     pqos.name(options.participant_name);
     participant = factory->create_participant(static_cast<DomainId_t>(options.domain), pqos, listener,
                                               StatusMask::none());

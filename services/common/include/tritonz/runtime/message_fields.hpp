@@ -249,6 +249,7 @@ template <class V> void visit_fields(V& v, Health& m) {
     v("pid", m.pid());
     v("host", m.host());
     v("started_ns", m.started_ns());
+    v("rtps_dropped", m.rtps_dropped());
 }
 
 }  // namespace tritonz::msg

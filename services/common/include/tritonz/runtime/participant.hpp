@@ -40,6 +40,9 @@ struct DdsOptions {
     std::string vehicle = "tritonz";
     std::string profiles_file;  // empty: FASTDDS_DEFAULT_PROFILES_FILE, then the shipped LAN profile
     std::string participant_name = "tritonz";
+    // The RTPS guard (rtps_guard_transport.hpp) in front of the network transports. Only the
+    // command benchmark turns it off, to measure what it costs.
+    bool rtps_guard = true;
 
     // Defaults overridden by TRITONZ_DOMAIN, TRITONZ_VEHICLE and FASTDDS_DEFAULT_PROFILES_FILE.
     static DdsOptions from_environment();

@@ -1,0 +1,58 @@
+#pragma once
+// The guard of tritonz/common/rtps_guard.hpp as a Fast DDS chaining transport: every datagram a
+// network transport receives is checked before Fast DDS's parser sees it, and a malformed one is
+// dropped whole, counted and logged at a bounded rate. ParticipantCore puts it in front of every
+// network transport of every profile (shared memory stays as it is: only local processes reach it).
+
+#include <fastdds/rtps/transport/ChainingTransport.h>
+#include <fastdds/rtps/transport/ChainingTransportDescriptor.h>
+
+#include <cstdint>
+#include <memory>
+
+namespace eprosima::fastdds::dds {
+class DomainParticipantQos;
+}
+
+namespace tritonz {
+
+// Process-wide, over every guarded transport.
+struct RtpsGuardCounts {
+    std::uint64_t passed = 0;
+    std::uint64_t dropped = 0;
+};
+RtpsGuardCounts rtps_guard_counts();
+
+class RtpsGuardTransportDescriptor : public eprosima::fastdds::rtps::ChainingTransportDescriptor {
+public:
+    explicit RtpsGuardTransportDescriptor(
+        std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> low_level);
+    eprosima::fastdds::rtps::TransportInterface* create_transport() const override;
+};
+
+class RtpsGuardTransport : public eprosima::fastdds::rtps::ChainingTransport {
+public:
+    explicit RtpsGuardTransport(const RtpsGuardTransportDescriptor& descriptor);
+
+    // The wrapped transport's: whoever inspects it (buffer sizes, whitelists) sees what it wraps.
+    eprosima::fastdds::rtps::TransportDescriptorInterface* get_configuration() override {
+        return low_level_transport_->get_configuration();
+    }
+
+    bool send(eprosima::fastrtps::rtps::SenderResource* low_sender_resource,
+              const eprosima::fastrtps::rtps::octet* send_buffer, std::uint32_t send_buffer_size,
+              eprosima::fastrtps::rtps::LocatorsIterator* destination_locators_begin,
+              eprosima::fastrtps::rtps::LocatorsIterator* destination_locators_end,
+              const std::chrono::steady_clock::time_point& timeout) override;
+
+    void receive(eprosima::fastdds::rtps::TransportReceiverInterface* next_receiver,
+                 const eprosima::fastrtps::rtps::octet* receive_buffer, std::uint32_t receive_buffer_size,
+                 const eprosima::fastrtps::rtps::Locator_t& local_locator,
+                 const eprosima::fastrtps::rtps::Locator_t& remote_locator) override;
+};
+
+// Replaces Fast DDS's built-in transports by the same pair (UDPv4, shared memory) with the guard
+// in front of UDP, and wraps every network transport a profile declares.
+void guard_transports(eprosima::fastdds::dds::DomainParticipantQos& qos);
+
+}  // namespace tritonz

@@ -1,0 +1,482 @@
+#include "tritonz/common/rtps_guard.hpp"
+
+#include <string>
+
+// Layouts are those of the RTPS 2.3 specification, section 9.4 (submessages) and 9.6.2
+// (parameter ids). Every read below is preceded by a bounds check on the view it reads from.
+
+namespace tritonz {
+
+namespace {
+
+enum : std::uint8_t {
+    kPad = 0x01,
+    kAckNack = 0x06,
+    kHeartbeat = 0x07,
+    kGap = 0x08,
+    kInfoTs = 0x09,
+    kInfoSrc = 0x0c,
+    kInfoReplyIp4 = 0x0d,
+    kInfoDst = 0x0e,
+    kInfoReply = 0x0f,
+    kNackFrag = 0x12,
+    kHeartbeatFrag = 0x13,
+    kData = 0x15,
+    kDataFrag = 0x16,
+    kSecBody = 0x30,
+    kSecPrefix = 0x31,
+    kSecPostfix = 0x32,
+    kSrtpsPrefix = 0x33,
+    kSrtpsPostfix = 0x34,
+    kFastddsStatistics = 0x80,
+};
+
+constexpr std::size_t kRtpsHeaderSize = 20;
+constexpr std::size_t kSubmessageHeaderSize = 4;
+// sizeof(StatisticsSubmessageData) in Fast DDS 2.9: a locator (24), a timestamp (8) and a
+// sequence of two uint64 and a uint16, padded (24). Its reader asserts the submessage has exactly
+// this length and ends the datagram.
+constexpr std::size_t kStatisticsBodySize = 56;
+constexpr std::uint8_t kVendorEprosima[2] = {0x01, 0x0f};
+constexpr std::uint16_t kEncapsulationPlCdrBe = 0x0002;
+constexpr std::uint16_t kEncapsulationPlCdrLe = 0x0003;
+constexpr std::uint32_t kMaxSetBits = 256;
+
+// A bounded little- or big-endian view of part of the datagram.
+struct View {
+    const std::uint8_t* p;
+    std::size_t n;
+    bool le;
+
+    bool has(std::size_t off, std::size_t len) const { return off <= n && len <= n - off; }
+    std::uint16_t u16(std::size_t o) const {
+        return le ? static_cast<std::uint16_t>(p[o] | (p[o + 1] << 8))
+                  : static_cast<std::uint16_t>((p[o] << 8) | p[o + 1]);
+    }
+    std::uint32_t u32(std::size_t o) const {
+        const std::uint32_t b0 = p[o], b1 = p[o + 1], b2 = p[o + 2], b3 = p[o + 3];
+        return le ? (b0 | (b1 << 8) | (b2 << 16) | (b3 << 24)) : ((b0 << 24) | (b1 << 16) | (b2 << 8) | b3);
+    }
+    // SequenceNumber_t: int32 high, uint32 low.
+    std::int64_t seq(std::size_t o) const {
+        const auto high = static_cast<std::int32_t>(u32(o));
+        return static_cast<std::int64_t>(static_cast<std::uint64_t>(static_cast<std::int64_t>(high)) << 32 |
+                                         u32(o + 4));
+    }
+};
+
+std::size_t align4(std::size_t v) { return (v + 3u) & ~static_cast<std::size_t>(3u); }
+
+struct Failure {
+    RtpsDefect defect;
+    std::size_t offset;  // relative to the view that found it
+};
+constexpr Failure kOk{RtpsDefect::None, 0};
+
+// A CDR string inside a parameter: uint32 length counting the terminating NUL, then the bytes.
+// Advances `pos` past it, aligned to 4 for what follows.
+bool read_string(const View& v, std::size_t& pos) {
+    pos = align4(pos);
+    if (!v.has(pos, 4)) return false;
+    const std::uint32_t len = v.u32(pos);
+    pos += 4;
+    if (len == 0 || !v.has(pos, len) || v.p[pos + len - 1] != 0) return false;
+    pos += len;
+    return true;
+}
+
+bool read_octet_sequence(const View& v, std::size_t& pos) {
+    pos = align4(pos);
+    if (!v.has(pos, 4)) return false;
+    const std::uint32_t len = v.u32(pos);
+    pos += 4;
+    if (!v.has(pos, len)) return false;
+    pos += len;
+    return true;
+}
+
+// Properties (name, value strings) then, if present, binary properties (name, octets): the body
+// of PID_PROPERTY_LIST and the tail of a security DataHolder.
+bool read_properties(const View& v, std::size_t& pos, bool binary_optional) {
+    pos = align4(pos);
+    if (!v.has(pos, 4)) return false;
+    std::uint32_t count = v.u32(pos);
+    pos += 4;
+    // Each property takes at least 10 bytes (two lengths and two NULs): bounds the loop.
+    if (count > (v.n - pos) / 10) return false;
+    for (std::uint32_t i = 0; i < count; ++i) {
+        if (!read_string(v, pos) || !read_string(v, pos)) return false;
+    }
+    pos = align4(pos);
+    if (binary_optional && !v.has(pos, 4)) return true;
+    if (!v.has(pos, 4)) return false;
+    count = v.u32(pos);
+    pos += 4;
+    if (count > (v.n - pos) / 9) return false;
+    for (std::uint32_t i = 0; i < count; ++i) {
+        if (!read_string(v, pos) || !read_octet_sequence(v, pos)) return false;
+    }
+    return true;
+}
+
+// The value of one parameter, in its own bounded view. Only parameters whose shape Fast DDS
+// parses are checked; others pass on their length alone.
+bool parameter_value_ok(std::uint16_t pid, const View& v) {
+    std::size_t pos = 0;
+    switch (pid) {
+        case 0x0005:  // PID_TOPIC_NAME
+        case 0x0007:  // PID_TYPE_NAME
+        case 0x0062:  // PID_ENTITY_NAME
+            return read_string(v, pos);
+        case 0x0029: {  // PID_PARTITION: sequence<string>
+            if (!v.has(0, 4)) return false;
+            const std::uint32_t count = v.u32(0);
+            pos = 4;
+            if (count > (v.n - pos) / 5) return false;
+            for (std::uint32_t i = 0; i < count; ++i) {
+                if (!read_string(v, pos)) return false;
+            }
+            return true;
+        }
+        case 0x002c:  // PID_USER_DATA
+        case 0x002d:  // PID_GROUP_DATA
+        case 0x002e:  // PID_TOPIC_DATA
+            return read_octet_sequence(v, pos);
+        case 0x0059:  // PID_PROPERTY_LIST
+            return read_properties(v, pos, true);
+        case 0x1001:  // PID_IDENTITY_TOKEN
+        case 0x1002:  // PID_PERMISSIONS_TOKEN
+        case 0x1005:  // PID_IDENTITY_STATUS_TOKEN
+            return read_string(v, pos) && read_properties(v, pos, false);
+        case 0x0073: {  // PID_DATA_REPRESENTATION: sequence<int16>
+            if (!v.has(0, 4)) return false;
+            return v.u32(0) <= (v.n - 4) / 2;
+        }
+        case 0x002f:  // PID_UNICAST_LOCATOR
+        case 0x0030:  // PID_MULTICAST_LOCATOR
+        case 0x0031:  // PID_DEFAULT_UNICAST_LOCATOR
+        case 0x0032:  // PID_METATRAFFIC_UNICAST_LOCATOR
+        case 0x0033:  // PID_METATRAFFIC_MULTICAST_LOCATOR
+        case 0x0048:  // PID_DEFAULT_MULTICAST_LOCATOR
+            return v.n >= 24;
+        case 0x0050:  // PID_PARTICIPANT_GUID
+        case 0x0053:  // PID_GROUP_GUID
+        case 0x005a:  // PID_ENDPOINT_GUID
+        case 0x0070:  // PID_KEY_HASH
+            return v.n >= 16;
+        case 0x0002:  // PID_PARTICIPANT_LEASE_DURATION
+        case 0x0004:  // PID_TIME_BASED_FILTER
+        case 0x0023:  // PID_DEADLINE
+        case 0x0027:  // PID_LATENCY_BUDGET
+        case 0x002b:  // PID_LIFESPAN
+            return v.n >= 8;
+        case 0x001a:  // PID_RELIABILITY: kind + max blocking time
+        case 0x001b:  // PID_LIVELINESS: kind + lease duration
+            return v.n >= 12;
+        case 0x000f:  // PID_DOMAIN_ID
+        case 0x0058:  // PID_BUILTIN_ENDPOINT_SET
+        case 0x0071:  // PID_STATUS_INFO
+        case 0x0034:  // PID_PARTICIPANT_MANUAL_LIVELINESS_COUNT
+            return v.n >= 4;
+        case 0x0015:  // PID_PROTOCOL_VERSION
+        case 0x0016:  // PID_VENDORID
+            return v.n >= 2;
+        default:
+            return true;
+    }
+}
+
+// A parameter list from `pos` within `v`, ending with PID_SENTINEL; the values of the parameters
+// Fast DDS decodes (discovery data and inline QoS) are checked too.
+Failure check_parameter_list(const View& v, std::size_t pos, std::size_t* end_out) {
+    constexpr std::uint16_t kPidSentinel = 0x0001;
+    constexpr std::uint16_t kPidPad = 0x0000;
+    while (true) {
+        if (!v.has(pos, 4)) return {RtpsDefect::BadParameterList, pos};
+        const std::uint16_t pid = v.u16(pos);
+        const std::uint16_t len = v.u16(pos + 2);
+        if (pid == kPidSentinel) {
+            if (end_out != nullptr) *end_out = pos + 4;
+            return kOk;
+        }
+        if (!v.has(pos + 4, len)) return {RtpsDefect::BadParameterList, pos};
+        // Vendor-specific ids (0x8000 set) mean different things per vendor: length only.
+        if (pid != kPidPad && !parameter_value_ok(pid, View{v.p + pos + 4, len, v.le})) {
+            return {RtpsDefect::BadParameter, pos};
+        }
+        pos += 4 + len;
+    }
+}
+
+// SequenceNumberSet (base SN, numBits, bitmap words) at `pos`; `base_min` is the lowest valid base.
+Failure check_sn_set(const View& v, std::size_t pos, std::int64_t base_min, std::size_t* end_out) {
+    if (!v.has(pos, 12)) return {RtpsDefect::SubmessageTooShort, pos};
+    if (v.seq(pos) < base_min) return {RtpsDefect::BadSequenceSet, pos};
+    const std::uint32_t bits = v.u32(pos + 8);
+    if (bits > kMaxSetBits) return {RtpsDefect::BadSequenceSet, pos};
+    const std::size_t words = (bits + 31u) / 32u;
+    if (!v.has(pos + 12, 4 * words)) return {RtpsDefect::BadSequenceSet, pos};
+    *end_out = pos + 12 + 4 * words;
+    return kOk;
+}
+
+Failure check_fragment_set(const View& v, std::size_t pos, std::size_t* end_out) {
+    if (!v.has(pos, 8)) return {RtpsDefect::SubmessageTooShort, pos};
+    if (v.u32(pos) < 1) return {RtpsDefect::BadSequenceSet, pos};
+    const std::uint32_t bits = v.u32(pos + 4);
+    if (bits > kMaxSetBits) return {RtpsDefect::BadSequenceSet, pos};
+    const std::size_t words = (bits + 31u) / 32u;
+    if (!v.has(pos + 8, 4 * words)) return {RtpsDefect::BadSequenceSet, pos};
+    *end_out = pos + 8 + 4 * words;
+    return kOk;
+}
+
+// Writers whose samples are parameter lists that Fast DDS's discovery code decodes: SPDP and
+// SEDP, plain and secure (RTPS 9.3.1.3, DDS Security 7.4.5). Entity ids are byte arrays.
+bool is_discovery_writer(const std::uint8_t* id) {
+    const std::uint32_t v = (std::uint32_t{id[0]} << 24) | (std::uint32_t{id[1]} << 16) | (std::uint32_t{id[2]} << 8) | id[3];
+    switch (v) {
+        case 0x000100c2:  // SPDP participant
+        case 0x000003c2:  // SEDP publications
+        case 0x000004c2:  // SEDP subscriptions
+        case 0xff0101c2:  // secure SPDP participant
+        case 0xff0003c2:  // secure SEDP publications
+        case 0xff0004c2:  // secure SEDP subscriptions
+            return true;
+        default:
+            return false;
+    }
+}
+
+// The serialized payload of a DATA: a parameter list when it is discovery data. (Fast DDS also
+// labels its liveliness messages PL_CDR_LE though they are plain CDR: only discovery writers'
+// payloads are walked as lists.)
+Failure check_data_payload(const View& sub, std::size_t pos) {
+    if (!sub.has(pos, 4)) return {RtpsDefect::SubmessageTooShort, pos};
+    if (!is_discovery_writer(sub.p + 8)) return kOk;
+    // The encapsulation id is big-endian whatever the submessage's endianness.
+    const auto encapsulation = static_cast<std::uint16_t>((sub.p[pos] << 8) | sub.p[pos + 1]);
+    if (encapsulation != kEncapsulationPlCdrBe && encapsulation != kEncapsulationPlCdrLe) return kOk;
+    const View pl{sub.p + pos + 4, sub.n - pos - 4, encapsulation == kEncapsulationPlCdrLe};
+    Failure f = check_parameter_list(pl, 0, nullptr);
+    f.offset += pos + 4;
+    return f;
+}
+
+Failure check_data(const View& sub, std::uint8_t flags) {
+    const bool inline_qos = (flags & 0x02) != 0;
+    const bool payload = (flags & 0x0c) != 0;  // D (data) or K (key)
+    constexpr std::uint16_t kOctetsToInlineQos = 16;  // readerId, writerId, writerSN
+    if (!sub.has(0, 4 + kOctetsToInlineQos)) return {RtpsDefect::SubmessageTooShort, 0};
+    const std::uint16_t to_qos = sub.u16(2);
+    if (to_qos < kOctetsToInlineQos || !sub.has(4, to_qos)) return {RtpsDefect::InlineQosOverrun, 2};
+    if (sub.seq(12) < 1) return {RtpsDefect::BadSequenceNumber, 12};
+    std::size_t pos = 4u + to_qos;
+    if (inline_qos) {
+        if (Failure f = check_parameter_list(sub, pos, &pos); f.defect != RtpsDefect::None) return f;
+    }
+    if (payload) return check_data_payload(sub, pos);
+    return kOk;
+}
+
+Failure check_data_frag(const View& sub, std::uint8_t flags) {
+    const bool inline_qos = (flags & 0x02) != 0;
+    constexpr std::uint16_t kOctetsToInlineQos = 28;  // ids, writerSN, fragment numbers, sizes
+    if (!sub.has(0, 4 + kOctetsToInlineQos)) return {RtpsDefect::SubmessageTooShort, 0};
+    const std::uint16_t to_qos = sub.u16(2);
+    if (to_qos < kOctetsToInlineQos || !sub.has(4, to_qos)) return {RtpsDefect::InlineQosOverrun, 2};
+    if (sub.seq(12) < 1) return {RtpsDefect::BadSequenceNumber, 12};
+    const std::uint64_t first_fragment = sub.u32(20);
+    const std::uint64_t fragments = sub.u16(24);
+    const std::uint64_t fragment_size = sub.u16(26);
+    const std::uint64_t sample_size = sub.u32(28);
+    if (sample_size > kMaxSampleBytes) return {RtpsDefect::SampleTooLarge, 28};
+    if (first_fragment < 1 || fragments < 1 || fragment_size < 1 || sample_size < 1) {
+        return {RtpsDefect::BadFragment, 20};
+    }
+    const std::uint64_t start = (first_fragment - 1) * fragment_size;
+    if (start >= sample_size || fragment_size > sample_size) return {RtpsDefect::BadFragment, 20};
+    std::size_t pos = 4u + to_qos;
+    if (inline_qos) {
+        if (Failure f = check_parameter_list(sub, pos, &pos); f.defect != RtpsDefect::None) return f;
+    }
+    // The payload may carry up to 3 bytes of padding that align the submessage.
+    const std::uint64_t bytes = sub.n - pos;
+    if (bytes > fragments * fragment_size + 3 || bytes > sample_size - start + 3) {
+        return {RtpsDefect::BadFragment, pos};
+    }
+    return kOk;
+}
+
+Failure check_locator_list(const View& sub, std::size_t pos, std::size_t* end_out) {
+    if (!sub.has(pos, 4)) return {RtpsDefect::BadLocatorList, pos};
+    const std::uint32_t count = sub.u32(pos);
+    if (count > (sub.n - pos - 4) / 24) return {RtpsDefect::BadLocatorList, pos};
+    *end_out = pos + 4 + 24u * count;
+    return kOk;
+}
+
+Failure check_submessage(std::uint8_t id, std::uint8_t flags, const View& sub, bool eprosima, bool at_end) {
+    std::size_t end = 0;
+    switch (id) {
+        case kData:
+            return check_data(sub, flags);
+        case kDataFrag:
+            return check_data_frag(sub, flags);
+        case kHeartbeat: {
+            if (!sub.has(0, 28)) return {RtpsDefect::SubmessageTooShort, 0};
+            const std::int64_t first = sub.seq(8);
+            const std::int64_t last = sub.seq(16);
+            if (first < 1 || last < 0 || last < first - 1) return {RtpsDefect::BadSequenceNumber, 8};
+            return kOk;
+        }
+        case kHeartbeatFrag:
+            if (!sub.has(0, 24)) return {RtpsDefect::SubmessageTooShort, 0};
+            if (sub.seq(8) < 1) return {RtpsDefect::BadSequenceNumber, 8};
+            if (sub.u32(16) < 1) return {RtpsDefect::BadFragment, 16};
+            return kOk;
+        case kAckNack: {
+            // Readers acknowledge "nothing yet" with base 0 in some implementations: allowed.
+            if (Failure f = check_sn_set(sub, 8, 0, &end); f.defect != RtpsDefect::None) return f;
+            if (!sub.has(end, 4)) return {RtpsDefect::SubmessageTooShort, end};
+            return kOk;
+        }
+        case kGap: {
+            if (!sub.has(0, 16)) return {RtpsDefect::SubmessageTooShort, 0};
+            if (sub.seq(8) < 1) return {RtpsDefect::BadSequenceNumber, 8};
+            return check_sn_set(sub, 16, 1, &end);
+        }
+        case kNackFrag: {
+            if (!sub.has(0, 16)) return {RtpsDefect::SubmessageTooShort, 0};
+            if (sub.seq(8) < 1) return {RtpsDefect::BadSequenceNumber, 8};
+            if (Failure f = check_fragment_set(sub, 16, &end); f.defect != RtpsDefect::None) return f;
+            if (!sub.has(end, 4)) return {RtpsDefect::SubmessageTooShort, end};
+            return kOk;
+        }
+        case kInfoTs:
+            if ((flags & 0x02) == 0 && !sub.has(0, 8)) return {RtpsDefect::SubmessageTooShort, 0};
+            return kOk;
+        case kInfoSrc:
+            return sub.has(0, 20) ? kOk : Failure{RtpsDefect::SubmessageTooShort, 0};
+        case kInfoDst:
+            return sub.has(0, 12) ? kOk : Failure{RtpsDefect::SubmessageTooShort, 0};
+        case kInfoReplyIp4:
+            return sub.has(0, (flags & 0x02) != 0 ? 16 : 8) ? kOk : Failure{RtpsDefect::SubmessageTooShort, 0};
+        case kInfoReply: {
+            if (Failure f = check_locator_list(sub, 0, &end); f.defect != RtpsDefect::None) return f;
+            if ((flags & 0x02) != 0) return check_locator_list(sub, end, &end);
+            return kOk;
+        }
+        case kFastddsStatistics:
+            // Vendor-specific ids mean something else to other vendors.
+            if (eprosima && (sub.n != kStatisticsBodySize || !at_end)) {
+                return {RtpsDefect::BadStatisticsSubmessage, 0};
+            }
+            return kOk;
+        case kPad:
+        case kSecBody:
+        case kSecPrefix:
+        case kSecPostfix:
+        case kSrtpsPrefix:
+        case kSrtpsPostfix:
+        default:
+            // Unknown ids are skipped by every receiver (RTPS 9.4.5.1.1); their length fits.
+            return kOk;
+    }
+}
+
+}  // namespace
+
+RtpsVerdict check_rtps_datagram(const std::uint8_t* data, std::size_t size) {
+    if (data == nullptr || size < kRtpsHeaderSize) return {RtpsDefect::TooShort, 0, 0};
+    if (data[0] != 'R' || data[1] != 'T' || data[2] != 'P' || data[3] != 'S') return {RtpsDefect::NotRtps, 0, 0};
+    if (data[4] != 2) return {RtpsDefect::UnsupportedVersion, 4, 0};
+    const bool eprosima = data[6] == kVendorEprosima[0] && data[7] == kVendorEprosima[1];
+    std::size_t pos = kRtpsHeaderSize;
+    // A datagram with only a header is valid and carries nothing.
+    while (pos < size) {
+        if (size - pos < kSubmessageHeaderSize) {
+            return {RtpsDefect::SubmessageTruncated, static_cast<std::uint32_t>(pos), 0};
+        }
+        const std::uint8_t id = data[pos];
+        const std::uint8_t flags = data[pos + 1];
+        const View header{data + pos, kSubmessageHeaderSize, (flags & 0x01) != 0};
+        std::size_t length = header.u16(2);
+        const std::size_t body = pos + kSubmessageHeaderSize;
+        // Length 0 means "up to the end of the datagram", except for the two kinds that are
+        // legitimately empty.
+        const bool open_ended = length == 0 && id != kPad && id != kInfoTs;
+        if (open_ended) length = size - body;
+        if (length > size - body) return {RtpsDefect::SubmessageOverrun, static_cast<std::uint32_t>(pos), id};
+        const std::size_t next = body + align4(length);
+        const View sub{data + body, length, (flags & 0x01) != 0};
+        const Failure f = check_submessage(id, flags, sub, eprosima, open_ended || next >= size);
+        if (f.defect != RtpsDefect::None) {
+            return {f.defect, static_cast<std::uint32_t>(body + f.offset), id};
+        }
+        if (open_ended) break;
+        pos = next;
+    }
+    return {};
+}
+
+std::string_view defect_name(RtpsDefect defect) {
+    switch (defect) {
+        case RtpsDefect::None: return "well formed";
+        case RtpsDefect::TooShort: return "shorter than an RTPS header";
+        case RtpsDefect::NotRtps: return "not RTPS";
+        case RtpsDefect::UnsupportedVersion: return "unsupported RTPS major version";
+        case RtpsDefect::SubmessageTruncated: return "truncated submessage header";
+        case RtpsDefect::SubmessageOverrun: return "submessage length overruns the datagram";
+        case RtpsDefect::SubmessageTooShort: return "submessage shorter than its fixed part";
+        case RtpsDefect::BadSequenceNumber: return "invalid sequence number";
+        case RtpsDefect::BadSequenceSet: return "invalid sequence or fragment number set";
+        case RtpsDefect::BadFragment: return "impossible fragment numbers or sizes";
+        case RtpsDefect::SampleTooLarge: return "fragmented sample larger than 16 MiB";
+        case RtpsDefect::InlineQosOverrun: return "octetsToInlineQos outside the submessage";
+        case RtpsDefect::BadParameterList: return "parameter list overrun or without sentinel";
+        case RtpsDefect::BadParameter: return "malformed parameter value";
+        case RtpsDefect::BadStatisticsSubmessage: return "statistics submessage of the wrong size or place";
+        case RtpsDefect::BadLocatorList: return "locator list overruns the submessage";
+    }
+    return "unknown defect";
+}
+
+std::string_view submessage_name(std::uint8_t id) {
+    switch (id) {
+        case kPad: return "PAD";
+        case kAckNack: return "ACKNACK";
+        case kHeartbeat: return "HEARTBEAT";
+        case kGap: return "GAP";
+        case kInfoTs: return "INFO_TS";
+        case kInfoSrc: return "INFO_SRC";
+        case kInfoReplyIp4: return "INFO_REPLY_IP4";
+        case kInfoDst: return "INFO_DST";
+        case kInfoReply: return "INFO_REPLY";
+        case kNackFrag: return "NACK_FRAG";
+        case kHeartbeatFrag: return "HEARTBEAT_FRAG";
+        case kData: return "DATA";
+        case kDataFrag: return "DATA_FRAG";
+        case kSecBody: return "SEC_BODY";
+        case kSecPrefix: return "SEC_PREFIX";
+        case kSecPostfix: return "SEC_POSTFIX";
+        case kSrtpsPrefix: return "SRTPS_PREFIX";
+        case kSrtpsPostfix: return "SRTPS_POSTFIX";
+        case kFastddsStatistics: return "FASTDDS_STATISTICS";
+        default: return "unknown";
+    }
+}
+
+std::string RtpsVerdict::describe() const {
+    if (ok()) return "well formed";
+    std::string out;
+    if (defect == RtpsDefect::TooShort || defect == RtpsDefect::NotRtps || defect == RtpsDefect::UnsupportedVersion) {
+        out = "header";
+    } else {
+        out = std::string(submessage_name(submessage_id)) + " submessage";
+    }
+    out += " at byte " + std::to_string(offset) + ": " + std::string(defect_name(defect));
+    return out;
+}
+
+}  // namespace tritonz

@@ -1,0 +1,110 @@
+#include "tritonz/runtime/rtps_guard_transport.hpp"
+
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/rtps/transport/TransportReceiverInterface.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+
+#include "tritonz/common/rtps_guard.hpp"
+
+namespace tritonz {
+
+namespace rtps = eprosima::fastdds::rtps;
+using eprosima::fastrtps::rtps::IPLocator;
+using eprosima::fastrtps::rtps::Locator_t;
+using eprosima::fastrtps::rtps::octet;
+
+namespace {
+
+std::atomic<std::uint64_t> g_passed{0};
+std::atomic<std::uint64_t> g_dropped{0};
+std::atomic<std::uint64_t> g_dropped_at_last_log{0};
+std::atomic<std::int64_t> g_last_log_ns{0};
+// One line per interval at most, whatever the flood: a log is no place to count an attack.
+constexpr std::chrono::seconds kLogInterval{5};
+
+void report_drop(const RtpsVerdict& verdict, const Locator_t& remote, std::uint32_t size) {
+    const std::uint64_t total = g_dropped.fetch_add(1) + 1;
+    const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
+    std::int64_t last = g_last_log_ns.load();
+    const std::int64_t interval = std::chrono::nanoseconds(kLogInterval).count();
+    if (last != 0 && now - last < interval) return;
+    if (!g_last_log_ns.compare_exchange_strong(last, now)) return;  // another thread logs this one
+    const std::uint64_t since = total - g_dropped_at_last_log.exchange(total);
+    spdlog::warn("dropped {} malformed RTPS datagram{} ({} in all); last: {} bytes from {}:{}, {}", since,
+                 since == 1 ? "" : "s", total, size, IPLocator::ip_to_string(remote), IPLocator::getPhysicalPort(remote),
+                 verdict.describe());
+}
+
+bool is_shared_memory(const rtps::TransportDescriptorInterface* d) {
+    return dynamic_cast<const rtps::SharedMemTransportDescriptor*>(d) != nullptr;
+}
+
+}  // namespace
+
+RtpsGuardCounts rtps_guard_counts() { return {g_passed.load(), g_dropped.load()}; }
+
+RtpsGuardTransportDescriptor::RtpsGuardTransportDescriptor(
+    std::shared_ptr<rtps::TransportDescriptorInterface> low_level)
+    : ChainingTransportDescriptor(std::move(low_level)) {}
+
+rtps::TransportInterface* RtpsGuardTransportDescriptor::create_transport() const {
+    return new RtpsGuardTransport(*this);
+}
+
+RtpsGuardTransport::RtpsGuardTransport(const RtpsGuardTransportDescriptor& descriptor)
+    : ChainingTransport(descriptor) {}
+
+bool RtpsGuardTransport::send(eprosima::fastrtps::rtps::SenderResource* low_sender_resource, const octet* send_buffer,
+                              std::uint32_t send_buffer_size,
+                              eprosima::fastrtps::rtps::LocatorsIterator* destination_locators_begin,
+                              eprosima::fastrtps::rtps::LocatorsIterator* destination_locators_end,
+                              const std::chrono::steady_clock::time_point& timeout) {
+    return low_sender_resource->send(send_buffer, send_buffer_size, destination_locators_begin,
+                                     destination_locators_end, timeout);
+}
+
+void RtpsGuardTransport::receive(rtps::TransportReceiverInterface* next_receiver, const octet* receive_buffer,
+                                 std::uint32_t receive_buffer_size, const Locator_t& local_locator,
+                                 const Locator_t& remote_locator) {
+    const RtpsVerdict verdict = check_rtps_datagram(receive_buffer, receive_buffer_size);
+    if (!verdict.ok()) {
+        report_drop(verdict, remote_locator, receive_buffer_size);
+        return;
+    }
+    g_passed.fetch_add(1, std::memory_order_relaxed);
+    next_receiver->OnDataReceived(receive_buffer, receive_buffer_size, local_locator, remote_locator);
+}
+
+void guard_transports(eprosima::fastdds::dds::DomainParticipantQos& qos) {
+    auto& transport = qos.transport();
+    std::vector<std::shared_ptr<rtps::TransportDescriptorInterface>> guarded;
+    for (auto& d : transport.user_transports) {
+        if (is_shared_memory(d.get()) || dynamic_cast<RtpsGuardTransportDescriptor*>(d.get()) != nullptr) {
+            guarded.push_back(d);
+        } else {
+            guarded.push_back(std::make_shared<RtpsGuardTransportDescriptor>(d));
+        }
+    }
+    if (transport.use_builtin_transports) {
+        // What Fast DDS 2.9 builds for itself (RTPSParticipantImpl): UDPv4 with the profile's
+        // socket buffers, then shared memory with a segment twice the larger buffer.
+        auto udp = std::make_shared<rtps::UDPv4TransportDescriptor>();
+        udp->sendBufferSize = transport.send_socket_buffer_size;
+        udp->receiveBufferSize = transport.listen_socket_buffer_size;
+        auto shm = std::make_shared<rtps::SharedMemTransportDescriptor>();
+        shm->segment_size(2 * std::max(transport.send_socket_buffer_size, transport.listen_socket_buffer_size));
+        shm->max_message_size(udp->max_message_size());
+        guarded.insert(guarded.begin(), shm);
+        guarded.insert(guarded.begin(), std::make_shared<RtpsGuardTransportDescriptor>(udp));
+        transport.use_builtin_transports = false;
+    }
+    transport.user_transports = std::move(guarded);
+}
+
+}  // namespace tritonz

@@ -1,0 +1,95 @@
+// libFuzzer target over the RTPS guard, with Fast DDS behind it.
+//
+// Every input goes through RtpsGuardTransport::receive, the path of every received datagram in
+// the services, and what the guard lets through is parsed by a real Fast DDS 2.9 participant's
+// receiver. So the fuzzer finds two kinds of bug: the guard's own (under ASan and UBSan), and a
+// malformed datagram the guard passes that crashes or aborts Fast DDS: each such finding becomes
+// a new check in rtps_guard.cpp and a unit test. Seeds: tests/fuzz/corpus (recorded traffic).
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/rtps/transport/TransportReceiverInterface.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <thread>
+
+#include "tritonz/runtime/rtps_guard_transport.hpp"
+
+namespace {
+
+namespace rtps = eprosima::fastdds::rtps;
+using eprosima::fastrtps::rtps::Locator_t;
+
+class CapturingGuardTransport;
+std::atomic<rtps::TransportReceiverInterface*> g_receiver{nullptr};
+CapturingGuardTransport* g_transport = nullptr;
+Locator_t g_local;
+Locator_t g_remote;
+
+// The product transport, which also remembers one receiver Fast DDS gave it.
+class CapturingGuardTransport : public tritonz::RtpsGuardTransport {
+public:
+    using RtpsGuardTransport::RtpsGuardTransport;
+    void receive(rtps::TransportReceiverInterface* next, const eprosima::fastrtps::rtps::octet* data,
+                 std::uint32_t size, const Locator_t& local, const Locator_t& remote) override {
+        if (g_receiver.load() == nullptr) {
+            g_local = local;
+            g_remote = remote;
+            g_transport = this;
+            g_receiver.store(next);
+        }
+        RtpsGuardTransport::receive(next, data, size, local, remote);
+    }
+};
+
+class CapturingDescriptor : public tritonz::RtpsGuardTransportDescriptor {
+public:
+    using RtpsGuardTransportDescriptor::RtpsGuardTransportDescriptor;
+    rtps::TransportInterface* create_transport() const override { return new CapturingGuardTransport(*this); }
+};
+
+}  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+    using namespace eprosima::fastdds::dds;
+    Log::SetVerbosity(Log::Error);
+    DomainParticipantQos qos;
+    qos.name("tritonz-rtps-fuzz");
+    // Loopback only: discovery of fuzzed participants must not send datagrams anywhere else.
+    auto udp = std::make_shared<rtps::UDPv4TransportDescriptor>();
+    udp->interfaceWhiteList.push_back("127.0.0.1");
+    auto guard = std::make_shared<CapturingDescriptor>(udp);
+    qos.transport().use_builtin_transports = false;
+    qos.transport().user_transports.push_back(guard);
+    const char* domain_env = std::getenv("TRITONZ_DOMAIN");
+    const int domain = domain_env != nullptr ? std::atoi(domain_env) : 60;
+    auto* participant = DomainParticipantFactory::get_instance()->create_participant(domain, qos);
+    if (participant == nullptr) {
+        std::fprintf(stderr, "rtps_guard_fuzz: cannot create a participant on domain %d\n", domain);
+        std::exit(1);
+    }
+    // Its own SPDP announcements come back over multicast loopback and hand us a receiver.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (g_receiver.load() == nullptr && std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (g_receiver.load() == nullptr) {
+        std::fprintf(stderr, "rtps_guard_fuzz: the participant received nothing in 10 s (no multicast loopback?)\n");
+        std::exit(1);
+    }
+    return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    if (size > 65500) return 0;  // larger than any UDP datagram
+    g_transport->RtpsGuardTransport::receive(g_receiver.load(), data, static_cast<std::uint32_t>(size), g_local,
+                                             g_remote);
+    return 0;
+}

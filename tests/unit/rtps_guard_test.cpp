@@ -1,0 +1,343 @@
+// The RTPS guard: what conforming traffic looks like passes, each malformation the guard exists
+// for is named, and every datagram recorded from the running stack (tests/fuzz/corpus) passes.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "tritonz/common/rtps_guard.hpp"
+
+namespace tritonz {
+namespace {
+
+using Bytes = std::vector<std::uint8_t>;
+
+void put16(Bytes& b, std::uint16_t v) {  // little endian: every builder below sets the E flag
+    b.push_back(static_cast<std::uint8_t>(v));
+    b.push_back(static_cast<std::uint8_t>(v >> 8));
+}
+void put32(Bytes& b, std::uint32_t v) {
+    put16(b, static_cast<std::uint16_t>(v));
+    put16(b, static_cast<std::uint16_t>(v >> 16));
+}
+void put_sn(Bytes& b, std::int64_t sn) {
+    put32(b, static_cast<std::uint32_t>(static_cast<std::uint64_t>(sn) >> 32));
+    put32(b, static_cast<std::uint32_t>(sn));
+}
+void put_entity(Bytes& b, std::uint32_t id) {  // entity ids are octet arrays, most significant first
+    for (int shift = 24; shift >= 0; shift -= 8) b.push_back(static_cast<std::uint8_t>(id >> shift));
+}
+void pad4(Bytes& b) {
+    while (b.size() % 4 != 0) b.push_back(0);
+}
+
+Bytes header(std::uint8_t vendor_hi = 0x01, std::uint8_t vendor_lo = 0x0f) {
+    Bytes b{'R', 'T', 'P', 'S', 2, 3, vendor_hi, vendor_lo};
+    for (int i = 0; i < 12; ++i) b.push_back(static_cast<std::uint8_t>(0xa0 + i));
+    return b;
+}
+
+void submessage(Bytes& b, std::uint8_t id, std::uint8_t flags, const Bytes& body) {
+    b.push_back(id);
+    b.push_back(static_cast<std::uint8_t>(flags | 0x01));
+    put16(b, static_cast<std::uint16_t>(body.size()));
+    b.insert(b.end(), body.begin(), body.end());
+}
+
+void param(Bytes& pl, std::uint16_t pid, const Bytes& value) {
+    put16(pl, pid);
+    put16(pl, static_cast<std::uint16_t>(value.size()));
+    pl.insert(pl.end(), value.begin(), value.end());
+}
+Bytes cdr_string(const std::string& s) {
+    Bytes b;
+    put32(b, static_cast<std::uint32_t>(s.size() + 1));
+    b.insert(b.end(), s.begin(), s.end());
+    b.push_back(0);
+    pad4(b);
+    return b;
+}
+Bytes sentinel() {
+    Bytes b;
+    put16(b, 0x0001);
+    put16(b, 0);
+    return b;
+}
+
+// A DATA with a PL_CDR_LE payload, as SPDP and SEDP send.
+Bytes data_body(std::int64_t sn, const Bytes& parameter_list, std::uint16_t to_qos = 16) {
+    Bytes b;
+    put16(b, 0);
+    put16(b, to_qos);
+    put_entity(b, 0x000100c7);  // reader: SPDP
+    put_entity(b, 0x000100c2);  // writer: SPDP
+    put_sn(b, sn);
+    for (int i = 16; i < to_qos; ++i) b.push_back(0);
+    b.push_back(0x00);
+    b.push_back(0x03);  // PL_CDR_LE
+    put16(b, 0);
+    b.insert(b.end(), parameter_list.begin(), parameter_list.end());
+    return b;
+}
+
+Bytes spdp_like_list() {
+    Bytes pl;
+    Bytes guid(16, 0xab);
+    param(pl, 0x0050, guid);
+    param(pl, 0x0062, cdr_string("tritonz-propulsion"));
+    Bytes props;
+    put32(props, 1);
+    auto name = cdr_string("fastdds.physical_data.host");
+    auto value = cdr_string("rov");
+    props.insert(props.end(), name.begin(), name.end());
+    props.insert(props.end(), value.begin(), value.end());
+    put32(props, 0);  // no binary properties
+    param(pl, 0x0059, props);
+    Bytes partitions;
+    put32(partitions, 1);
+    auto part = cdr_string("tritonz/rov");
+    partitions.insert(partitions.end(), part.begin(), part.end());
+    param(pl, 0x0029, partitions);
+    auto s = sentinel();
+    pl.insert(pl.end(), s.begin(), s.end());
+    return pl;
+}
+
+Bytes statistics_body() { return Bytes(56, 0); }
+
+RtpsVerdict check(const Bytes& b) { return check_rtps_datagram(b.data(), b.size()); }
+
+TEST(RtpsGuard, AcceptsAHeaderOnlyAndAWellFormedDiscoveryDatagramWithItsStatisticsSubmessage) {
+    EXPECT_TRUE(check(header()).ok());
+    Bytes d = header();
+    Bytes ts;
+    put32(ts, 100);
+    put32(ts, 0);
+    submessage(d, 0x09, 0, ts);
+    submessage(d, 0x15, 0x04, data_body(1, spdp_like_list()));
+    submessage(d, 0x80, 0, statistics_body());
+    const auto v = check(d);
+    EXPECT_TRUE(v.ok()) << v.describe();
+}
+
+TEST(RtpsGuard, RejectsBadHeaders) {
+    EXPECT_EQ(check(Bytes{'R', 'T', 'P', 'S'}).defect, RtpsDefect::TooShort);
+    Bytes d = header();
+    d[0] = 'X';
+    EXPECT_EQ(check(d).defect, RtpsDefect::NotRtps);
+    d = header();
+    d[4] = 3;
+    EXPECT_EQ(check(d).defect, RtpsDefect::UnsupportedVersion);
+    EXPECT_EQ(check_rtps_datagram(nullptr, 0).defect, RtpsDefect::TooShort);
+}
+
+TEST(RtpsGuard, RejectsSubmessagesThatOverrunOrAreTruncated) {
+    Bytes d = header();
+    submessage(d, 0x15, 0x04, data_body(1, spdp_like_list()));
+    d.resize(d.size() - 8);  // the length now claims 8 bytes that are not there
+    auto v = check(d);
+    EXPECT_EQ(v.defect, RtpsDefect::SubmessageOverrun);
+    EXPECT_EQ(v.offset, 20u);
+    EXPECT_EQ(v.submessage_id, 0x15);
+
+    d = header();
+    d.push_back(0x01);
+    d.push_back(0x01);  // two bytes of a submessage header
+    EXPECT_EQ(check(d).defect, RtpsDefect::SubmessageTruncated);
+}
+
+TEST(RtpsGuard, FastDdsStatisticsSubmessageMustBeItsSizeAndLast) {
+    // The shape that aborts Debian's Fast DDS 2.9.1: right length, not at the end.
+    Bytes d = header();
+    submessage(d, 0x80, 0, statistics_body());
+    submessage(d, 0x01, 0, Bytes(4, 0));
+    auto v = check(d);
+    EXPECT_EQ(v.defect, RtpsDefect::BadStatisticsSubmessage);
+    EXPECT_EQ(v.describe(), "FASTDDS_STATISTICS submessage at byte 24: statistics submessage of the wrong size or place");
+
+    d = header();
+    submessage(d, 0x80, 0, Bytes(40, 0));
+    EXPECT_EQ(check(d).defect, RtpsDefect::BadStatisticsSubmessage);
+
+    // Length 0 means "to the end": valid when exactly the statistics' size remains.
+    d = header();
+    d.insert(d.end(), {0x80, 0x01, 0x00, 0x00});
+    d.resize(d.size() + 56, 0);
+    EXPECT_TRUE(check(d).ok());
+
+    // 0x80 is vendor-specific: from another vendor it is not Fast DDS's and passes.
+    d = header(0x01, 0x10);  // Cyclone DDS
+    submessage(d, 0x80, 0, Bytes(40, 0));
+    submessage(d, 0x01, 0, Bytes(4, 0));
+    EXPECT_TRUE(check(d).ok());
+}
+
+TEST(RtpsGuard, RejectsDataWithBadOffsetsSequenceNumbersOrPayloadLists) {
+    Bytes d = header();
+    submessage(d, 0x15, 0x04, data_body(1, spdp_like_list()));
+    d[26] = 0x00;
+    d[27] = 0x04;  // octetsToInlineQos 1024, past the submessage's end
+    EXPECT_EQ(check(d).defect, RtpsDefect::InlineQosOverrun);
+    d[26] = 8;
+    d[27] = 0;  // inside the fixed part
+    EXPECT_EQ(check(d).defect, RtpsDefect::InlineQosOverrun);
+
+    d = header();
+    submessage(d, 0x15, 0x04, data_body(0, spdp_like_list()));
+    EXPECT_EQ(check(d).defect, RtpsDefect::BadSequenceNumber);
+    d = header();
+    submessage(d, 0x15, 0x04, data_body(-1, spdp_like_list()));
+    EXPECT_EQ(check(d).defect, RtpsDefect::BadSequenceNumber);
+
+    Bytes no_sentinel = spdp_like_list();
+    no_sentinel.resize(no_sentinel.size() - 4);
+    d = header();
+    submessage(d, 0x15, 0x04, data_body(1, no_sentinel));
+    EXPECT_EQ(check(d).defect, RtpsDefect::BadParameterList);
+
+    Bytes overrun;
+    param(overrun, 0x0062, cdr_string("name"));
+    overrun[2] = 200;  // the parameter claims more than the list holds
+    auto s = sentinel();
+    overrun.insert(overrun.end(), s.begin(), s.end());
+    d = header();
+    submessage(d, 0x15, 0x04, data_body(1, overrun));
+    EXPECT_EQ(check(d).defect, RtpsDefect::BadParameterList);
+}
+
+TEST(RtpsGuard, RejectsMalformedParameterValuesFastDdsDecodes) {
+    auto with = [](std::uint16_t pid, const Bytes& value) {
+        Bytes pl;
+        param(pl, pid, value);
+        auto s = sentinel();
+        pl.insert(pl.end(), s.begin(), s.end());
+        Bytes d = header();
+        submessage(d, 0x15, 0x04, data_body(1, pl));
+        return check(d).defect;
+    };
+    Bytes unterminated;
+    put32(unterminated, 4);
+    unterminated.insert(unterminated.end(), {'a', 'b', 'c', 'd'});
+    EXPECT_EQ(with(0x0062, unterminated), RtpsDefect::BadParameter);  // entity name without NUL
+    EXPECT_EQ(with(0x0062, cdr_string("ok")), RtpsDefect::None);
+
+    Bytes props;
+    put32(props, 0x10000000);  // 268 million properties in a few bytes
+    EXPECT_EQ(with(0x0059, props), RtpsDefect::BadParameter);
+
+    Bytes partitions;
+    put32(partitions, 2);  // two partitions, one present
+    auto part = cdr_string("tritonz/rov");
+    partitions.insert(partitions.end(), part.begin(), part.end());
+    EXPECT_EQ(with(0x0029, partitions), RtpsDefect::BadParameter);
+
+    Bytes user_data;
+    put32(user_data, 64);  // 64 octets claimed, 4 present
+    put32(user_data, 0);
+    EXPECT_EQ(with(0x002c, user_data), RtpsDefect::BadParameter);
+
+    EXPECT_EQ(with(0x0032, Bytes(20, 0)), RtpsDefect::BadParameter);  // a locator is 24 bytes
+    EXPECT_EQ(with(0x0032, Bytes(24, 0)), RtpsDefect::None);
+    EXPECT_EQ(with(0x8123, Bytes(3, 0)), RtpsDefect::None);  // vendor-specific: length only
+}
+
+Bytes data_frag_body(std::uint32_t first, std::uint16_t count, std::uint16_t size, std::uint32_t sample,
+                     std::size_t payload) {
+    Bytes b;
+    put16(b, 0);
+    put16(b, 28);
+    put_entity(b, 0);
+    put_entity(b, 0x00000102);
+    put_sn(b, 7);
+    put32(b, first);
+    put16(b, count);
+    put16(b, size);
+    put32(b, sample);
+    b.resize(b.size() + payload, 0x55);
+    return b;
+}
+
+TEST(RtpsGuard, DataFragMustDescribeARealFragmentOfABoundedSample) {
+    auto frag = [](std::uint32_t first, std::uint16_t count, std::uint16_t size, std::uint32_t sample,
+                   std::size_t payload) {
+        Bytes d = header();
+        submessage(d, 0x16, 0, data_frag_body(first, count, size, sample, payload));
+        return check(d).defect;
+    };
+    EXPECT_EQ(frag(1, 1, 1000, 2500, 1000), RtpsDefect::None);
+    EXPECT_EQ(frag(3, 1, 1000, 2500, 500), RtpsDefect::None);  // the short last fragment
+    EXPECT_EQ(frag(1, 1, 0, 2500, 0), RtpsDefect::BadFragment);
+    EXPECT_EQ(frag(0, 1, 1000, 2500, 1000), RtpsDefect::BadFragment);
+    EXPECT_EQ(frag(4, 1, 1000, 2500, 100), RtpsDefect::BadFragment);   // starts past the sample
+    EXPECT_EQ(frag(3, 1, 1000, 2500, 1000), RtpsDefect::BadFragment);  // runs past the sample
+    EXPECT_EQ(frag(1, 1, 1000, 2500, 2000), RtpsDefect::BadFragment);  // more than one fragment's bytes
+    EXPECT_EQ(frag(1, 1, 1000, 0x7fffffff, 1000), RtpsDefect::SampleTooLarge);
+}
+
+TEST(RtpsGuard, HeartbeatsAckNacksAndGapsNeedValidSequenceNumbersAndSets) {
+    auto heartbeat = [](std::int64_t first, std::int64_t last) {
+        Bytes body(8, 0);
+        put_sn(body, first);
+        put_sn(body, last);
+        put32(body, 1);
+        Bytes d = header();
+        submessage(d, 0x07, 0, body);
+        return check(d).defect;
+    };
+    EXPECT_EQ(heartbeat(1, 0), RtpsDefect::None);  // nothing written yet
+    EXPECT_EQ(heartbeat(1, 10), RtpsDefect::None);
+    EXPECT_EQ(heartbeat(0, 10), RtpsDefect::BadSequenceNumber);
+    EXPECT_EQ(heartbeat(10, 5), RtpsDefect::BadSequenceNumber);
+
+    auto acknack = [](std::int64_t base, std::uint32_t bits, std::size_t words) {
+        Bytes body(8, 0);
+        put_sn(body, base);
+        put32(body, bits);
+        for (std::size_t i = 0; i < words; ++i) put32(body, 0xffffffff);
+        put32(body, 3);
+        Bytes d = header();
+        submessage(d, 0x06, 0, body);
+        return check(d).defect;
+    };
+    EXPECT_EQ(acknack(5, 64, 2), RtpsDefect::None);
+    EXPECT_EQ(acknack(1, 0, 0), RtpsDefect::None);
+    EXPECT_EQ(acknack(5, 257, 9), RtpsDefect::BadSequenceSet);
+    EXPECT_EQ(acknack(5, 256, 2), RtpsDefect::BadSequenceSet);  // bitmap shorter than its bits
+    EXPECT_EQ(acknack(-5, 0, 0), RtpsDefect::BadSequenceSet);
+
+    auto gap = [](std::int64_t start, std::int64_t base) {
+        Bytes body(8, 0);
+        put_sn(body, start);
+        put_sn(body, base);
+        put32(body, 0);
+        Bytes d = header();
+        submessage(d, 0x08, 0, body);
+        return check(d).defect;
+    };
+    EXPECT_EQ(gap(3, 5), RtpsDefect::None);
+    EXPECT_EQ(gap(0, 5), RtpsDefect::BadSequenceNumber);
+    EXPECT_EQ(gap(3, 0), RtpsDefect::BadSequenceSet);
+}
+
+// Every datagram recorded from the running stack (Fast DDS services and the CLI, and Cyclone
+// DDS's ddsperf on the same domain) is valid traffic and must pass untouched.
+TEST(RtpsGuard, EveryRecordedDatagramPasses) {
+    const std::filesystem::path corpus = std::filesystem::path(TRITONZ_SOURCE_DIR) / "tests/fuzz/corpus";
+    ASSERT_TRUE(std::filesystem::is_directory(corpus)) << corpus;
+    int files = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(corpus)) {
+        std::ifstream in(entry.path(), std::ios::binary);
+        const Bytes d{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+        const auto v = check(d);
+        EXPECT_TRUE(v.ok()) << entry.path().filename() << ": " << v.describe();
+        ++files;
+    }
+    EXPECT_GE(files, 20);
+}
+
+}  // namespace
+}  // namespace tritonz
