@@ -53,6 +53,17 @@ add_test(NAME system_duplicate_service COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/
   ${CMAKE_BINARY_DIR})
 set_tests_properties(system_duplicate_service PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=33" TIMEOUT 120)
 
+# Throws mutated RTPS datagrams at running services (the guard's system test).
+add_executable(tritonz-rtps-flood system/rtps_flood.cpp)
+target_link_libraries(tritonz-rtps-flood PRIVATE CLI11::CLI11 tritonz_warnings)
+add_test(NAME system_rtps_flood COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/rtps_flood_test.sh
+  ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
+set_tests_properties(system_rtps_flood PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=34" TIMEOUT 120)
+
+# The RTPS guard under libFuzzer, Fast DDS behind it, 60 s from the recorded corpus (clang build).
+add_test(NAME fuzz_rtps_guard COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh ${CMAKE_BINARY_DIR} 60)
+set_tests_properties(fuzz_rtps_guard PROPERTIES LABELS fuzz ENVIRONMENT "TRITONZ_DOMAIN=35" TIMEOUT 300)
+
 # The benchmark runs end to end (figures are read from its output, not asserted here: exit 3
 # means it ran but this machine missed a target, which is a finding, not a broken build).
 add_test(NAME bench_smoke COMMAND bash -c "\"$0\" command --samples 100 --startups 2; rc=$?; test $rc -eq 0 -o $rc -eq 3"

@@ -10,6 +10,7 @@ PACKAGES=(
   libeigen3-dev libspdlog-dev libyaml-cpp-dev libcli11-dev
   libgtest-dev libgmock-dev
   cyclonedds-tools
+  clang libclang-rt-14-dev
   libopencv-imgcodecs-dev libopencv-imgproc-dev
   procps
 )

@@ -34,7 +34,6 @@ export CYCLONEDDS_URI="<CycloneDDS><Domain id=\"$DOMAIN\"/></CycloneDDS>"
 ddsperf -D 3 pub 10Hz > /dev/null 2>&1 & pids+=($!)
 ddsperf -D 3 sub > /dev/null 2>&1 & pids+=($!)
 sleep 4
-kill "${pids[0]}"; sleep 0.5; cp "$TMP/cap.pcap" /tmp/last-corpus.pcap 2>/dev/null || true
 
 # Each packet's UDP payload into its own file, a few of each shape.
 mkdir -p "$OUT"

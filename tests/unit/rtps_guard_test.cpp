@@ -52,6 +52,7 @@ void param(Bytes& pl, std::uint16_t pid, const Bytes& value) {
     put16(pl, pid);
     put16(pl, static_cast<std::uint16_t>(value.size()));
     pl.insert(pl.end(), value.begin(), value.end());
+    pad4(pl);  // the next parameter starts 4-aligned whatever this one's length
 }
 Bytes cdr_string(const std::string& s) {
     Bytes b;
@@ -245,6 +246,30 @@ TEST(RtpsGuard, RejectsMalformedParameterValuesFastDdsDecodes) {
     EXPECT_EQ(with(0x8123, Bytes(3, 0)), RtpsDefect::None);  // vendor-specific: length only
 }
 
+// Found by the fuzzer: Fast DDS takes a discovery payload as a parameter list whenever the
+// encapsulation's second byte says PL_CDR (0xff03 included), and a property sequence count
+// unchecked there made it allocate 60 GB. The guard reads the encapsulation as Fast DDS does.
+TEST(RtpsGuard, ReadsDiscoveryPayloadsAsFastDdsDoes) {
+    Bytes props;
+    put32(props, 0x01000000);  // 16 million properties in 4 bytes
+    Bytes pl;
+    param(pl, 0x0059, props);
+    auto s = sentinel();
+    pl.insert(pl.end(), s.begin(), s.end());
+    Bytes d = header(0x01, 0x10);
+    Bytes body = data_body(1, pl);
+    body[20] = 0xff;  // encapsulation 0xff03
+    submessage(d, 0x15, 0x04, body);
+    EXPECT_EQ(check(d).defect, RtpsDefect::BadParameter);
+
+    // A user sample that happens to start like a parameter list is not discovery data.
+    Bytes user = data_body(1, pl);
+    user[11] = 0x02;  // writer entity 0x00010002: a user writer, not SPDP
+    d = header();
+    submessage(d, 0x15, 0x04, user);
+    EXPECT_TRUE(check(d).ok());
+}
+
 Bytes data_frag_body(std::uint32_t first, std::uint16_t count, std::uint16_t size, std::uint32_t sample,
                      std::size_t payload) {
     Bytes b;
@@ -337,6 +362,77 @@ TEST(RtpsGuard, EveryRecordedDatagramPasses) {
         ++files;
     }
     EXPECT_GE(files, 20);
+}
+
+}  // namespace
+}  // namespace tritonz
+
+namespace tritonz {
+namespace {
+
+Bytes heartbeat_datagram(std::uint32_t writer, std::int64_t first, std::int64_t last) {
+    Bytes body;
+    put_entity(body, 0);
+    put_entity(body, writer);
+    put_sn(body, first);
+    put_sn(body, last);
+    put32(body, 1);
+    Bytes d = header();
+    submessage(d, 0x07, 0, body);
+    return d;
+}
+
+Bytes data_datagram(std::uint32_t writer, std::int64_t sn) {
+    Bytes body;
+    put16(body, 0);
+    put16(body, 16);
+    put_entity(body, 0);
+    put_entity(body, writer);
+    put_sn(body, sn);
+    body.insert(body.end(), {0x00, 0x01, 0x00, 0x00, 1, 2, 3, 4});  // CDR_LE, four bytes
+    Bytes d = header();
+    submessage(d, 0x15, 0x04, body);
+    return d;
+}
+
+using std::chrono::seconds;
+
+// The hang the fuzzer found: a HEARTBEAT with firstSN 2^40 from a matched writer had a Fast DDS
+// reader step 2^40 times. The tracker bounds what one datagram may move a writer's numbers.
+TEST(RtpsSequenceTracker, BoundsHowFarOneDatagramMovesAWritersSequenceNumbers) {
+    RtpsSequenceTracker t;
+    const auto t0 = std::chrono::steady_clock::time_point{} + seconds(1000);
+    auto check = [&](const Bytes& d, std::chrono::steady_clock::time_point now) {
+        EXPECT_TRUE(check_rtps_datagram(d.data(), d.size()).ok());
+        return t.check(d.data(), d.size(), now).defect;
+    };
+    EXPECT_EQ(check(heartbeat_datagram(0x102, 1, 500), t0), RtpsDefect::None);
+    EXPECT_EQ(check(data_datagram(0x102, 501), t0), RtpsDefect::None);
+    EXPECT_EQ(check(heartbeat_datagram(0x102, 400, 600), t0 + seconds(1)), RtpsDefect::None);
+    // The forged one: 2^40 from the same writer.
+    EXPECT_EQ(check(heartbeat_datagram(0x102, std::int64_t{1} << 40, std::int64_t{1} << 40), t0 + seconds(1)),
+              RtpsDefect::SequenceJump);
+    // A jump within the bound is a writer that wrote fast: allowed, and it moves the bound.
+    EXPECT_EQ(check(heartbeat_datagram(0x102, 60000, 60000), t0 + seconds(2)), RtpsDefect::None);
+    EXPECT_EQ(check(heartbeat_datagram(0x102, 120000, 120000), t0 + seconds(2)), RtpsDefect::None);
+    EXPECT_EQ(check(data_datagram(0x102, 120000 + (1 << 17)), t0 + seconds(2)), RtpsDefect::SequenceJump);
+
+    // First sight of another writer: up to 2^24.
+    EXPECT_EQ(check(heartbeat_datagram(0x202, 1 << 20, 1 << 20), t0), RtpsDefect::None);
+    EXPECT_EQ(check(heartbeat_datagram(0x302, std::int64_t{1} << 30, std::int64_t{1} << 30), t0),
+              RtpsDefect::SequenceJump);
+    // DATA from an unknown writer past the bound passes (a long-running writer first seen) but
+    // does not vouch for a later heartbeat.
+    EXPECT_EQ(check(data_datagram(0x402, std::int64_t{1} << 30), t0), RtpsDefect::None);
+    EXPECT_EQ(check(heartbeat_datagram(0x402, std::int64_t{1} << 30, std::int64_t{1} << 30), t0),
+              RtpsDefect::SequenceJump);
+
+    // Found by the fuzzer: lastSN INT64_MAX once overflowed the tracker's lastSN + 1 (UBSan).
+    EXPECT_EQ(check(heartbeat_datagram(0x502, INT64_MAX, INT64_MAX), t0), RtpsDefect::SequenceJump);
+
+    // A writer silent for 30 s is forgotten: a reader cut off by the tether rejoins.
+    EXPECT_EQ(check(heartbeat_datagram(0x102, 2000000, 2000000), t0 + seconds(40)), RtpsDefect::None);
+    EXPECT_EQ(t.writers_known(), 2u);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "tritonz/common/rtps_guard.hpp"
 
+#include <algorithm>
 #include <string>
 
 // Layouts are those of the RTPS 2.3 specification, section 9.4 (submessages) and 9.6.2
@@ -38,8 +39,8 @@ constexpr std::size_t kSubmessageHeaderSize = 4;
 // this length and ends the datagram.
 constexpr std::size_t kStatisticsBodySize = 56;
 constexpr std::uint8_t kVendorEprosima[2] = {0x01, 0x0f};
-constexpr std::uint16_t kEncapsulationPlCdrBe = 0x0002;
-constexpr std::uint16_t kEncapsulationPlCdrLe = 0x0003;
+constexpr std::uint8_t kEncapsulationPlCdrBe = 0x02;
+constexpr std::uint8_t kEncapsulationPlCdrLe = 0x03;
 constexpr std::uint32_t kMaxSetBits = 256;
 
 // A bounded little- or big-endian view of part of the datagram.
@@ -64,6 +65,12 @@ struct View {
                                          u32(o + 4));
     }
 };
+
+// Sequence numbers come from the wire: INT64_MAX + 1 must not overflow.
+std::int64_t saturating_add(std::int64_t a, std::int64_t b) {
+    std::int64_t out = 0;
+    return __builtin_add_overflow(a, b, &out) ? (b > 0 ? INT64_MAX : INT64_MIN) : out;
+}
 
 std::size_t align4(std::size_t v) { return (v + 3u) & ~static_cast<std::size_t>(3u); }
 
@@ -189,6 +196,7 @@ bool parameter_value_ok(std::uint16_t pid, const View& v) {
 // A parameter list from `pos` within `v`, ending with PID_SENTINEL; the values of the parameters
 // Fast DDS decodes (discovery data and inline QoS) are checked too.
 Failure check_parameter_list(const View& v, std::size_t pos, std::size_t* end_out) {
+    const std::size_t start = pos;
     constexpr std::uint16_t kPidSentinel = 0x0001;
     constexpr std::uint16_t kPidPad = 0x0000;
     while (true) {
@@ -204,7 +212,9 @@ Failure check_parameter_list(const View& v, std::size_t pos, std::size_t* end_ou
         if (pid != kPidPad && !parameter_value_ok(pid, View{v.p + pos + 4, len, v.le})) {
             return {RtpsDefect::BadParameter, pos};
         }
-        pos += 4 + len;
+        // Fast DDS starts each parameter at a 4-byte boundary of the list, whatever the length
+        // says: walk where it walks.
+        pos = start + align4(pos - start + 4 + len);
     }
 }
 
@@ -254,8 +264,8 @@ bool is_discovery_writer(const std::uint8_t* id) {
 Failure check_data_payload(const View& sub, std::size_t pos) {
     if (!sub.has(pos, 4)) return {RtpsDefect::SubmessageTooShort, pos};
     if (!is_discovery_writer(sub.p + 8)) return kOk;
-    // The encapsulation id is big-endian whatever the submessage's endianness.
-    const auto encapsulation = static_cast<std::uint16_t>((sub.p[pos] << 8) | sub.p[pos + 1]);
+    // Fast DDS reads only the second byte of the encapsulation id (ParameterList.hpp): so must we.
+    const std::uint8_t encapsulation = sub.p[pos + 1];
     if (encapsulation != kEncapsulationPlCdrBe && encapsulation != kEncapsulationPlCdrLe) return kOk;
     const View pl{sub.p + pos + 4, sub.n - pos - 4, encapsulation == kEncapsulationPlCdrLe};
     Failure f = check_parameter_list(pl, 0, nullptr);
@@ -327,7 +337,7 @@ Failure check_submessage(std::uint8_t id, std::uint8_t flags, const View& sub, b
             if (!sub.has(0, 28)) return {RtpsDefect::SubmessageTooShort, 0};
             const std::int64_t first = sub.seq(8);
             const std::int64_t last = sub.seq(16);
-            if (first < 1 || last < 0 || last < first - 1) return {RtpsDefect::BadSequenceNumber, 8};
+            if (first < 1 || last < 0 || saturating_add(last, 1) < first) return {RtpsDefect::BadSequenceNumber, 8};
             return kOk;
         }
         case kHeartbeatFrag:
@@ -438,6 +448,7 @@ std::string_view defect_name(RtpsDefect defect) {
         case RtpsDefect::BadParameter: return "malformed parameter value";
         case RtpsDefect::BadStatisticsSubmessage: return "statistics submessage of the wrong size or place";
         case RtpsDefect::BadLocatorList: return "locator list overruns the submessage";
+        case RtpsDefect::SequenceJump: return "sequence numbers jump further than a writer can";
     }
     return "unknown defect";
 }
@@ -465,6 +476,107 @@ std::string_view submessage_name(std::uint8_t id) {
         case kFastddsStatistics: return "FASTDDS_STATISTICS";
         default: return "unknown";
     }
+}
+
+RtpsVerdict RtpsSequenceTracker::check(const std::uint8_t* data, std::size_t size,
+                                       std::chrono::steady_clock::time_point now) {
+    struct Use {
+        WriterGuid writer;
+        std::int64_t highest;
+        bool data_only;  // DATA or DATA_FRAG: cannot stall a reader on its own
+        std::uint32_t offset;
+        std::uint8_t id;
+    };
+    std::array<Use, 32> uses{};
+    std::size_t n_uses = 0;
+    WriterGuid prefix{};
+    std::copy(data + 8, data + 20, prefix.begin());
+    std::size_t pos = kRtpsHeaderSize;
+    while (pos + kSubmessageHeaderSize <= size) {
+        const std::uint8_t id = data[pos];
+        const View header{data + pos, kSubmessageHeaderSize, (data[pos + 1] & 0x01) != 0};
+        std::size_t length = header.u16(2);
+        const std::size_t body = pos + kSubmessageHeaderSize;
+        const bool open_ended = length == 0 && id != kPad && id != kInfoTs;
+        if (open_ended) length = size - body;
+        const View sub{data + body, length, header.le};
+        std::size_t writer_at = 0;
+        std::int64_t highest = 0;
+        bool data_only = false;
+        switch (id) {
+            case kInfoSrc:
+                std::copy(sub.p + 8, sub.p + 20, prefix.begin());
+                break;
+            case kData:
+            case kDataFrag:
+                writer_at = 8;
+                highest = sub.seq(12);
+                data_only = true;
+                break;
+            case kHeartbeat:
+                writer_at = 4;
+                highest = saturating_add(sub.seq(16), 1);  // firstSN may be lastSN + 1
+                break;
+            case kHeartbeatFrag:
+                writer_at = 4;
+                highest = sub.seq(8);
+                break;
+            case kGap:
+                writer_at = 4;
+                highest = std::max(sub.seq(8), saturating_add(sub.seq(16), sub.u32(24)));
+                break;
+            default:
+                break;
+        }
+        if (writer_at != 0 && n_uses < uses.size()) {
+            Use& u = uses[n_uses++];
+            std::copy(prefix.begin(), prefix.begin() + 12, u.writer.begin());
+            std::copy(sub.p + writer_at, sub.p + writer_at + 4, u.writer.begin() + 12);
+            u.highest = highest;
+            u.data_only = data_only;
+            u.offset = static_cast<std::uint32_t>(pos);
+            u.id = id;
+        }
+        if (open_ended) break;
+        pos = body + align4(length);
+    }
+    if (n_uses == 0) return {};
+
+    std::lock_guard lock(mutex_);
+    std::array<bool, 32> record{};
+    for (std::size_t i = 0; i < n_uses; ++i) {
+        const Use& u = uses[i];
+        auto it = writers_.find(u.writer);
+        const bool known = it != writers_.end() && now - it->second.at < kForgetAfter;
+        const std::int64_t limit = known ? saturating_add(it->second.highest, kMaxJump) : kMaxFirstSequence;
+        if (u.highest <= limit) {
+            record[i] = true;
+        } else if (!(u.data_only && !known)) {
+            return {RtpsDefect::SequenceJump, u.offset, u.id};
+        }
+    }
+    for (std::size_t i = 0; i < n_uses; ++i) {
+        if (!record[i]) continue;
+        const Use& u = uses[i];
+        auto it = writers_.find(u.writer);
+        if (it == writers_.end()) {
+            if (writers_.size() >= kMaxWriters) {
+                std::erase_if(writers_, [&](const auto& w) { return now - w.second.at >= kForgetAfter; });
+            }
+            if (writers_.size() >= kMaxWriters) continue;  // full of live writers: first-sight bound only
+            writers_.emplace(u.writer, Seen{u.highest, now});
+        } else {
+            const bool expired = now - it->second.at >= kForgetAfter;
+            it->second.highest = expired ? u.highest : std::max(it->second.highest, u.highest);
+            it->second.at = now;
+        }
+    }
+    return {};
+}
+
+std::size_t RtpsSequenceTracker::writers_known() {
+    std::lock_guard lock(mutex_);
+    return writers_.size();
 }
 
 std::string RtpsVerdict::describe() const {

@@ -10,7 +10,6 @@
 #include <atomic>
 #include <chrono>
 
-#include "tritonz/common/rtps_guard.hpp"
 
 namespace tritonz {
 
@@ -72,7 +71,10 @@ bool RtpsGuardTransport::send(eprosima::fastrtps::rtps::SenderResource* low_send
 void RtpsGuardTransport::receive(rtps::TransportReceiverInterface* next_receiver, const octet* receive_buffer,
                                  std::uint32_t receive_buffer_size, const Locator_t& local_locator,
                                  const Locator_t& remote_locator) {
-    const RtpsVerdict verdict = check_rtps_datagram(receive_buffer, receive_buffer_size);
+    RtpsVerdict verdict = check_rtps_datagram(receive_buffer, receive_buffer_size);
+    if (verdict.ok()) {
+        verdict = sequences_.check(receive_buffer, receive_buffer_size, std::chrono::steady_clock::now());
+    }
     if (!verdict.ok()) {
         report_drop(verdict, remote_locator, receive_buffer_size);
         return;

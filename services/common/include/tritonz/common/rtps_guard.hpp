@@ -11,8 +11,12 @@
 // shape but the one Fast DDS writes; traffic of conforming implementations passes untouched.
 // Pure byte parsing: no DDS, no allocation, safe for any input.
 
+#include <array>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <map>
+#include <mutex>
 #include <string>
 #include <string_view>
 
@@ -35,6 +39,7 @@ enum class RtpsDefect : std::uint8_t {
     BadParameter,          // a known parameter shorter than its type, or a malformed string/sequence in it
     BadStatisticsSubmessage,  // Fast DDS's statistics submessage not exactly its size at the very end
     BadLocatorList,        // INFO_REPLY locator counts that overrun
+    SequenceJump,          // a writer's sequence numbers jump further than RtpsSequenceTracker allows
 };
 
 // Fast DDS allocates a fragmented sample's whole size on its first fragment; bigger than any
@@ -50,6 +55,36 @@ struct RtpsVerdict {
 };
 
 RtpsVerdict check_rtps_datagram(const std::uint8_t* data, std::size_t size);
+
+// Fast DDS 2.9's reliable readers step one sequence number at a time up to a heartbeat's firstSN
+// (StatefulReader::NotifyChanges): one well-formed HEARTBEAT or GAP with a huge first number,
+// forged as from a writer the reader has matched, stalls that receive thread for hours (the
+// fuzzer found it). No stateless check can tell a forged jump from a real one, so this remembers
+// the highest sequence number each remote writer has used and bounds how far one datagram may
+// move it. A jump costs Fast DDS at most kMaxJump steps; a writer silent for kForgetAfter is
+// forgotten, so a reader that was cut off (a lossy tether) rejoins under the first-sight bound.
+class RtpsSequenceTracker {
+public:
+    static constexpr std::int64_t kMaxJump = 1 << 16;
+    // First sight: 2^24 samples is 46 h of a 100 Hz writer. Past it, DATA from an unknown writer
+    // still passes (DATA alone cannot stall a reader), HEARTBEAT and GAP do not.
+    static constexpr std::int64_t kMaxFirstSequence = 1 << 24;
+    static constexpr std::chrono::seconds kForgetAfter{30};
+    static constexpr std::size_t kMaxWriters = 4096;
+
+    // For a datagram check_rtps_datagram accepted; records what it admits.
+    RtpsVerdict check(const std::uint8_t* data, std::size_t size, std::chrono::steady_clock::time_point now);
+    std::size_t writers_known();
+
+private:
+    using WriterGuid = std::array<std::uint8_t, 16>;
+    struct Seen {
+        std::int64_t highest;
+        std::chrono::steady_clock::time_point at;
+    };
+    std::mutex mutex_;
+    std::map<WriterGuid, Seen> writers_;
+};
 
 std::string_view defect_name(RtpsDefect defect);
 std::string_view submessage_name(std::uint8_t id);

@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <memory>
 
+#include "tritonz/common/rtps_guard.hpp"
+
 namespace eprosima::fastdds::dds {
 class DomainParticipantQos;
 }
@@ -49,6 +51,9 @@ public:
                  const eprosima::fastrtps::rtps::octet* receive_buffer, std::uint32_t receive_buffer_size,
                  const eprosima::fastrtps::rtps::Locator_t& local_locator,
                  const eprosima::fastrtps::rtps::Locator_t& remote_locator) override;
+
+private:
+    RtpsSequenceTracker sequences_;
 };
 
 // Replaces Fast DDS's built-in transports by the same pair (UDPv4, shared memory) with the guard

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# System tier: tritonz-sim and tritonz-propulsion, armed and driven, take 20,000 mutated RTPS
+# datagrams (tritonz-rtps-flood, at 10,000 a second, the Fast DDS-aborting statistics shape
+# first) on every discovery and user port of the domain. Both must still be alive, still answer
+# `tritonz arm` and status, count what they dropped, and still fail safe on time when the
+# pilot goes silent.
+set -uo pipefail
+BUILD=$(cd "$1" && pwd)
+CORPUS=$(cd "$2" && pwd)
+SIM=$BUILD/services/simulator/tritonz-sim
+PROP=$BUILD/services/propulsion/tritonz-propulsion
+CLI=$BUILD/tools/tritonz
+FLOOD=$BUILD/tests/tritonz-rtps-flood
+export TRITONZ_VEHICLE=flood$$
+source "$(dirname "$0")/lib.sh"
+
+outputs() { "$CLI" topic echo propulsion/thrusters --json --once --timeout 3; }
+all_neutral() { grep -q '"pwm_us"' <<< "$1" && ! grep -oE '"pwm_us":[0-9]+' <<< "$1" | grep -qv '"pwm_us":1500'; }
+
+"$SIM" > "$TMP/sim.log" 2>&1 &
+sim_pid=$!
+"$PROP" > "$TMP/prop.log" 2>&1 &
+prop_pid=$!
+pids+=($sim_pid $prop_pid)
+"$CLI" topic pub pilot/command '{gain: 1, source: TOPSIDE}' --rate 20 --strength 40 --quiet &
+pilot_pid=$!
+pids+=($pilot_pid)
+sleep 2
+check "armed before the flood" "$CLI" arm
+
+"$FLOOD" --corpus "$CORPUS" --domain "$TRITONZ_DOMAIN" --count 20000 --rate 10000 --seed 7 > "$TMP/flood.txt"
+cat "$TMP/flood.txt"
+sleep 1
+check "propulsion survived the flood" kill -0 "$prop_pid"
+check "the simulator survived the flood" kill -0 "$sim_pid"
+check "propulsion still armed and answering" bash -c "'$CLI' status --once --json | grep -q '\"armed\":true'"
+"$CLI" status --once --json > "$TMP/status.json"
+dropped() { grep -oE "\"service\":\"$1\",[^]]*" "$TMP/status.json" | grep -oE '"rtps_dropped":[0-9]+' | head -1 | cut -d: -f2; }
+echo "dropped: propulsion $(dropped propulsion), simulator $(dropped simulator)"
+check "propulsion counted malformed datagrams in its health" awk -v n="$(dropped propulsion)" 'BEGIN { exit !(n >= 100) }'
+check "the simulator counted malformed datagrams in its health" awk -v n="$(dropped simulator)" 'BEGIN { exit !(n >= 100) }'
+check "the drop is logged at a bounded rate (at most one line per 5 s)" \
+    bash -c "n=\$(grep -c 'malformed RTPS datagram' '$TMP/prop.log'); test \$n -ge 1 -a \$n -le 2"
+check "status shows the count" bash -c "'$CLI' status --once | grep -q 'MALFORMED DATAGRAMS DROPPED'"
+
+# Fail safe on time: silence the pilot, neutral within the 0.5 s timeout (plus a margin).
+o=$(outputs)
+kill -9 "$pilot_pid"; wait "$pilot_pid" 2>/dev/null
+sleep 0.8
+o=$(outputs)
+check "neutral 0.8 s after the pilot went silent" all_neutral "$o"
+check "failsafe PILOT_LOSS reported" bash -c "'$CLI' topic echo propulsion/status --json --once --timeout 3 | grep -q FAILSAFE_PILOT_LOSS"
+check "disarm still answered" "$CLI" disarm
+kill -INT "$prop_pid"; wait "$prop_pid"; rc=$?
+check "propulsion exits cleanly on SIGINT after the flood" test "$rc" -eq 0
+finish
