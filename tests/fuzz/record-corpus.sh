@@ -34,6 +34,7 @@ export CYCLONEDDS_URI="<CycloneDDS><Domain id=\"$DOMAIN\"/></CycloneDDS>"
 ddsperf -D 3 pub 10Hz > /dev/null 2>&1 & pids+=($!)
 ddsperf -D 3 sub > /dev/null 2>&1 & pids+=($!)
 sleep 4
+kill "${pids[0]}"; sleep 0.5  # tcpdump first, so the capture is complete
 
 # Each packet's UDP payload into its own file, a few of each shape.
 mkdir -p "$OUT"
