@@ -53,6 +53,10 @@ add_test(NAME system_duplicate_service COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/
   ${CMAKE_BINARY_DIR})
 set_tests_properties(system_duplicate_service PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=33" TIMEOUT 120)
 
+add_test(NAME system_fatal_neutral COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/fatal_neutral_test.sh
+  ${CMAKE_BINARY_DIR} ${TRITONZ_DEPLOY_DIR})
+set_tests_properties(system_fatal_neutral PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=36" TIMEOUT 120)
+
 # Throws mutated RTPS datagrams at running services (the guard's system test).
 add_executable(tritonz-rtps-flood system/rtps_flood.cpp)
 target_link_libraries(tritonz-rtps-flood PRIVATE CLI11::CLI11 tritonz_warnings)

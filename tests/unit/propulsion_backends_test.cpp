@@ -3,11 +3,19 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/mman.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <array>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <new>
 
+#include "tritonz/common/fatal.hpp"
 #include "tritonz/hardware/fake_pca9685.hpp"
 #include "tritonz/propulsion/pwm_output.hpp"
 
@@ -43,6 +51,53 @@ TEST(Pca9685, WritesEachPulseToItsChannel) {
     EXPECT_NEAR(out.chip().counts_for(1900), 389, 1);
     EXPECT_NEAR(out.chip().counts_for(1100), 225, 1);
     EXPECT_EQ(bus.regs[Pca9685::kLed0OnL], 0);  // pulses start at count 0
+}
+
+// Runs `body` in a forked child that installs the fatal handlers and is expected to die of
+// SIGABRT; returns true when it did.
+template <class Body>
+bool child_dies_of_abort(Body body) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+        install_fatal_handlers("backend-test");
+        body();
+        std::_Exit(0);  // body did not abort: the parent sees exit 0, not SIGABRT
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return WIFSIGNALED(status) && WTERMSIG(status) == SIGABRT;
+}
+
+// A process that aborts (an assertion in Fast DDS, say) leaves a PCA9685 at its last pulses; the
+// fatal handler puts the thrusters back to neutral through the open bus. The fake bus lives in
+// shared memory so the parent reads what the dying child wrote.
+TEST(Pca9685, AnAbortingProcessLeavesItsChannelsNeutral) {
+    void* mem = mmap(nullptr, sizeof(FakePca9685Bus), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    ASSERT_NE(mem, MAP_FAILED);
+    auto* bus = new (mem) FakePca9685Bus();  // never destroyed: the child's heap holds its log
+    const bool aborted = child_dies_of_abort([bus] {
+        Pca9685Output out(*bus, FakePca9685Bus::kAddress, two_channels());
+        out.write({1900, 1100});
+        std::abort();
+    });
+    EXPECT_TRUE(aborted);
+    EXPECT_EQ(bus->off_count(0), 307);  // 1500 us
+    EXPECT_EQ(bus->off_count(5), 307);
+    EXPECT_EQ(bus->signal_safe_writes, 2);
+    munmap(mem, sizeof(FakePca9685Bus));
+}
+
+TEST(Pca9685, FatalHookGoesWithTheOutput) {
+    FakePca9685Bus bus;
+    {
+        Pca9685Output out(bus, FakePca9685Bus::kAddress, two_channels());
+        out.write({1900, 1100});
+        run_fatal_hooks();
+        EXPECT_EQ(bus.off_count(0), 307);
+        EXPECT_EQ(bus.signal_safe_writes, 2);
+    }
+    run_fatal_hooks();  // the output is gone: its hook must be too
+    EXPECT_EQ(bus.signal_safe_writes, 2);
 }
 
 TEST(Pca9685, PrescaleFollowsTheDatasheetFormula) {
@@ -97,6 +152,18 @@ TEST_F(SysfsPwmTest, SetsPeriodNeutralAndEnable) {
     out.write({1900, 1250});
     EXPECT_EQ(read("pwm0/duty_cycle"), "1900000");
     EXPECT_EQ(read("pwm5/duty_cycle"), "1250000");
+}
+
+TEST_F(SysfsPwmTest, AnAbortingProcessLeavesItsChannelsNeutral) {
+    const std::string chip = chip_;
+    const bool aborted = child_dies_of_abort([chip] {
+        SysfsPwmOutput out(chip, two_channels());
+        out.write({1900, 1100});
+        std::abort();
+    });
+    EXPECT_TRUE(aborted);
+    EXPECT_EQ(read("pwm0/duty_cycle"), "1500000");
+    EXPECT_EQ(read("pwm5/duty_cycle"), "1500000");
 }
 
 TEST_F(SysfsPwmTest, ExportsAMissingChannelAndFailsWhenItNeverAppears) {

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <stdexcept>
 
 namespace tritonz {
 
@@ -93,6 +94,14 @@ void remove_fatal_hook(FatalHook hook, void* arg) {
         }
     }
 }
+
+ScopedFatalHook::ScopedFatalHook(FatalHook hook, void* arg) : hook_(hook), arg_(arg) {
+    if (!add_fatal_hook(hook, arg)) {
+        throw std::runtime_error("no free fatal-signal hook (at most 8 per process)");
+    }
+}
+
+ScopedFatalHook::~ScopedFatalHook() { remove_fatal_hook(hook_, arg_); }
 
 void run_fatal_hooks() noexcept {
     for (auto& h : g_hooks) {

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <linux/i2c-dev.h>
+#include <linux/i2c.h>
 #include <sys/ioctl.h>
 #include <unistd.h>
 
@@ -57,6 +58,16 @@ std::uint8_t LinuxI2cBus::read_register(std::uint8_t address, std::uint8_t reg) 
         throw HardwareError("I2C " + device_ + ": read of register " + std::to_string(reg) + " failed: " + errno_text());
     }
     return value;
+}
+
+bool LinuxI2cBus::write_signal_safe(std::uint8_t address, const std::uint8_t* frame, std::uint16_t size) noexcept {
+    i2c_msg msg{};
+    msg.addr = address;
+    msg.flags = 0;
+    msg.len = size;
+    msg.buf = const_cast<std::uint8_t*>(frame);  // the kernel only reads a write message's buffer
+    i2c_rdwr_ioctl_data transfer{&msg, 1};
+    return ::ioctl(fd_, I2C_RDWR, &transfer) >= 0;
 }
 
 }  // namespace tritonz::hardware

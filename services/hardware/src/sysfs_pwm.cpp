@@ -1,5 +1,8 @@
 #include "tritonz/hardware/sysfs_pwm.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -33,7 +36,42 @@ SysfsPwmChip::SysfsPwmChip(std::string chip, const std::vector<int>& channels, s
         put(dir + "/period", std::to_string(period_ns));
         set_pulse_us(c, initial_us);
         put(dir + "/enable", "1");
+        const int fd = ::open(duty_cycle_path(c).c_str(), O_WRONLY | O_CLOEXEC);
+        if (fd < 0) {
+            throw HardwareError("cannot open " + duty_cycle_path(c) + ": " + std::strerror(errno));
+        }
+        duty_fds_.emplace_back(c, fd);
     }
+}
+
+SysfsPwmChip::~SysfsPwmChip() {
+    for (const auto& [channel, fd] : duty_fds_) {
+        ::close(fd);
+    }
+}
+
+bool SysfsPwmChip::set_pulse_signal_safe(int channel, std::uint16_t us) const noexcept {
+    // Nanoseconds as decimal text, without snprintf (not async-signal-safe).
+    char text[16];
+    int n = 0;
+    char digits[16];
+    unsigned long ns = static_cast<unsigned long>(us) * 1000ul;
+    do {
+        digits[n++] = static_cast<char>('0' + ns % 10);
+        ns /= 10;
+    } while (ns != 0 && n < 15);
+    for (int i = 0; i < n; ++i) {
+        text[i] = digits[n - 1 - i];
+    }
+    for (const auto& [c, fd] : duty_fds_) {
+        if (c != channel) continue;
+        // sysfs takes the value at offset 0; in a test's plain file, ftruncate drops a longer
+        // old value's tail (on sysfs it is a no-op or fails harmlessly).
+        const bool ok = ::lseek(fd, 0, SEEK_SET) == 0 && ::write(fd, text, static_cast<std::size_t>(n)) == n;
+        (void)::ftruncate(fd, n);
+        return ok;
+    }
+    return false;
 }
 
 std::string SysfsPwmChip::duty_cycle_path(int channel) const {

@@ -12,10 +12,14 @@ public:
                                        "propulsion.yaml"};
     struct Options {
         std::string backend;
+        bool write_neutral = false;
     };
     static void add_options(CLI::App& app, Options& o) {
         app.add_option("--backend", o.backend, "override the config's output backend")
             ->check(CLI::IsMember({"sim", "pca9685", "sysfs-pwm"}));
+        app.add_flag("--write-neutral", o.write_neutral,
+                     "write neutral to every thruster channel and exit, without joining the data space "
+                     "(systemd's ExecStopPost: after a kill -9 the device keeps the last pulse)");
     }
 
     PropulsionService(ServiceEnv& env, const Options& o)
@@ -26,7 +30,17 @@ public:
         if (!o.backend.empty()) {
             outputs.backend = o.backend;
         }
+        // Opening a hardware backend writes neutral to its channels: that is the whole job here.
         stack_ = make_output(outputs, controller_.params().channels, controller_.params().pwm);
+        if (o.write_neutral) {
+            if (outputs.backend == "sim") {
+                spdlog::info("backend sim drives no device: nothing to make neutral");
+            } else {
+                spdlog::info("{}: neutral ({} us) written to {} thruster channels", stack_.output->name(),
+                             controller_.params().pwm.neutral_us, controller_.params().channels.size());
+            }
+            return;
+        }
         node_.emplace(env.participant(), frame_, controller_, *stack_.output, env.clock(), rate_hz_);
         const auto& p = controller_.params();
         spdlog::info("frame '{}', backend {}, {} Hz; pilot timeout {:.2f} s, disarm after {:.2f} s", frame_.name,
@@ -36,7 +50,11 @@ public:
         }
     }
 
-    void run(const ShutdownSignal& shutdown) { node_->run(shutdown); }
+    void run(const ShutdownSignal& shutdown) {
+        if (node_) {
+            node_->run(shutdown);
+        }
+    }
 
 private:
     Frame frame_;

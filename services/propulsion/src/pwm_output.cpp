@@ -14,7 +14,9 @@ std::vector<int> channel_numbers(const std::vector<ThrusterChannel>& channels) {
 
 Pca9685Output::Pca9685Output(hardware::I2cBus& bus, std::uint8_t address, std::vector<ThrusterChannel> channels,
                              double frequency_hz, std::uint16_t neutral_us)
-    : chip_(bus, address, frequency_hz), channels_(std::move(channels)) {
+    : chip_(bus, address, frequency_hz),
+      channels_(std::move(channels)),
+      fatal_neutral_(bus, chip_, channel_numbers(channels_), neutral_us) {
     write(std::vector<std::uint16_t>(channels_.size(), neutral_us));
 }
 
@@ -26,7 +28,9 @@ void Pca9685Output::write(const std::vector<std::uint16_t>& pulse_us) {
 
 SysfsPwmOutput::SysfsPwmOutput(std::string chip, std::vector<ThrusterChannel> channels, std::uint16_t neutral_us,
                                double frequency_hz)
-    : channels_(std::move(channels)), chip_(std::move(chip), channel_numbers(channels_), neutral_us, frequency_hz) {}
+    : channels_(std::move(channels)),
+      chip_(std::move(chip), channel_numbers(channels_), neutral_us, frequency_hz),
+      fatal_neutral_(chip_, channel_numbers(channels_), neutral_us) {}
 
 void SysfsPwmOutput::write(const std::vector<std::uint16_t>& pulse_us) {
     for (std::size_t i = 0; i < channels_.size() && i < pulse_us.size(); ++i) {

@@ -21,4 +21,17 @@ void remove_fatal_hook(FatalHook hook, void* arg);
 // Runs the hooks, as a fatal signal would; for tests and for the terminate handler.
 void run_fatal_hooks() noexcept;
 
+// A hook registered for the lifetime of an object. Throws std::runtime_error when all 8 are taken.
+class ScopedFatalHook {
+public:
+    ScopedFatalHook(FatalHook hook, void* arg);
+    ~ScopedFatalHook();
+    ScopedFatalHook(const ScopedFatalHook&) = delete;
+    ScopedFatalHook& operator=(const ScopedFatalHook&) = delete;
+
+private:
+    FatalHook hook_;
+    void* arg_;
+};
+
 }  // namespace tritonz

@@ -39,6 +39,18 @@ public:
             regs[r] = bytes[i];
         }
     }
+    // Applies the frame like write_registers, without allocating (it runs in signal handlers).
+    bool write_signal_safe(std::uint8_t address, const std::uint8_t* frame, std::uint16_t size) noexcept override {
+        if (address != kAddress || size < 1) return false;
+        const bool auto_increment = (regs[Pca9685::kMode1] & Pca9685::kMode1AutoIncrement) != 0;
+        for (std::uint16_t i = 1; i < size; ++i) {
+            regs[static_cast<std::uint8_t>(auto_increment ? frame[0] + i - 1 : frame[0])] = frame[i];
+        }
+        ++signal_safe_writes;
+        return true;
+    }
+    int signal_safe_writes = 0;
+
     std::uint8_t read_register(std::uint8_t address, std::uint8_t reg) override {
         if (address != kAddress) {
             throw HardwareError("I2C fake: no device at address " + std::to_string(address));

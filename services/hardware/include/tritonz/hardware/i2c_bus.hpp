@@ -17,6 +17,9 @@ public:
     // where it can). Throws HardwareError.
     virtual void write_registers(std::uint8_t address, std::uint8_t reg, const std::vector<std::uint8_t>& bytes) = 0;
     virtual std::uint8_t read_register(std::uint8_t address, std::uint8_t reg) = 0;
+    // One transaction of `frame` (register address, then data) to `address`, from a fatal-signal
+    // handler: no allocation, no exception, no state shared with the other methods.
+    virtual bool write_signal_safe(std::uint8_t address, const std::uint8_t* frame, std::uint16_t size) noexcept = 0;
 };
 
 class LinuxI2cBus final : public I2cBus {
@@ -27,6 +30,9 @@ public:
     LinuxI2cBus& operator=(const LinuxI2cBus&) = delete;
     void write_registers(std::uint8_t address, std::uint8_t reg, const std::vector<std::uint8_t>& bytes) override;
     std::uint8_t read_register(std::uint8_t address, std::uint8_t reg) override;
+    // I2C_RDWR carries the address in the message, so it does not depend on (or disturb) the
+    // I2C_SLAVE address another thread may be in the middle of using.
+    bool write_signal_safe(std::uint8_t address, const std::uint8_t* frame, std::uint16_t size) noexcept override;
     int fd() const { return fd_; }
 
 private:

@@ -14,13 +14,19 @@ public:
     // `chip` is a pwmchip folder. Each channel is exported if needed (the kernel creates pwmN
     // asynchronously), set to the period at `initial_us` and enabled. Throws HardwareError.
     SysfsPwmChip(std::string chip, const std::vector<int>& channels, std::uint16_t initial_us, double frequency_hz = 50.0);
+    ~SysfsPwmChip();
+    SysfsPwmChip(const SysfsPwmChip&) = delete;
+    SysfsPwmChip& operator=(const SysfsPwmChip&) = delete;
     void set_pulse_us(int channel, std::uint16_t us) const;
+    // From a fatal-signal handler: write(2) to the duty_cycle file opened at construction.
+    bool set_pulse_signal_safe(int channel, std::uint16_t us) const noexcept;
     std::string duty_cycle_path(int channel) const;
     const std::string& chip() const { return chip_; }
 
 private:
     void put(const std::string& path, const std::string& value) const;
     std::string chip_;
+    std::vector<std::pair<int, int>> duty_fds_;  // (channel, fd of its duty_cycle)
 };
 
 }  // namespace tritonz::hardware

@@ -4,6 +4,8 @@
 //   pca9685    a PCA9685 16-channel PWM chip on Linux i2c-dev, at 50 Hz
 //   sysfs-pwm  the kernel's /sys/class/pwm interface (e.g. the Pi's hardware PWM)
 // A backend that cannot reach its device throws OutputError at construction, with the reason.
+// The hardware backends start at neutral, and go back to neutral when the process dies of a
+// fatal signal (hardware/fatal_neutral.hpp).
 // The drivers themselves live in services/hardware.
 
 #include <cstdint>
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "tritonz/common/config.hpp"
+#include "tritonz/hardware/fatal_neutral.hpp"
 #include "tritonz/hardware/i2c_bus.hpp"
 #include "tritonz/hardware/pca9685.hpp"
 #include "tritonz/hardware/sysfs_pwm.hpp"
@@ -49,6 +52,7 @@ public:
 private:
     hardware::Pca9685 chip_;
     std::vector<ThrusterChannel> channels_;
+    hardware::FatalNeutral fatal_neutral_;  // neutral from the fatal-signal handler
 };
 
 class SysfsPwmOutput final : public PwmOutput {
@@ -62,6 +66,7 @@ public:
 private:
     std::vector<ThrusterChannel> channels_;
     hardware::SysfsPwmChip chip_;
+    hardware::FatalNeutral fatal_neutral_;  // neutral from the fatal-signal handler
 };
 
 struct OutputConfig {
