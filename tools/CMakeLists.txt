@@ -19,5 +19,6 @@ target_link_libraries(tritonz PRIVATE tritonz_runtime tritonz_cli_logic
   ${OPENCV_IMGCODECS} ${OPENCV_IMGPROC} ${OPENCV_CORE} tritonz_warnings)
 
 add_executable(tritonz-bench bench/bench_command.cpp)
-target_compile_definitions(tritonz-bench PRIVATE TRITONZ_PROPULSION_BIN="$<TARGET_FILE:tritonz-propulsion>")
+target_compile_definitions(tritonz-bench PRIVATE TRITONZ_PROPULSION_BIN="$<TARGET_FILE:tritonz-propulsion>"
+  TRITONZ_RTPS_CORPUS_DIR="${CMAKE_SOURCE_DIR}/tests/fuzz/corpus")
 target_link_libraries(tritonz-bench PRIVATE tritonz_runtime tritonz_warnings)

@@ -4,17 +4,15 @@
 # neutral through the fatal-signal handler; kill -9 leaves full thrust, which the ExecStopPost
 # helper `tritonz-propulsion --write-neutral` then clears.
 # Aborted and killed processes leave Fast DDS shared-memory files behind, so the test runs in its
-# own mount namespace with a private /dev/shm when it can (root).
+# own mount namespace with a private /dev/shm when it can (root; lib.sh).
 set -uo pipefail
-if [ -z "${TRITONZ_PRIVATE_SHM:-}" ] && [ "$(id -u)" -eq 0 ] && unshare --mount true 2>/dev/null; then
-    exec env TRITONZ_PRIVATE_SHM=1 unshare --mount bash -c 'mount -t tmpfs tmpfs /dev/shm && exec bash "$0" "$@"' "$0" "$@"
-fi
 BUILD=$(cd "$1" && pwd)
 DEPLOY=$(cd "$2" && pwd)
 PROP=$BUILD/services/propulsion/tritonz-propulsion
 CLI=$BUILD/tools/tritonz
 export TRITONZ_VEHICLE=fatal$$
 source "$(dirname "$0")/lib.sh"
+run_with_private_shm "$@"
 
 CHIP=$TMP/pwmchip0
 mkdir -p "$CHIP"

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# System tier: tritonz-sim and tritonz-propulsion, armed and driven, take 20,000 mutated RTPS
+# System tier: tritonz-sim and tritonz-propulsion, armed, see Cyclone DDS's ddsperf on the domain
+# (nothing dropped), then take 20,000 mutated RTPS
 # datagrams (tritonz-rtps-flood, at 10,000 a second, the Fast DDS-aborting statistics shape
 # first) on every discovery and user port of the domain. Both must still be alive, still answer
 # `tritonz arm` and status, count what they dropped, and still fail safe on time when the
-# pilot goes silent.
+# pilot goes silent. Runs with a private /dev/shm (lib.sh): if the guard regresses, services abort.
 set -uo pipefail
 BUILD=$(cd "$1" && pwd)
 CORPUS=$(cd "$2" && pwd)
@@ -13,6 +14,7 @@ CLI=$BUILD/tools/tritonz
 FLOOD=$BUILD/tests/tritonz-rtps-flood
 export TRITONZ_VEHICLE=flood$$
 source "$(dirname "$0")/lib.sh"
+run_with_private_shm "$@"
 
 outputs() { "$CLI" topic echo propulsion/thrusters --json --once --timeout 3; }
 all_neutral() { grep -q '"pwm_us"' <<< "$1" && ! grep -oE '"pwm_us":[0-9]+' <<< "$1" | grep -qv '"pwm_us":1500'; }
@@ -28,11 +30,22 @@ pids+=($pilot_pid)
 sleep 2
 check "armed before the flood" "$CLI" arm
 
+# Another vendor's well-formed traffic passes untouched: Cyclone DDS's ddsperf on the same domain
+# (its discovery reaches every participant) costs no drop.
+export CYCLONEDDS_URI="<CycloneDDS><Domain id=\"$TRITONZ_DOMAIN\"/></CycloneDDS>"
+ddsperf -D 3 pub 20Hz > "$TMP/ddsperf-pub.log" 2>&1 &
+ddsperf_pid=$!
+ddsperf -D 3 sub > "$TMP/ddsperf-sub.log" 2>&1
+wait "$ddsperf_pid"
+dropped_now() { "$CLI" status --once --json | grep -oE "\"service\":\"$1\",[^]]*" | grep -oE '"rtps_dropped":[0-9]+' | head -1 | cut -d: -f2; }
+check "Cyclone DDS's discovery and data: nothing dropped by propulsion's guard" test "$(dropped_now propulsion)" = 0
+check "Cyclone DDS's discovery and data: nothing dropped by the simulator's guard" test "$(dropped_now simulator)" = 0
+
 "$FLOOD" --corpus "$CORPUS" --domain "$TRITONZ_DOMAIN" --count 20000 --rate 10000 --seed 7 > "$TMP/flood.txt"
 cat "$TMP/flood.txt"
 sleep 1
-check "propulsion survived the flood" kill -0 "$prop_pid"
-check "the simulator survived the flood" kill -0 "$sim_pid"
+check "propulsion survived the flood" kill -0 "$prop_pid" || tail -5 "$TMP/prop.log"
+check "the simulator survived the flood" kill -0 "$sim_pid" || tail -5 "$TMP/sim.log"
 check "propulsion still armed and answering" bash -c "'$CLI' status --once --json | grep -q '\"armed\":true'"
 "$CLI" status --once --json > "$TMP/status.json"
 dropped() { grep -oE "\"service\":\"$1\",[^]]*" "$TMP/status.json" | grep -oE '"rtps_dropped":[0-9]+' | head -1 | cut -d: -f2; }

@@ -303,9 +303,28 @@ TEST(RtpsGuard, DataFragMustDescribeARealFragmentOfABoundedSample) {
     EXPECT_EQ(frag(1, 1, 1000, 0x7fffffff, 1000), RtpsDefect::SampleTooLarge);
 }
 
+// Found by the flood test: a DATA from writer ENTITYID_UNKNOWN aborted propulsion (Fast DDS's
+// exclusive-ownership reader asserts its writer is matched).
+TEST(RtpsGuard, RejectsDataAndHeartbeatsFromTheUnknownWriter) {
+    Bytes body = data_frag_body(1, 1, 1000, 2500, 1000);
+    body[8] = body[9] = body[10] = body[11] = 0;  // writer 0x00000000
+    Bytes d = header();
+    submessage(d, 0x16, 0, body);
+    EXPECT_EQ(check(d).defect, RtpsDefect::UnknownWriter);
+    Bytes hb(4, 0);  // reader unknown is fine
+    put_entity(hb, 0);  // writer unknown is not
+    put_sn(hb, 1);
+    put_sn(hb, 1);
+    put32(hb, 1);
+    d = header();
+    submessage(d, 0x07, 0, hb);
+    EXPECT_EQ(check(d).defect, RtpsDefect::UnknownWriter);
+}
+
 TEST(RtpsGuard, HeartbeatsAckNacksAndGapsNeedValidSequenceNumbersAndSets) {
     auto heartbeat = [](std::int64_t first, std::int64_t last) {
-        Bytes body(8, 0);
+        Bytes body(4, 0);
+        put_entity(body, 0x102);
         put_sn(body, first);
         put_sn(body, last);
         put32(body, 1);
@@ -335,7 +354,8 @@ TEST(RtpsGuard, HeartbeatsAckNacksAndGapsNeedValidSequenceNumbersAndSets) {
     EXPECT_EQ(acknack(-5, 0, 0), RtpsDefect::BadSequenceSet);
 
     auto gap = [](std::int64_t start, std::int64_t base) {
-        Bytes body(8, 0);
+        Bytes body(4, 0);
+        put_entity(body, 0x102);
         put_sn(body, start);
         put_sn(body, base);
         put32(body, 0);

@@ -1,7 +1,8 @@
 // tritonz-bench command: how long a pilot command takes to come back as thruster outputs through
 // the real tritonz-propulsion process, against a bare DDS echo of the same sample sizes measured
 // in the same run; and how long from launching propulsion to the first output that reflects a
-// command. Prints medians, p99 and ratios; the machine is noisy, so read medians.
+// command; and what the RTPS guard costs on the UDP path, with and without it in the same run.
+// Prints medians, p99 and ratios; the machine is noisy, so read medians.
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -14,10 +15,15 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
+#include <tuple>
 #include <mutex>
 #include <thread>
 
+#include "tritonz/common/rtps_guard.hpp"
 #include "tritonz/common/shutdown.hpp"
 #include "tritonz/runtime/participant.hpp"
 #include "tritonz/runtime/pilot_client.hpp"
@@ -35,17 +41,26 @@ using namespace std::chrono_literals;
 constexpr TopicSpec<msg::PilotCommand, msg::PilotCommandPubSubType> kEchoIn{"bench/command", QosClass::Command, Writers::Pilot};
 constexpr TopicSpec<msg::ThrusterOutputs, msg::ThrusterOutputsPubSubType> kEchoOut{"bench/outputs", QosClass::Telemetry, Writers::Vehicle};
 
-DdsOptions bench_options(const std::string& vehicle) {
+// How a bench participant reaches the others: the default transports, or UDP only (the path a
+// tether uses, where the RTPS guard works) with or without the guard.
+struct Path {
+    bool udp_only = false;
+    bool guard = true;
+};
+
+DdsOptions bench_options(const std::string& vehicle, Path path = {}) {
     DdsOptions o = DdsOptions::from_environment();
     o.vehicle = vehicle;
     o.participant_name = "tritonz-bench";
+    o.shared_memory = !path.udp_only;
+    o.rtps_guard = path.guard;
     return o;
 }
 
 // Child mode: answers every command with a six-thruster output carrying its seq, nothing else.
-int run_echo(const std::string& vehicle) {
+int run_echo(const std::string& vehicle, Path path) {
     ShutdownSignal shutdown;
-    Participant p(bench_options(vehicle));
+    Participant p(bench_options(vehicle, path));
     auto out = p.make_writer(kEchoOut);
     std::mutex m;
     msg::ThrusterOutputs reply;
@@ -98,6 +113,7 @@ public:
         reader_ = p.make_reader(out, [this](const msg::ThrusterOutputs& o2) {
             {
                 std::lock_guard lock(m_);
+                ++received_;
                 last_seq_ = std::max(last_seq_, o2.command_seq());
                 arrived_ = Clock::now();
             }
@@ -135,6 +151,11 @@ public:
     void reset() {
         std::lock_guard lock(m_);
         last_seq_ = 0;
+        received_ = 0;
+    }
+    std::uint64_t received() {
+        std::lock_guard lock(m_);
+        return received_;
     }
 
 private:
@@ -143,6 +164,7 @@ private:
     std::mutex m_;
     std::condition_variable cv_;
     std::uint32_t last_seq_ = 0;
+    std::uint64_t received_ = 0;
     Clock::time_point arrived_;
     Writer<msg::PilotCommand> writer_;
     Reader<msg::ThrusterOutputs> reader_;
@@ -186,6 +208,89 @@ std::pair<Stats, Stats> measure_interleaved(RoundTrip& a, RoundTrip& b, int samp
         lb ? vb.push_back(*lb) : void(++lost_b);
     }
     return {summarise(va, lost_a), summarise(vb, lost_b)};
+}
+
+// Commands offered at `rate` per second for `window`, and the share answered: best effort, so
+// this is what the transports and the echo carry at that load, guard or not.
+constexpr double kOfferedPerSecond = 10000;
+double answered_per_second(RoundTrip& rt, Duration window) {
+    rt.reset();
+    const auto t0 = Clock::now();
+    const auto period = std::chrono::duration<double>(1.0 / kOfferedPerSecond);
+    for (int i = 0; Clock::now() - t0 < window; ++i) {
+        rt.publish(i % 2 ? 0.02 : 0.0);
+        std::this_thread::sleep_until(t0 + std::chrono::duration_cast<Clock::duration>(period * (i + 1)));
+    }
+    std::this_thread::sleep_for(50ms);  // the last answers in flight
+    return static_cast<double>(rt.received()) / to_seconds(window);
+}
+
+struct GuardFigures {
+    Stats guarded, unguarded;
+    double guarded_rate = 0, unguarded_rate = 0;  // medians, answers per second
+    double check_ns = 0;                          // per recorded datagram
+    double check_mb_s = 0;
+    std::size_t corpus = 0;
+};
+
+// The RTPS guard's cost on the network path: two echo pairs over UDP only, one guarded on both
+// ends and one not, measured turn about; and the check alone over the recorded corpus.
+GuardFigures measure_guard(int samples, const std::string& self, const std::string& log) {
+    const std::string guarded_vehicle = fmt::format("benchg{}", getpid());
+    const std::string unguarded_vehicle = fmt::format("benchu{}", getpid());
+    const pid_t echo_g = spawn({self, "--echo", guarded_vehicle, "--udp"}, log);
+    const pid_t echo_u = spawn({self, "--echo", unguarded_vehicle, "--udp", "--no-guard"}, log);
+    GuardFigures f;
+    {
+        Participant pg(bench_options(guarded_vehicle, {true, true}));
+        Participant pu(bench_options(unguarded_vehicle, {true, false}));
+        RoundTrip g(pg, kEchoIn, kEchoOut);
+        RoundTrip u(pu, kEchoIn, kEchoOut);
+        if (!g.wait_connected(10s) || !u.wait_connected(10s)) {
+            stop(echo_g);
+            stop(echo_u);
+            throw std::runtime_error("the UDP echoes never matched (log: " + log + ")");
+        }
+        std::tie(f.guarded, f.unguarded) = measure_interleaved(g, u, samples);
+        std::vector<double> rg, ru;
+        for (int round = 0; round < 5; ++round) {
+            rg.push_back(answered_per_second(g, 300ms));
+            ru.push_back(answered_per_second(u, 300ms));
+        }
+        std::sort(rg.begin(), rg.end());
+        std::sort(ru.begin(), ru.end());
+        f.guarded_rate = rg[rg.size() / 2];
+        f.unguarded_rate = ru[ru.size() / 2];
+    }
+    stop(echo_g);
+    stop(echo_u);
+
+    std::vector<std::vector<std::uint8_t>> corpus;
+    std::size_t bytes = 0;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(TRITONZ_RTPS_CORPUS_DIR, ec)) {
+        std::ifstream in(e.path(), std::ios::binary);
+        corpus.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+        bytes += corpus.back().size();
+    }
+    f.corpus = corpus.size();
+    if (!corpus.empty()) {
+        std::size_t passes = 0, ok = 0;
+        const auto t0 = Clock::now();
+        while (Clock::now() - t0 < 200ms) {
+            for (const auto& d : corpus) {
+                ok += check_rtps_datagram(d.data(), d.size()).ok() ? 1 : 0;
+            }
+            ++passes;
+        }
+        const double secs = to_seconds(Clock::now() - t0);
+        f.check_ns = secs * 1e9 / static_cast<double>(passes * corpus.size());
+        f.check_mb_s = static_cast<double>(passes * bytes) / secs / 1e6;
+        if (ok != passes * corpus.size()) {
+            throw std::runtime_error("the guard rejected a recorded datagram: see unit_common's corpus test");
+        }
+    }
+    return f;
 }
 
 int run_bench(int samples, int startups, const std::string& self, const std::string& propulsion) {
@@ -253,6 +358,7 @@ int run_bench(int samples, int startups, const std::string& self, const std::str
     }
     std::sort(starts.begin(), starts.end());
     const double start_median = starts[starts.size() / 2];
+    const GuardFigures guard = measure_guard(samples, self, log);
     std::remove(log.c_str());
 
     const double ratio = base.p50 > 0 ? prop_stats.p50 / base.p50 : 0;
@@ -266,6 +372,18 @@ int run_bench(int samples, int startups, const std::string& self, const std::str
               << fmt::format("start-up to first output reflecting a command, {} launches (s)\n", startups)
               << fmt::format("  median {:.3f}  min {:.3f}  max {:.3f}  (target < 1.5 s; the paper: 6-8 s)\n", start_median,
                              starts.front(), starts.back());
+    const double guard_ratio = guard.unguarded.p50 > 0 ? guard.guarded.p50 / guard.unguarded.p50 : 0;
+    const double rate_ratio = guard.unguarded_rate > 0 ? guard.guarded_rate / guard.unguarded_rate : 0;
+    std::cout << fmt::format("RTPS guard on the UDP path (echo over UDPv4 only, {} samples each, microseconds; "
+                             "answers/s at {:.0f} commands/s offered)\n", samples, kOfferedPerSecond)
+              << fmt::format("  {:<32} p50 {:8.1f}  p99 {:8.1f}  lost {}  answers/s {:8.0f}\n", "without the guard",
+                             guard.unguarded.p50, guard.unguarded.p99, guard.unguarded.lost, guard.unguarded_rate)
+              << fmt::format("  {:<32} p50 {:8.1f}  p99 {:8.1f}  lost {}  answers/s {:8.0f}\n", "with the guard",
+                             guard.guarded.p50, guard.guarded.p99, guard.guarded.lost, guard.guarded_rate)
+              << fmt::format("  ratio p50 with / without: {:.2f}; answers/s with / without: {:.2f}  (no pass mark: within noise of 1.0)\n",
+                             guard_ratio, rate_ratio)
+              << fmt::format("  the check alone: {:.0f} ns per recorded datagram, {:.0f} MB/s ({} datagrams)\n", guard.check_ns,
+                             guard.check_mb_s, guard.corpus);
     const bool ok = ratio <= 1.5 && prop_stats.p99 < 2000 && start_median < 1.5;
     std::cout << (ok ? "all targets met\n" : "TARGETS MISSED\n");
     return ok ? 0 : 3;
@@ -276,8 +394,13 @@ int run_bench(int samples, int startups, const std::string& self, const std::str
 }  // namespace tritonz::bench
 
 int main(int argc, char** argv) {
-    if (argc == 3 && std::strcmp(argv[1], "--echo") == 0) {
-        return tritonz::bench::run_echo(argv[2]);
+    if (argc >= 3 && std::strcmp(argv[1], "--echo") == 0) {
+        tritonz::bench::Path path;
+        for (int i = 3; i < argc; ++i) {
+            path.udp_only |= std::strcmp(argv[i], "--udp") == 0;
+            path.guard &= std::strcmp(argv[i], "--no-guard") != 0;
+        }
+        return tritonz::bench::run_echo(argv[2], path);
     }
     CLI::App app{"tritonz-bench: command latency and start-up against a bare DDS baseline"};
     app.require_subcommand(1);

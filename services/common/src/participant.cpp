@@ -177,6 +177,9 @@ ParticipantCore::ParticipantCore(DdsOptions opts, DomainParticipantListener* lis
     auto* factory = DomainParticipantFactory::get_instance();
     DomainParticipantQos pqos;
     factory->get_participant_qos_from_profile(kParticipantProfile, pqos);
+    if (!options.shared_memory) {
+        udp_only(pqos);
+    }
     if (options.rtps_guard) {
         guard_transports(pqos);
     }

@@ -326,8 +326,20 @@ Failure check_locator_list(const View& sub, std::size_t pos, std::size_t* end_ou
     return kOk;
 }
 
+// No writer is ENTITYID_UNKNOWN. Fast DDS 2.9's best-effort readers take such a DATA as from a
+// trusted writer, and with exclusive ownership then assert that it is matched (StatelessReader::
+// change_received): one datagram aborted propulsion through its pilot/command reader.
+bool unknown_writer(const View& sub, std::size_t at) {
+    return sub.has(at, 4) && sub.p[at] == 0 && sub.p[at + 1] == 0 && sub.p[at + 2] == 0 && sub.p[at + 3] == 0;
+}
+
 Failure check_submessage(std::uint8_t id, std::uint8_t flags, const View& sub, bool eprosima, bool at_end) {
     std::size_t end = 0;
+    const bool data_kind = id == kData || id == kDataFrag;
+    const bool writer_kind = id == kHeartbeat || id == kGap || id == kHeartbeatFrag;
+    if ((data_kind && unknown_writer(sub, 8)) || (writer_kind && unknown_writer(sub, 4))) {
+        return {RtpsDefect::UnknownWriter, data_kind ? 8u : 4u};
+    }
     switch (id) {
         case kData:
             return check_data(sub, flags);
@@ -449,6 +461,7 @@ std::string_view defect_name(RtpsDefect defect) {
         case RtpsDefect::BadStatisticsSubmessage: return "statistics submessage of the wrong size or place";
         case RtpsDefect::BadLocatorList: return "locator list overruns the submessage";
         case RtpsDefect::SequenceJump: return "sequence numbers jump further than a writer can";
+        case RtpsDefect::UnknownWriter: return "from writer ENTITYID_UNKNOWN";
     }
     return "unknown defect";
 }

@@ -109,4 +109,16 @@ void guard_transports(eprosima::fastdds::dds::DomainParticipantQos& qos) {
     transport.user_transports = std::move(guarded);
 }
 
+void udp_only(eprosima::fastdds::dds::DomainParticipantQos& qos) {
+    auto& transport = qos.transport();
+    std::erase_if(transport.user_transports, [](const auto& d) { return is_shared_memory(d.get()); });
+    if (transport.use_builtin_transports) {
+        auto udp = std::make_shared<rtps::UDPv4TransportDescriptor>();
+        udp->sendBufferSize = transport.send_socket_buffer_size;
+        udp->receiveBufferSize = transport.listen_socket_buffer_size;
+        transport.user_transports.insert(transport.user_transports.begin(), udp);
+        transport.use_builtin_transports = false;
+    }
+}
+
 }  // namespace tritonz

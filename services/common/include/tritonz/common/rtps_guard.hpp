@@ -40,6 +40,7 @@ enum class RtpsDefect : std::uint8_t {
     BadStatisticsSubmessage,  // Fast DDS's statistics submessage not exactly its size at the very end
     BadLocatorList,        // INFO_REPLY locator counts that overrun
     SequenceJump,          // a writer's sequence numbers jump further than RtpsSequenceTracker allows
+    UnknownWriter,         // DATA, DATA_FRAG, HEARTBEAT or GAP from writer ENTITYID_UNKNOWN
 };
 
 // Fast DDS allocates a fragmented sample's whole size on its first fragment; bigger than any

@@ -40,9 +40,11 @@ struct DdsOptions {
     std::string vehicle = "tritonz";
     std::string profiles_file;  // empty: FASTDDS_DEFAULT_PROFILES_FILE, then the shipped LAN profile
     std::string participant_name = "tritonz";
-    // The RTPS guard (rtps_guard_transport.hpp) in front of the network transports. Only the
-    // command benchmark turns it off, to measure what it costs.
+    // The RTPS guard (rtps_guard_transport.hpp) in front of the network transports, and shared
+    // memory between processes of one host. Only the command benchmark turns these off: to
+    // measure the guard on the UDP path a tether uses, on one machine.
     bool rtps_guard = true;
+    bool shared_memory = true;
 
     // Defaults overridden by TRITONZ_DOMAIN, TRITONZ_VEHICLE and FASTDDS_DEFAULT_PROFILES_FILE.
     static DdsOptions from_environment();

@@ -60,4 +60,7 @@ private:
 // in front of UDP, and wraps every network transport a profile declares.
 void guard_transports(eprosima::fastdds::dds::DomainParticipantQos& qos);
 
+// Drops shared memory: only the profile's network transports, or UDPv4 where it uses the built-in ones.
+void udp_only(eprosima::fastdds::dds::DomainParticipantQos& qos);
+
 }  // namespace tritonz
