@@ -11,6 +11,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev
   cyclonedds-tools
   clang libclang-rt-14-dev
+  nftables iproute2
   libopencv-imgcodecs-dev libopencv-imgproc-dev
   procps
 )

@@ -9,6 +9,12 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/transport/TransportReceiverInterface.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
@@ -19,6 +25,7 @@
 #include <cstdlib>
 #include <memory>
 #include <thread>
+#include <vector>
 
 #include "tritonz/runtime/rtps_guard_transport.hpp"
 
@@ -55,6 +62,62 @@ public:
     rtps::TransportInterface* create_transport() const override { return new CapturingGuardTransport(*this); }
 };
 
+// A type that takes any payload as bytes, named like a TritonZ type, so the harness's readers
+// match the writers announced in the recorded SEDP datagrams.
+class RawType : public eprosima::fastdds::dds::TopicDataType {
+public:
+    explicit RawType(const char* name) {
+        setName(name);
+        m_typeSize = 4096;
+        m_isGetKeyDefined = false;
+    }
+    bool serialize(void*, eprosima::fastrtps::rtps::SerializedPayload_t*) override { return false; }
+    bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+        static_cast<std::vector<std::uint8_t>*>(data)->assign(payload->data, payload->data + payload->length);
+        return true;
+    }
+    std::function<std::uint32_t()> getSerializedSizeProvider(void*) override {
+        return [] { return 0u; };
+    }
+    void* createData() override { return new std::vector<std::uint8_t>(); }
+    void deleteData(void* data) override { delete static_cast<std::vector<std::uint8_t>*>(data); }
+    bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+};
+
+// Readers like propulsion's, in the recorded vehicle's partition: a command reader (best effort,
+// exclusive ownership: the kind whose assertion a DATA from ENTITYID_UNKNOWN tripped), a request
+// reader (reliable) and a state reader (reliable, transient local).
+void add_vehicle_readers(eprosima::fastdds::dds::DomainParticipant* participant) {
+    using namespace eprosima::fastdds::dds;
+    SubscriberQos sqos = SUBSCRIBER_QOS_DEFAULT;
+    sqos.partition().push_back("tritonz/corpus");
+    Subscriber* sub = participant->create_subscriber(sqos);
+    struct Spec {
+        const char* topic;
+        const char* type;
+        bool reliable;
+        bool exclusive;
+        bool transient_local;
+    };
+    for (const Spec& spec : {Spec{"pilot/command", "tritonz::msg::PilotCommand", false, true, false},
+                             Spec{"propulsion/arm", "tritonz::msg::ArmRequest", true, false, false},
+                             Spec{"propulsion/status", "tritonz::msg::PropulsionStatus", true, false, true}}) {
+        TypeSupport type(new RawType(spec.type));
+        type.register_type(participant);
+        Topic* topic = participant->create_topic(spec.topic, spec.type, TOPIC_QOS_DEFAULT);
+        DataReaderQos rqos = DATAREADER_QOS_DEFAULT;
+        rqos.reliability().kind = spec.reliable ? RELIABLE_RELIABILITY_QOS : BEST_EFFORT_RELIABILITY_QOS;
+        rqos.ownership().kind = spec.exclusive ? EXCLUSIVE_OWNERSHIP_QOS : SHARED_OWNERSHIP_QOS;
+        rqos.durability().kind = spec.transient_local ? TRANSIENT_LOCAL_DURABILITY_QOS : VOLATILE_DURABILITY_QOS;
+        rqos.history().kind = KEEP_LAST_HISTORY_QOS;
+        rqos.history().depth = 1;
+        if (topic == nullptr || sub->create_datareader(topic, rqos) == nullptr) {
+            std::fprintf(stderr, "rtps_guard_fuzz: cannot create the %s reader\n", spec.topic);
+            std::exit(1);
+        }
+    }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
@@ -75,6 +138,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
         std::fprintf(stderr, "rtps_guard_fuzz: cannot create a participant on domain %d\n", domain);
         std::exit(1);
     }
+    add_vehicle_readers(participant);
     // Its own SPDP announcements come back over multicast loopback and hand us a receiver.
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     while (g_receiver.load() == nullptr && std::chrono::steady_clock::now() < deadline) {

@@ -301,6 +301,7 @@ TEST(RtpsGuard, DataFragMustDescribeARealFragmentOfABoundedSample) {
     EXPECT_EQ(frag(3, 1, 1000, 2500, 1000), RtpsDefect::BadFragment);  // runs past the sample
     EXPECT_EQ(frag(1, 1, 1000, 2500, 2000), RtpsDefect::BadFragment);  // more than one fragment's bytes
     EXPECT_EQ(frag(1, 1, 1000, 0x7fffffff, 1000), RtpsDefect::SampleTooLarge);
+    EXPECT_EQ(frag(1, 1, 1000, 2500, 0), RtpsDefect::BadFragment);  // no payload: Fast DDS's bad free
 }
 
 // Found by the flood test: a DATA from writer ENTITYID_UNKNOWN aborted propulsion (Fast DDS's

@@ -310,9 +310,11 @@ Failure check_data_frag(const View& sub, std::uint8_t flags) {
     if (inline_qos) {
         if (Failure f = check_parameter_list(sub, pos, &pos); f.defect != RtpsDefect::None) return f;
     }
-    // The payload may carry up to 3 bytes of padding that align the submessage.
+    // The payload may carry up to 3 bytes of padding that align the submessage. An empty one
+    // makes Fast DDS 2.9 free the inline QoS it points into the datagram (a bad free, upstream's
+    // fix came after Debian's version; found by the fuzzer).
     const std::uint64_t bytes = sub.n - pos;
-    if (bytes > fragments * fragment_size + 3 || bytes > sample_size - start + 3) {
+    if (bytes == 0 || bytes > fragments * fragment_size + 3 || bytes > sample_size - start + 3) {
         return {RtpsDefect::BadFragment, pos};
     }
     return kOk;
