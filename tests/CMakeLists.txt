@@ -70,7 +70,8 @@ set_tests_properties(system_rtps_flood PROPERTIES LABELS system ENVIRONMENT "TRI
 
 # The RTPS guard under libFuzzer, Fast DDS behind it, 60 s from the recorded corpus (clang build).
 add_test(NAME fuzz_rtps_guard COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh ${CMAKE_BINARY_DIR} 60)
-set_tests_properties(fuzz_rtps_guard PROPERTIES LABELS fuzz ENVIRONMENT "TRITONZ_DOMAIN=35" TIMEOUT 300)
+# Alone: a core at 100 % for a minute would squeeze the timing windows of the system tests.
+set_tests_properties(fuzz_rtps_guard PROPERTIES LABELS fuzz ENVIRONMENT "TRITONZ_DOMAIN=35" TIMEOUT 300 RUN_SERIAL TRUE)
 
 # The benchmark runs end to end (figures are read from its output, not asserted here: exit 3
 # means it ran but this machine missed a target, which is a finding, not a broken build).

@@ -100,6 +100,24 @@ TEST(Pca9685, FatalHookGoesWithTheOutput) {
     EXPECT_EQ(bus.signal_safe_writes, 2);
 }
 
+// After kill -9 the chip keeps running at the last pulses; `tritonz-propulsion --write-neutral`
+// (ExecStopPost) opens it again: it joins the running chip without stopping its oscillator (the
+// gripper's servo on the same board keeps its pulse) and writes neutral to the thrusters.
+TEST(Pca9685, ReopeningAfterAKillJoinsTheRunningChipAndWritesNeutral) {
+    FakePca9685Bus bus;
+    {
+        Pca9685Output killed(bus, FakePca9685Bus::kAddress, two_channels());
+        killed.write({1900, 1100});
+    }  // (a kill runs no destructor; this one writes nothing either)
+    bus.regs[Pca9685::kLed0OnL + 4 * 9 + 2] = 0x40;  // another process's channel 9
+    const int sleeps_before = bus.sleeps;
+    Pca9685Output helper(bus, FakePca9685Bus::kAddress, two_channels());
+    EXPECT_EQ(bus.off_count(0), 307);
+    EXPECT_EQ(bus.off_count(5), 307);
+    EXPECT_EQ(bus.sleeps, sleeps_before);  // no oscillator stop
+    EXPECT_EQ(bus.off_count(9), 0x40);     // not ours: untouched
+}
+
 TEST(Pca9685, PrescaleFollowsTheDatasheetFormula) {
     EXPECT_EQ(Pca9685::prescale_for(50), 121);
     EXPECT_EQ(Pca9685::prescale_for(200), 30);
