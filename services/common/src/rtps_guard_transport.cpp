@@ -44,6 +44,15 @@ bool is_shared_memory(const rtps::TransportDescriptorInterface* d) {
     return dynamic_cast<const rtps::SharedMemTransportDescriptor*>(d) != nullptr;
 }
 
+// The UDPv4 transport Fast DDS 2.9 builds for itself (RTPSParticipantImpl), with the profile's
+// socket buffers.
+std::shared_ptr<rtps::UDPv4TransportDescriptor> builtin_udp(const eprosima::fastdds::dds::TransportConfigQos& t) {
+    auto udp = std::make_shared<rtps::UDPv4TransportDescriptor>();
+    udp->sendBufferSize = t.send_socket_buffer_size;
+    udp->receiveBufferSize = t.listen_socket_buffer_size;
+    return udp;
+}
+
 }  // namespace
 
 RtpsGuardCounts rtps_guard_counts() { return {g_passed.load(), g_dropped.load()}; }
@@ -94,11 +103,9 @@ void guard_transports(eprosima::fastdds::dds::DomainParticipantQos& qos) {
         }
     }
     if (transport.use_builtin_transports) {
-        // What Fast DDS 2.9 builds for itself (RTPSParticipantImpl): UDPv4 with the profile's
-        // socket buffers, then shared memory with a segment twice the larger buffer.
-        auto udp = std::make_shared<rtps::UDPv4TransportDescriptor>();
-        udp->sendBufferSize = transport.send_socket_buffer_size;
-        udp->receiveBufferSize = transport.listen_socket_buffer_size;
+        // What Fast DDS 2.9 builds for itself: UDPv4, then shared memory with a segment twice
+        // the larger socket buffer.
+        auto udp = builtin_udp(transport);
         auto shm = std::make_shared<rtps::SharedMemTransportDescriptor>();
         shm->segment_size(2 * std::max(transport.send_socket_buffer_size, transport.listen_socket_buffer_size));
         shm->max_message_size(udp->max_message_size());
@@ -113,10 +120,7 @@ void udp_only(eprosima::fastdds::dds::DomainParticipantQos& qos) {
     auto& transport = qos.transport();
     std::erase_if(transport.user_transports, [](const auto& d) { return is_shared_memory(d.get()); });
     if (transport.use_builtin_transports) {
-        auto udp = std::make_shared<rtps::UDPv4TransportDescriptor>();
-        udp->sendBufferSize = transport.send_socket_buffer_size;
-        udp->receiveBufferSize = transport.listen_socket_buffer_size;
-        transport.user_transports.insert(transport.user_transports.begin(), udp);
+        transport.user_transports.insert(transport.user_transports.begin(), builtin_udp(transport));
         transport.use_builtin_transports = false;
     }
 }
