@@ -1,7 +1,22 @@
 # Shared by the system tests: process cleanup, checks that count, JSON field reading.
 TMP=$(mktemp -d)
 pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done; wait 2>/dev/null; rm -rf "$TMP"; }
+# A process that does not stop within 5 s of SIGTERM is named (a hung service is a finding, not
+# a reason for the test to hang until ctest's timeout), then killed.
+cleanup() {
+    local p waited
+    for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done
+    for p in "${pids[@]}"; do
+        for waited in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+        if kill -0 "$p" 2>/dev/null; then
+            echo "cleanup: pid $p ($(tr '\0' ' ' < /proc/$p/cmdline 2>/dev/null)) ignored SIGTERM for 5 s; SIGKILL" >&2
+            for log in "$TMP"/*.log; do [ -f "$log" ] && { echo "--- $log" >&2; tail -5 "$log" >&2; }; done
+            kill -9 "$p" 2>/dev/null
+        fi
+    done
+    wait 2>/dev/null
+    rm -rf "$TMP"
+}
 trap cleanup EXIT
 failures=0
 checks=0

@@ -49,6 +49,19 @@ pids+=($!)
 check "topic list shows ground truth with type" grep -q "sim/ground_truth  tritonz::msg::VehicleState  writers: 1" "$TMP/list.txt"
 check "topic list shows the thruster reader" grep -q "propulsion/thrusters  tritonz::msg::ThrusterOutputs  writers: 0  readers: 1" "$TMP/list.txt"
 check "topic list shows QoS" grep -q "writer x1: RELIABLE TRANSIENT_LOCAL deadline=1200ms lease=1000ms \[tritonz/$TRITONZ_VEHICLE\]" "$TMP/list.txt"
+check "topic list --vehicle-only keeps this vehicle's endpoints" \
+    bash -c "'$CLI' topic list --wait 1 --vehicle-only | grep -q 'sim/ground_truth  tritonz::msg::VehicleState  writers: 1'"
+"$CLI" topic list --wait 1 --vehicle-only --vehicle "nobody$$" > /dev/null 2> "$TMP/novehicle.err"; rc=$?
+check "topic list --vehicle-only for another vehicle: nothing, exit 1 naming it" \
+    bash -c "test $rc -eq 1 && grep -q \"for vehicle 'nobody$$'\" '$TMP/novehicle.err'"
+"$CLI" topic info /sim/ground_truth --wait 2 > "$TMP/info.txt"
+check "topic info: type, QoS class, who writes, the writer with its partition" \
+    bash -c "grep -q '  type: tritonz::msg::VehicleState' '$TMP/info.txt' && grep -q '  QoS class: telemetry' '$TMP/info.txt' && grep -q '  written by: vehicle services' '$TMP/info.txt' && grep -q 'writer x1: .*\[tritonz/$TRITONZ_VEHICLE\] tritonz::msg::VehicleState' '$TMP/info.txt'"
+check "topic type names the IDL type" bash -c "test \"\$('$CLI' topic type pilot/command)\" = tritonz::msg::PilotCommand"
+check "topic type --sample lists the fields pub takes" bash -c "'$CLI' topic type pilot/command --sample | grep -q surge"
+"$CLI" topic type no/such 2> "$TMP/notype.err"; rc=$?
+check "topic type of an unknown topic: exit 1 with the names there are" \
+    bash -c "test $rc -eq 1 && grep -q 'unknown topic .no/such.; the TritonZ topics are: ' '$TMP/notype.err'"
 
 "$CLI" topic echo sim/ground_truth --json --once --timeout 5 > "$TMP/gt0.json"
 check "echo gives ground truth" grep -q '"north_m":0' "$TMP/gt0.json"

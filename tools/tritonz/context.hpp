@@ -32,6 +32,8 @@ inline int fail(Context& ctx, const std::string& message) {
 const AnyTopic* topic_or_explain(Context& ctx, const std::string& name);
 
 void add_topic_list(CLI::App& topic, Context& ctx);
+void add_topic_info(CLI::App& topic, Context& ctx);
+void add_topic_type(CLI::App& topic, Context& ctx);
 void add_topic_echo(CLI::App& topic, Context& ctx);
 void add_topic_hz(CLI::App& topic, Context& ctx);
 void add_topic_pub(CLI::App& topic, Context& ctx);

@@ -45,6 +45,8 @@ int main(int argc, char** argv) {
     topic->require_subcommand(1);
     topic->fallthrough();
     tritonz::cli::add_topic_list(*topic, ctx);
+    tritonz::cli::add_topic_info(*topic, ctx);
+    tritonz::cli::add_topic_type(*topic, ctx);
     tritonz::cli::add_topic_echo(*topic, ctx);
     tritonz::cli::add_topic_hz(*topic, ctx);
     tritonz::cli::add_topic_pub(*topic, ctx);
