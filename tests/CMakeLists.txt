@@ -57,6 +57,10 @@ add_test(NAME system_fatal_neutral COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/syst
   ${CMAKE_BINARY_DIR} ${TRITONZ_DEPLOY_DIR})
 set_tests_properties(system_fatal_neutral PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=36" TIMEOUT 120)
 
+add_test(NAME unit_bash_completion COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/completion_test.sh
+  $<TARGET_FILE:tritonz> ${CMAKE_SOURCE_DIR}/deploy/bash-completion/tritonz)
+set_tests_properties(unit_bash_completion PROPERTIES LABELS unit TIMEOUT 60)
+
 add_test(NAME system_firewall COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/firewall_test.sh
   ${CMAKE_SOURCE_DIR}/deploy/firewall/tritonz.nft)
 set_tests_properties(system_firewall PROPERTIES LABELS system TIMEOUT 60)
