@@ -85,7 +85,7 @@ void HealthReporter::set(msg::HealthState state, const std::string& detail) {
 
 void HealthReporter::publish_locked() {
     sample_.rss_bytes(ProcessStats::rss_bytes());
-    sample_.rtps_dropped(rtps_guard_counts().dropped);
+    sample_.rtps_dropped(rtps_datagrams_dropped());
     writer_.publish(sample_);
 }
 

@@ -409,13 +409,20 @@ Failure check_submessage(std::uint8_t id, std::uint8_t flags, const View& sub, b
     }
 }
 
-}  // namespace
+// One submessage as a receiver walks them: `body` is bounded by its length (or, for length 0,
+// the rest of the datagram, RTPS 9.4.5.1.3), `last` when nothing follows it.
+struct Submessage {
+    std::uint8_t id;
+    std::uint8_t flags;
+    View body;
+    std::size_t offset;  // of its header in the datagram
+    bool last;
+};
 
-RtpsVerdict check_rtps_datagram(const std::uint8_t* data, std::size_t size) {
-    if (data == nullptr || size < kRtpsHeaderSize) return {RtpsDefect::TooShort, 0, 0};
-    if (data[0] != 'R' || data[1] != 'T' || data[2] != 'P' || data[3] != 'S') return {RtpsDefect::NotRtps, 0, 0};
-    if (data[4] != 2) return {RtpsDefect::UnsupportedVersion, 4, 0};
-    const bool eprosima = data[6] == kVendorEprosima[0] && data[7] == kVendorEprosima[1];
+// Calls `visit` for each submessage after the header, stopping at the first verdict that is not
+// ok; a truncated header or a length past the datagram is a defect of its own.
+template <class Visit>
+RtpsVerdict for_each_submessage(const std::uint8_t* data, std::size_t size, Visit visit) {
     std::size_t pos = kRtpsHeaderSize;
     // A datagram with only a header is valid and carries nothing.
     while (pos < size) {
@@ -424,8 +431,8 @@ RtpsVerdict check_rtps_datagram(const std::uint8_t* data, std::size_t size) {
         }
         const std::uint8_t id = data[pos];
         const std::uint8_t flags = data[pos + 1];
-        const View header{data + pos, kSubmessageHeaderSize, (flags & 0x01) != 0};
-        std::size_t length = header.u16(2);
+        const bool le = (flags & 0x01) != 0;
+        std::size_t length = View{data + pos, kSubmessageHeaderSize, le}.u16(2);
         const std::size_t body = pos + kSubmessageHeaderSize;
         // Length 0 means "up to the end of the datagram", except for the two kinds that are
         // legitimately empty.
@@ -433,15 +440,28 @@ RtpsVerdict check_rtps_datagram(const std::uint8_t* data, std::size_t size) {
         if (open_ended) length = size - body;
         if (length > size - body) return {RtpsDefect::SubmessageOverrun, static_cast<std::uint32_t>(pos), id};
         const std::size_t next = body + align4(length);
-        const View sub{data + body, length, (flags & 0x01) != 0};
-        const Failure f = check_submessage(id, flags, sub, eprosima, open_ended || next >= size);
-        if (f.defect != RtpsDefect::None) {
-            return {f.defect, static_cast<std::uint32_t>(body + f.offset), id};
-        }
+        const RtpsVerdict v = visit(Submessage{id, flags, View{data + body, length, le}, pos, open_ended || next >= size});
+        if (!v.ok()) return v;
         if (open_ended) break;
         pos = next;
     }
     return {};
+}
+
+}  // namespace
+
+RtpsVerdict check_rtps_datagram(const std::uint8_t* data, std::size_t size) {
+    if (data == nullptr || size < kRtpsHeaderSize) return {RtpsDefect::TooShort, 0, 0};
+    if (data[0] != 'R' || data[1] != 'T' || data[2] != 'P' || data[3] != 'S') return {RtpsDefect::NotRtps, 0, 0};
+    if (data[4] != 2) return {RtpsDefect::UnsupportedVersion, 4, 0};
+    const bool eprosima = data[6] == kVendorEprosima[0] && data[7] == kVendorEprosima[1];
+    return for_each_submessage(data, size, [&](const Submessage& m) -> RtpsVerdict {
+        const Failure f = check_submessage(m.id, m.flags, m.body, eprosima, m.last);
+        if (f.defect != RtpsDefect::None) {
+            return {f.defect, static_cast<std::uint32_t>(m.offset + kSubmessageHeaderSize + f.offset), m.id};
+        }
+        return {};
+    });
 }
 
 std::string_view defect_name(RtpsDefect defect) {
@@ -506,19 +526,13 @@ RtpsVerdict RtpsSequenceTracker::check(const std::uint8_t* data, std::size_t siz
     std::size_t n_uses = 0;
     WriterGuid prefix{};
     std::copy(data + 8, data + 20, prefix.begin());
-    std::size_t pos = kRtpsHeaderSize;
-    while (pos + kSubmessageHeaderSize <= size) {
-        const std::uint8_t id = data[pos];
-        const View header{data + pos, kSubmessageHeaderSize, (data[pos + 1] & 0x01) != 0};
-        std::size_t length = header.u16(2);
-        const std::size_t body = pos + kSubmessageHeaderSize;
-        const bool open_ended = length == 0 && id != kPad && id != kInfoTs;
-        if (open_ended) length = size - body;
-        const View sub{data + body, length, header.le};
+    // The datagram passed check_rtps_datagram: the walk finds no defect here.
+    for_each_submessage(data, size, [&](const Submessage& m) -> RtpsVerdict {
+        const View& sub = m.body;
         std::size_t writer_at = 0;
         std::int64_t highest = 0;
         bool data_only = false;
-        switch (id) {
+        switch (m.id) {
             case kInfoSrc:
                 std::copy(sub.p + 8, sub.p + 20, prefix.begin());
                 break;
@@ -549,12 +563,11 @@ RtpsVerdict RtpsSequenceTracker::check(const std::uint8_t* data, std::size_t siz
             std::copy(sub.p + writer_at, sub.p + writer_at + 4, u.writer.begin() + 12);
             u.highest = highest;
             u.data_only = data_only;
-            u.offset = static_cast<std::uint32_t>(pos);
-            u.id = id;
+            u.offset = static_cast<std::uint32_t>(m.offset);
+            u.id = m.id;
         }
-        if (open_ended) break;
-        pos = body + align4(length);
-    }
+        return {};
+    });
     if (n_uses == 0) return {};
 
     std::lock_guard lock(mutex_);

@@ -20,7 +20,6 @@ using eprosima::fastrtps::rtps::octet;
 
 namespace {
 
-std::atomic<std::uint64_t> g_passed{0};
 std::atomic<std::uint64_t> g_dropped{0};
 std::atomic<std::uint64_t> g_dropped_at_last_log{0};
 std::atomic<std::int64_t> g_last_log_ns{0};
@@ -55,7 +54,7 @@ std::shared_ptr<rtps::UDPv4TransportDescriptor> builtin_udp(const eprosima::fast
 
 }  // namespace
 
-RtpsGuardCounts rtps_guard_counts() { return {g_passed.load(), g_dropped.load()}; }
+std::uint64_t rtps_datagrams_dropped() { return g_dropped.load(); }
 
 RtpsGuardTransportDescriptor::RtpsGuardTransportDescriptor(
     std::shared_ptr<rtps::TransportDescriptorInterface> low_level)
@@ -88,7 +87,6 @@ void RtpsGuardTransport::receive(rtps::TransportReceiverInterface* next_receiver
         report_drop(verdict, remote_locator, receive_buffer_size);
         return;
     }
-    g_passed.fetch_add(1, std::memory_order_relaxed);
     next_receiver->OnDataReceived(receive_buffer, receive_buffer_size, local_locator, remote_locator);
 }
 

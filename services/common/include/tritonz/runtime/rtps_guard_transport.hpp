@@ -18,12 +18,8 @@ class DomainParticipantQos;
 
 namespace tritonz {
 
-// Process-wide, over every guarded transport.
-struct RtpsGuardCounts {
-    std::uint64_t passed = 0;
-    std::uint64_t dropped = 0;
-};
-RtpsGuardCounts rtps_guard_counts();
+// Datagrams the guard dropped since start, process-wide over every guarded transport.
+std::uint64_t rtps_datagrams_dropped();
 
 class RtpsGuardTransportDescriptor : public eprosima::fastdds::rtps::ChainingTransportDescriptor {
 public:
