@@ -28,6 +28,9 @@ check() {  # check NAME COMMAND...: runs the command, counts a failure when it f
 json_field() { sed -E "s/.*\"$1\":(\"[^\"]*\"|-?[0-9.e+-]+|null|true|false).*/\1/"; }
 finish() {
     echo "$(( checks - failures )) passed, $failures failed"
+    if [ "$failures" -ne 0 ]; then  # what the services said is the first thing one asks of a CI failure
+        for log in "$TMP"/*.log; do [ -f "$log" ] && { echo "--- $log (last 15 lines)"; tail -15 "$log"; }; done
+    fi
     test "$failures" -eq 0
 }
 # Re-runs the calling script (with its arguments) in its own mount namespace with a private

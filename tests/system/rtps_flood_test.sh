@@ -16,7 +16,7 @@ export TRITONZ_VEHICLE=flood$$
 source "$(dirname "$0")/lib.sh"
 run_with_private_shm "$@"
 
-outputs() { "$CLI" topic echo propulsion/thrusters --json --once --timeout 3; }
+# all_neutral JSON_LINES: some outputs, every one at 1500 us
 all_neutral() { grep -q '"pwm_us"' <<< "$1" && ! grep -oE '"pwm_us":[0-9]+' <<< "$1" | grep -qv '"pwm_us":1500'; }
 
 "$SIM" > "$TMP/sim.log" 2>&1 &
@@ -29,6 +29,11 @@ pilot_pid=$!
 pids+=($pilot_pid)
 sleep 2
 check "armed before the flood" "$CLI" arm
+# Sticks centred to arm, then the pilot pushes surge through the flood.
+kill "$pilot_pid"; wait "$pilot_pid" 2>/dev/null
+"$CLI" topic pub pilot/command '{surge: 0.5, gain: 1, source: TOPSIDE}' --rate 20 --strength 40 --quiet &
+pilot_pid=$!
+pids+=($pilot_pid)
 
 # Another vendor's well-formed traffic passes untouched: Cyclone DDS's ddsperf on the same domain
 # (its discovery reaches every participant) costs no drop.
@@ -56,12 +61,21 @@ check "the drop is logged at a bounded rate (at most one line per 5 s)" \
     bash -c "n=\$(grep -c 'malformed RTPS datagram' '$TMP/prop.log'); test \$n -ge 1 -a \$n -le 2"
 check "status shows the count" bash -c "'$CLI' status --once | grep -q 'MALFORMED DATAGRAMS DROPPED'"
 
-# Fail safe on time: silence the pilot, neutral within the 0.5 s timeout (plus a margin).
-o=$(outputs)
+# Fail safe on time: silence the pilot, neutral within the 0.5 s timeout (plus a margin). Read by
+# one subscriber started before the pilot goes silent, so that what is timed is the failsafe and
+# not how long a new participant takes to be discovered by services that just took a flood.
+"$CLI" topic echo propulsion/thrusters --json > "$TMP/thrusters.jsonl" 2> "$TMP/echo.log" &
+pids+=($!)
+for _ in $(seq 100); do [ -s "$TMP/thrusters.jsonl" ] && break; sleep 0.1; done
+check "thrusters reach a new subscriber after the flood" test -s "$TMP/thrusters.jsonl"
+driven() { ! all_neutral "$(tail -1 "$TMP/thrusters.jsonl")"; }
+check "thrusters driven while the pilot pushes surge" driven
 kill -9 "$pilot_pid"; wait "$pilot_pid" 2>/dev/null
 sleep 0.8
-o=$(outputs)
-check "neutral 0.8 s after the pilot went silent" all_neutral "$o"
+seen=$(wc -l < "$TMP/thrusters.jsonl")
+sleep 0.3
+after=$(tail -n +"$((seen + 1))" "$TMP/thrusters.jsonl")
+check "neutral 0.8 s after the pilot went silent" all_neutral "$after"
 check "failsafe PILOT_LOSS reported" bash -c "'$CLI' topic echo propulsion/status --json --once --timeout 3 | grep -q FAILSAFE_PILOT_LOSS"
 check "disarm still answered" "$CLI" disarm
 kill -INT "$prop_pid"; wait "$prop_pid"; rc=$?
