@@ -41,6 +41,8 @@ add_subdirectory(services/common)
 add_subdirectory(services/hardware)
 add_subdirectory(services/simulator)
 add_subdirectory(services/propulsion)
+add_subdirectory(services/manipulation)
+add_subdirectory(services/sensing)
 add_subdirectory(tools)
 
 if(TRITONZ_BUILD_TESTS)

@@ -11,7 +11,7 @@ target_link_libraries(tritonz_cli_logic PUBLIC tritonz_common PRIVATE tritonz_wa
 
 add_executable(tritonz
   tritonz/main.cpp tritonz/topic_list.cpp tritonz/topic_info.cpp tritonz/topic_type.cpp tritonz/topic_endpoints.cpp tritonz/topic_echo.cpp tritonz/topic_hz.cpp tritonz/topic_pub.cpp
-  tritonz/request_verb.cpp tritonz/arm.cpp tritonz/disarm.cpp tritonz/mode.cpp tritonz/status.cpp tritonz/teleop.cpp
+  tritonz/request_verb.cpp tritonz/arm.cpp tritonz/disarm.cpp tritonz/gripper.cpp tritonz/mode.cpp tritonz/status.cpp tritonz/teleop.cpp
   tritonz/trial_surge.cpp tritonz/trial_plot.cpp)
 target_include_directories(tritonz SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
 target_compile_definitions(tritonz PRIVATE TRITONZ_VERSION="${PROJECT_VERSION}")

@@ -28,3 +28,15 @@ pca9685:
   address: 0x40
 sysfs_pwm:
   chip: /sys/class/pwm/pwmchip0
+
+safety:                  # what propulsion does about what sensing reports
+  # action: warn | limit-gain | surface | disarm; debounce_s: how long the condition must hold
+  leak:             {action: surface,    debounce_s: 1}
+  low_battery:      {action: limit-gain, debounce_s: 2}
+  critical_battery: {action: surface,    debounce_s: 2}
+  over_temperature: {action: limit-gain, debounce_s: 5}
+  sensing_silent:   {action: warn,       debounce_s: 0}   # after sensing was heard once
+  limit_gain: 0.5        # the most gain the pilot gets under limit-gain
+  surface_heave: 0.6     # up-thrust while surfacing; the pilot overrides by centring, then flying
+  over_temperature_c: 55 # hull air
+  sensing_timeout_s: 5

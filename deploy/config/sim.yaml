@@ -37,3 +37,23 @@ thrusters:               # per thruster, the paper's 3D-printed two-blade props
   max_reverse_n: 0.30
   dead_band: 0.05
   time_constant_s: 0.15
+
+battery:                 # the paper's 2 x 12.5 V 2200 mAh LiPo in parallel, about 45 min of diving
+  cells: 3
+  capacity_mah: 4400
+  internal_resistance_ohm: 0.04
+  start_pct: 100
+  idle_current_a: 1.2    # Pi, camera, ESCs idling
+  thruster_full_current_a: 2.0  # per thruster at full effort (draw goes as |effort|^1.5)
+
+hull:
+  water_temperature_c: 18
+  rise_c_per_a: 2.5      # the hull settles this far above the water per amp drawn
+  time_constant_s: 300
+  humidity_pct: 45       # sealed dry at the surface
+  flooding_humidity_per_s: 1.5  # with sim/control {leak: SIM_LEAK_FLOODING}
+
+gripper_servo:           # the simulated servo: what its pulse means, how fast it moves
+  closed_us: 1100
+  open_us: 1900
+  travel_s: 0.6

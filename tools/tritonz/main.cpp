@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
     tritonz::cli::add_topic_pub(*topic, ctx);
     tritonz::cli::add_arm(app, ctx);
     tritonz::cli::add_disarm(app, ctx);
+    tritonz::cli::add_gripper(app, ctx);
     tritonz::cli::add_mode(app, ctx);
     tritonz::cli::add_status(app, ctx);
     tritonz::cli::add_teleop(app, ctx);

@@ -10,6 +10,7 @@
 #include <map>
 
 #include "context.hpp"
+#include "tritonz/runtime/latest.hpp"
 #include "tritonz/runtime/message_codec.hpp"
 #include "tritonz/runtime/pilot_client.hpp"
 
@@ -90,7 +91,36 @@ private:
     Reader<msg::Health> reader_;
 };
 
+// The gripper and sensing, as they last reported (gripper at 20 Hz, environment at 1 Hz,
+// battery at 2 Hz, leak at 1 Hz): older than kSensingStale, shown as stale.
+constexpr Duration kSensingStale = std::chrono::milliseconds(3000);
+
+struct VehicleViews {
+    explicit VehicleViews(Participant& p)
+        : gripper(p, topics::manipulation_state), environment(p, topics::sensing_environment),
+          battery(p, topics::sensing_battery), leak(p, topics::sensing_leak) {}
+    Latest<msg::GripperState> gripper;
+    Latest<msg::Environment> environment;
+    Latest<msg::Battery> battery;
+    Latest<msg::Leak> leak;
+};
+
+template <class T>
+struct Seen {
+    std::optional<T> value;
+    std::optional<Duration> age;
+    bool stale() const { return age && *age > kSensingStale; }
+};
+template <class T>
+Seen<T> seen(const Latest<T>& l) {
+    return {l.value(), l.age()};
+}
+
 struct Snapshot {
+    Seen<msg::GripperState> gripper;
+    Seen<msg::Environment> environment;
+    Seen<msg::Battery> battery;
+    Seen<msg::Leak> leak;
     std::optional<msg::PropulsionStatus> status;
     std::optional<Duration> status_age;
     std::optional<msg::ThrusterOutputs> outputs;
@@ -101,8 +131,45 @@ struct Snapshot {
     bool outputs_stale() const { return outputs_age && *outputs_age > kStaleAfter; }
 };
 
-Snapshot take(const PropulsionView& view, const HealthBoard& board) {
-    return {view.status(), view.status_age(), view.outputs(), view.outputs_age(), board.rows()};
+Snapshot take(const PropulsionView& view, const VehicleViews& v, const HealthBoard& board) {
+    return {seen(v.gripper), seen(v.environment), seen(v.battery), seen(v.leak), view.status(), view.status_age(),
+            view.outputs(),  view.outputs_age(),  board.rows()};
+}
+
+template <class T>
+std::string stale_mark(const Seen<T>& s) {
+    return s.stale() ? fmt::format("STALE ({:.1f} s old) ", to_seconds(*s.age)) : "";
+}
+
+std::string render_vehicle(const Snapshot& snap) {
+    std::string out;
+    if (const auto& g = snap.gripper.value) {
+        out += fmt::format("gripper     {}position {:.2f}  target {:.2f}  {} us{}{}{}  in control: {}  backend {}\n",
+                           stale_mark(snap.gripper), g->position(), g->target(), g->pwm_us(), g->moving() ? "  moving" : "",
+                           g->stalled() ? "  STALLED: holding an object" : "", g->at_end_stop() ? "  at end stop" : "",
+                           source_name(g->source()), g->backend().to_string());
+    } else {
+        out += "gripper     no state (tritonz-manipulation not running?)\n";
+    }
+    if (const auto& e = snap.environment.value) {
+        out += fmt::format("environment {}{}hull {:.1f} C  {:.0f} % RH  read errors {}\n", stale_mark(snap.environment),
+                           e->valid() ? "" : "INVALID (sensor not answering; last good shown)  ", e->temperature_c(),
+                           e->humidity_pct(), e->read_errors());
+    }
+    if (const auto& b = snap.battery.value) {
+        out += fmt::format("battery     {}{}{:.2f} V  {:.1f} A  {:.0f} %{}  read errors {}\n", stale_mark(snap.battery),
+                           b->valid() ? "" : "INVALID (ADC not answering or at a rail)  ", b->voltage_v(), b->current_a(),
+                           b->remaining_pct(), b->critical() ? "  CRITICAL" : b->low() ? "  LOW" : "", b->read_errors());
+    }
+    if (const auto& l = snap.leak.value) {
+        out += fmt::format("leak        {}{}{}{}\n", stale_mark(snap.leak),
+                           l->detected() ? "LEAK DETECTED (" + l->location().to_string() + ")" : std::string("dry"),
+                           l->humidity_warning() ? "  HULL HUMIDITY RISING" : "", l->valid() ? "" : "  probe INVALID");
+    }
+    if (!snap.environment.value && !snap.battery.value && !snap.leak.value) {
+        out += "sensing     no readings (tritonz-sensing not running?)\n";
+    }
+    return out;
 }
 
 std::string wall_time(std::uint64_t stamp_ns) {
@@ -151,6 +218,7 @@ std::string render_text(const Context& ctx, const Snapshot& snap) {
         }
         out += "\n";
     }
+    out += render_vehicle(snap);
     out += "\nhealth\n";
     if (snap.health.empty()) {
         out += "  (no process reports health)\n";
@@ -180,6 +248,15 @@ std::string render_json(const Context& ctx, const Snapshot& snap) {
     out += ",\"thrusters\":" + (snap.outputs ? to_json(*snap.outputs) : std::string("null"));
     out += ",\"thrusters_age_s\":" + age_json(snap.outputs_age);
     out += std::string(",\"thrusters_stale\":") + (snap.outputs_stale() ? "true" : "false");
+    const auto part = [&](const char* name, const auto& seen_part) {
+        out += fmt::format(",\"{}\":{},\"{}_age_s\":{},\"{}_stale\":{}", name,
+                           seen_part.value ? to_json(*seen_part.value) : std::string("null"), name, age_json(seen_part.age),
+                           name, seen_part.stale() ? "true" : "false");
+    };
+    part("gripper", snap.gripper);
+    part("environment", snap.environment);
+    part("battery", snap.battery);
+    part("leak", snap.leak);
     out += ",\"health\":[";
     bool first = true;
     for (const auto& [name, row] : snap.health) {
@@ -196,7 +273,7 @@ std::string render_json(const Context& ctx, const Snapshot& snap) {
 void add_status(CLI::App& app, Context& ctx) {
     auto once = std::make_shared<bool>(false);
     auto json = std::make_shared<bool>(false);
-    auto* cmd = app.add_subcommand("status", "one refreshing screen: arming, failsafe, pilot, outputs, health");
+    auto* cmd = app.add_subcommand("status", "one refreshing screen: arming, failsafe, pilot, outputs, gripper, sensing, health");
     cmd->add_flag("--once", *once, "print one snapshot after discovery and exit (exit 1 when no propulsion answers)");
     cmd->add_flag("--json", *json, "with --once: one JSON document (propulsion, thrusters, health, ages)");
     cmd->callback([&ctx, once, json] {
@@ -206,10 +283,11 @@ void add_status(CLI::App& app, Context& ctx) {
         }
         Participant p(ctx.dds);
         PropulsionView view(p);
+        VehicleViews vehicle(p);
         HealthBoard health(p);
         if (*once) {
             ctx.shutdown->wait_for(std::chrono::milliseconds(1500));
-            const auto snap = take(view, health);
+            const auto snap = take(view, vehicle, health);
             std::cout << (*json ? render_json(ctx, snap) + "\n" : render_text(ctx, snap));
             if (!snap.status) {
                 ctx.exit_code = 1;
@@ -219,7 +297,7 @@ void add_status(CLI::App& app, Context& ctx) {
         // A terminal gets a refreshing screen; a pipe or file gets one snapshot after another.
         const bool tty = isatty(STDOUT_FILENO) != 0;
         while (!ctx.shutdown->wait_for(std::chrono::milliseconds(250))) {
-            const auto text = render_text(ctx, take(view, health));
+            const auto text = render_text(ctx, take(view, vehicle, health));
             if (tty) {
                 std::cout << "\033[H\033[2J" << text << "\n(Ctrl-C to quit)" << std::flush;
             } else {

@@ -206,3 +206,19 @@ RequestResult PilotClient::request(msg::ArmAction action, msg::VehicleMode mode,
 }
 
 }  // namespace tritonz
+
+namespace tritonz {
+
+GripperClient::GripperClient(Participant& p, msg::PilotSource source, std::optional<std::uint32_t> strength)
+    : source_(source),
+      writer_(p.make_writer(topics::manipulation_command, with_strength(strength.value_or(ownership_strength(source))))) {}
+
+bool GripperClient::send(msg::GripperAction action, float position, float speed) {
+    command_.action(action);
+    command_.position(position);
+    command_.speed(speed);
+    command_.source(source_);
+    return writer_.publish(command_);
+}
+
+}  // namespace tritonz

@@ -60,6 +60,16 @@ std::uint8_t LinuxI2cBus::read_register(std::uint8_t address, std::uint8_t reg) 
     return value;
 }
 
+std::vector<std::uint8_t> LinuxI2cBus::read_registers(std::uint8_t address, std::uint8_t reg, std::size_t count) {
+    select(address);
+    std::vector<std::uint8_t> out(count);
+    if (::write(fd_, &reg, 1) != 1 || ::read(fd_, out.data(), count) != static_cast<ssize_t>(count)) {
+        throw HardwareError("I2C " + device_ + ": read of " + std::to_string(count) + " bytes at register " +
+                            std::to_string(reg) + " failed: " + errno_text());
+    }
+    return out;
+}
+
 bool LinuxI2cBus::write_signal_safe(std::uint8_t address, const std::uint8_t* frame, std::uint16_t size) noexcept {
     i2c_msg msg{};
     msg.addr = address;

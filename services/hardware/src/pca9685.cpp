@@ -52,6 +52,21 @@ std::uint16_t Pca9685::counts_for(std::uint16_t us) const {
     return static_cast<std::uint16_t>(std::clamp(std::lround(us * 4096.0 / period_us_), 0L, 4095L));
 }
 
+std::optional<std::uint16_t> Pca9685::pulse_us(int channel) const {
+    if (configured_here_ || channel < 0 || channel >= kChannels) {
+        return std::nullopt;
+    }
+    const auto reg = static_cast<std::uint8_t>(kLed0OnL + 4 * channel);
+    const int on = bus_.read_register(address_, reg) | ((bus_.read_register(address_, reg + 1) & 0x0F) << 8);
+    const int off_h = bus_.read_register(address_, reg + 3);
+    const int off = bus_.read_register(address_, reg + 2) | ((off_h & 0x0F) << 8);
+    if ((off_h & 0x10) != 0 || off == on) {
+        return std::nullopt;  // full-off, or no pulse
+    }
+    const int counts = (off - on + 4096) % 4096;
+    return static_cast<std::uint16_t>(std::lround(counts * period_us_ / 4096.0));
+}
+
 Pca9685::RawWrite Pca9685::raw_pulse(int channel, std::uint16_t us) const {
     const std::uint16_t off = counts_for(us);
     return RawWrite{{static_cast<std::uint8_t>(kLed0OnL + 4 * channel), 0x00, 0x00, static_cast<std::uint8_t>(off & 0xFF),

@@ -92,3 +92,19 @@ void SysfsPwmChip::put(const std::string& path, const std::string& value) const 
 }
 
 }  // namespace tritonz::hardware
+
+namespace tritonz::hardware {
+
+std::optional<std::uint16_t> SysfsPwmChip::running_pulse_us(const std::string& chip, int channel) {
+    const std::string dir = chip + "/pwm" + std::to_string(channel);
+    int enabled = 0;
+    long duty_ns = 0;
+    std::ifstream(dir + "/enable") >> enabled;
+    std::ifstream(dir + "/duty_cycle") >> duty_ns;
+    if (enabled != 1 || duty_ns <= 0 || duty_ns > 65'535'000) {
+        return std::nullopt;
+    }
+    return static_cast<std::uint16_t>(duty_ns / 1000);
+}
+
+}  // namespace tritonz::hardware

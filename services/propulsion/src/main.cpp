@@ -25,6 +25,7 @@ public:
     PropulsionService(ServiceEnv& env, const Options& o)
         : frame_(load_frame_file(env.config().file_path("frame_file", "frame.yaml"))),
           controller_(frame_, load_controller_params(env.config(), frame_)),
+          safety_(load_safety_params(env.config().section("safety"))),
           rate_hz_(env.config().number("rate_hz", 50.0, 5.0, 1000.0)) {
         auto outputs = load_output_config(env.config());
         if (!o.backend.empty()) {
@@ -41,7 +42,7 @@ public:
             }
             return;
         }
-        node_.emplace(env.participant(), frame_, controller_, *stack_.output, env.clock(), rate_hz_);
+        node_.emplace(env.participant(), frame_, controller_, safety_, *stack_.output, env.clock(), rate_hz_);
         const auto& p = controller_.params();
         spdlog::info("frame '{}', backend {}, {} Hz; pilot timeout {:.2f} s, disarm after {:.2f} s", frame_.name,
                      stack_.output->name(), rate_hz_, to_seconds(p.pilot_timeout), to_seconds(p.disarm_timeout));
@@ -59,6 +60,7 @@ public:
 private:
     Frame frame_;
     PropulsionController controller_;
+    SafetyMonitor safety_;
     double rate_hz_;
     OutputStack stack_;
     std::optional<PropulsionNode> node_;  // last: it uses everything above

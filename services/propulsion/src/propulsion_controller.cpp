@@ -91,7 +91,9 @@ std::optional<std::string> PropulsionController::arm(TimePoint now) {
         refusal = *arming_blocked_;
     } else if (!last_input_ || now - last_input_time_ > params_.pilot_timeout) {
         refusal = "no live pilot input: start a pilot source (tritonz teleop) first";
-    } else if (status_.failsafe_active) {
+    } else if (safety_.action == SafetyAction::Disarm) {
+        refusal = safety_.detail;
+    } else if (status_.failsafe_active && status_.failsafe_reason == FailsafeReason::PilotLoss) {
         refusal = "failsafe active: pilot input was lost";
     } else if (!pilot_centred()) {
         refusal = "pilot input is not centred";
@@ -138,6 +140,46 @@ void PropulsionController::safety_disarm(FailsafeReason reason, std::string deta
     record_event(now, reason, was_armed, std::move(detail));
 }
 
+namespace {
+FailsafeReason reason_of(SafetyCondition c) {
+    switch (c) {
+        case SafetyCondition::Leak: return FailsafeReason::Leak;
+        case SafetyCondition::LowBattery: return FailsafeReason::LowBattery;
+        case SafetyCondition::CriticalBattery: return FailsafeReason::CriticalBattery;
+        case SafetyCondition::OverTemperature: return FailsafeReason::OverTemperature;
+        case SafetyCondition::SensingSilent: return FailsafeReason::SensingLost;
+    }
+    return FailsafeReason::None;
+}
+}  // namespace
+
+void PropulsionController::set_safety(const SafetyDemand& d, double limit_gain, double surface_heave, TimePoint now) {
+    limit_gain_ = limit_gain;
+    surface_heave_ = surface_heave;
+    if (d.action == safety_.action && d.condition == safety_.condition) {
+        safety_.detail = d.detail;  // the same demand; its numbers move
+        return;
+    }
+    const bool stronger = d.action > safety_.action || (d.action != SafetyAction::None && d.condition != safety_.condition);
+    const bool overriding = safety_.action >= SafetyAction::LimitGain;
+    if (d.action < SafetyAction::LimitGain && overriding) {
+        needs_centre_ = true;  // nothing lurches when the vehicle hands control back
+    }
+    if (d.action == SafetyAction::Surface && safety_.action != SafetyAction::Surface) {
+        surface_overridden_ = false;
+        centred_since_surface_ = false;
+    }
+    safety_ = d;
+    if (!stronger || d.action == SafetyAction::None) {
+        return;
+    }
+    if (d.action == SafetyAction::Disarm) {
+        safety_disarm(reason_of(d.condition), d.detail, now);
+    } else {
+        record_event(now, reason_of(d.condition), false, d.detail);
+    }
+}
+
 void PropulsionController::on_output_fault(const std::string& what, TimePoint now) {
     output_fault_ = what;
     const bool was_armed = status_.armed;
@@ -155,20 +197,16 @@ Outputs PropulsionController::update(TimePoint now) {
 
     const Duration silence = last_input_ ? now - last_input_time_ : Duration::max();
     const bool lost = silence > params_.pilot_timeout;
-    const bool was_failsafe = status_.failsafe_active;
-    status_.failsafe_active = (lost && status_.armed) || output_fault_.has_value();
-    status_.failsafe_reason = output_fault_             ? FailsafeReason::OutputFault
-                              : status_.failsafe_active ? FailsafeReason::PilotLoss
-                                                        : FailsafeReason::None;
-    if (status_.armed && lost && !was_failsafe) {
+    const bool was_lost = pilot_lost_;
+    pilot_lost_ = lost && status_.armed;
+    if (status_.armed && lost && !was_lost) {
         record_event(last_input_time_ + params_.pilot_timeout, FailsafeReason::PilotLoss, false,
                      fmt::format("pilot input lost for {:.1f} s: thrusters neutral", to_seconds(params_.pilot_timeout)));
     }
     if (status_.armed && silence > params_.disarm_timeout) {
         // Stays disarmed when the link returns: re-arming needs a centred stick and a request.
         disarm();
-        status_.failsafe_reason = FailsafeReason::PilotLoss;
-        status_.failsafe_active = true;
+        pilot_lost_ = true;
         status_.last_refusal.clear();
         record_event(last_input_time_ + params_.disarm_timeout, FailsafeReason::PilotLoss, true,
                      fmt::format("pilot input lost for {:.1f} s: disarmed", to_seconds(params_.disarm_timeout)));
@@ -176,19 +214,45 @@ Outputs PropulsionController::update(TimePoint now) {
     if (lost) {
         status_.active_source = Source::None;
     }
+    const bool surfacing = status_.armed && safety_.action == SafetyAction::Surface && !surface_overridden_;
+    const bool limiting = safety_.action == SafetyAction::LimitGain ||
+                          (safety_.action == SafetyAction::Surface && surface_overridden_);
+    status_.failsafe_active = pilot_lost_ || output_fault_.has_value() || surfacing || limiting;
+    status_.failsafe_reason = output_fault_ ? FailsafeReason::OutputFault
+                              : pilot_lost_ ? FailsafeReason::PilotLoss
+                              : safety_.action != SafetyAction::None ? reason_of(safety_.condition)
+                                                                     : FailsafeReason::None;
+
+    // The pilot takes over from surfacing by centring the sticks, then flying; after any safety
+    // demand ends, the pilot drives again only from centred sticks.
+    const bool centred = pilot_centred();
+    if (safety_.action == SafetyAction::Surface && !surface_overridden_ && !lost) {
+        if (centred) {
+            centred_since_surface_ = true;
+        } else if (centred_since_surface_) {
+            surface_overridden_ = true;
+        }
+    }
+    if (needs_centre_ && centred) {
+        needs_centre_ = false;
+    }
 
     Eigen::VectorXd target = Eigen::VectorXd::Zero(efforts_.size());
     status_.saturated = false;
     status_.unachievable_requested = false;
-    if (status_.armed && !status_.failsafe_active && last_input_) {
+    if (status_.armed && surfacing) {
+        target = allocator_.allocate(Eigen::Vector4d(0, 0, -surface_heave_, 0)).efforts;
+    } else if (status_.armed && !pilot_lost_ && !output_fault_ && last_input_ && !needs_centre_ &&
+               !(safety_.action == SafetyAction::Surface && !surface_overridden_)) {
         const auto& c = *last_input_;
-        const Allocation a = allocator_.allocate(Eigen::Vector4d(c.surge, c.sway, c.heave, c.yaw) * c.gain);
+        const double gain = limiting ? std::min(c.gain, limit_gain_) : c.gain;
+        const Allocation a = allocator_.allocate(Eigen::Vector4d(c.surge, c.sway, c.heave, c.yaw) * gain);
         target = a.efforts;
         status_.saturated = a.saturated;
         status_.unachievable_requested = a.unachievable_requested;
     }
 
-    if (!status_.armed || status_.failsafe_active) {
+    if (!status_.armed || output_fault_ || (pilot_lost_ && !surfacing)) {
         efforts_.setZero();  // neutral at once: safety never waits for the slew limit
     } else if (params_.slew_per_s > 0) {
         const double step = params_.slew_per_s * dt;

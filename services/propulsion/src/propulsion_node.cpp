@@ -25,7 +25,9 @@ constexpr std::array kReasons{pair{FailsafeReason::None, msg::FAILSAFE_NONE},
                               pair{FailsafeReason::LowBattery, msg::FAILSAFE_LOW_BATTERY},
                               pair{FailsafeReason::OverTemperature, msg::FAILSAFE_OVER_TEMPERATURE},
                               pair{FailsafeReason::OutputFault, msg::FAILSAFE_OUTPUT_FAULT},
-                              pair{FailsafeReason::DuplicateService, msg::FAILSAFE_DUPLICATE_SERVICE}};
+                              pair{FailsafeReason::DuplicateService, msg::FAILSAFE_DUPLICATE_SERVICE},
+                              pair{FailsafeReason::CriticalBattery, msg::FAILSAFE_CRITICAL_BATTERY},
+                              pair{FailsafeReason::SensingLost, msg::FAILSAFE_SENSING_LOST}};
 constexpr std::array kModes{pair{Mode::Manual, msg::VEHICLE_MODE_MANUAL}, pair{Mode::DepthHold, msg::VEHICLE_MODE_DEPTH_HOLD},
                             pair{Mode::HeadingHold, msg::VEHICLE_MODE_HEADING_HOLD}};
 constexpr std::array kDofs{pair{DofIndex::Surge, msg::DOF_SURGE}, pair{DofIndex::Sway, msg::DOF_SWAY},
@@ -38,9 +40,10 @@ static_assert(enum_mirrors(kDofs, msg::kDofNames.size()));
 }  // namespace
 
 PropulsionNode::PropulsionNode(Participant& participant, const Frame& frame, PropulsionController& controller,
-                               PwmOutput& output, Clock& clock, double rate_hz)
+                               SafetyMonitor& safety, PwmOutput& output, Clock& clock, double rate_hz)
     : frame_(frame),
       controller_(controller),
+      safety_(safety),
       output_(output),
       clock_(clock),
       period_(from_seconds(1.0 / rate_hz)),
@@ -61,6 +64,19 @@ PropulsionNode::PropulsionNode(Participant& participant, const Frame& frame, Pro
                                               [this](const msg::PilotCommand& c) { on_command(c); });
     arm_reader_ = participant.make_reader(topics::propulsion_arm,
                                           [this](const msg::ArmRequest& r) { on_arm(r); });
+    // What sensing reports; the control loop turns it into actions (cycle_locked).
+    leak_reader_ = participant.make_reader(topics::sensing_leak, [this](const msg::Leak& l) {
+        std::lock_guard lock(mutex_);
+        safety_.on_leak(l.detected(), l.location().to_string(), clock_.now());
+    });
+    battery_reader_ = participant.make_reader(topics::sensing_battery, [this](const msg::Battery& b) {
+        std::lock_guard lock(mutex_);
+        safety_.on_battery(b.low(), b.critical(), b.remaining_pct(), clock_.now());
+    });
+    environment_reader_ = participant.make_reader(topics::sensing_environment, [this](const msg::Environment& e) {
+        std::lock_guard lock(mutex_);
+        safety_.on_environment(e.temperature_c(), e.valid(), clock_.now());
+    });
 }
 
 void PropulsionNode::on_command(const msg::PilotCommand& cmd) {
@@ -131,6 +147,19 @@ void PropulsionNode::on_arm(const msg::ArmRequest& req) {
 }
 
 void PropulsionNode::cycle_locked(TimePoint now) {
+    const SafetyDemand demand = safety_.update(now);
+    if (demand.action != last_demand_.action || demand.condition != last_demand_.condition) {
+        if (demand.action == SafetyAction::None) {
+            spdlog::info("safety: clear ({} over); the pilot drives again from centred sticks",
+                         condition_name(last_demand_.condition));
+        } else if (demand.action == SafetyAction::Warn) {
+            spdlog::warn("safety: {}", demand.detail);
+        } else {
+            spdlog::error("safety: {}", demand.detail);
+        }
+        last_demand_ = demand;
+    }
+    controller_.set_safety(demand, safety_.params().limit_gain, safety_.params().surface_heave, now);
     const bool was_armed = controller_.status().armed;
     Outputs out = controller_.update(now);
     if (was_armed && !out.armed) {

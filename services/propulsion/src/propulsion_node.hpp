@@ -8,6 +8,7 @@
 #include "tritonz/common/shutdown.hpp"
 #include "tritonz/propulsion/propulsion_controller.hpp"
 #include "tritonz/propulsion/pwm_output.hpp"
+#include "tritonz/propulsion/safety_monitor.hpp"
 #include "tritonz/runtime/health.hpp"
 #include "tritonz/runtime/participant.hpp"
 
@@ -15,8 +16,8 @@ namespace tritonz::propulsion {
 
 class PropulsionNode {
 public:
-    PropulsionNode(Participant& participant, const Frame& frame, PropulsionController& controller, PwmOutput& output,
-                   Clock& clock, double rate_hz);
+    PropulsionNode(Participant& participant, const Frame& frame, PropulsionController& controller, SafetyMonitor& safety,
+                   PwmOutput& output, Clock& clock, double rate_hz);
     void run(const ShutdownSignal& shutdown);
 
 private:
@@ -29,6 +30,8 @@ private:
     // State, and the mutex that guards it, first (see service_main.hpp for the node shape).
     const Frame& frame_;
     PropulsionController& controller_;
+    SafetyMonitor& safety_;
+    SafetyDemand last_demand_;
     PwmOutput& output_;
     Clock& clock_;
     Duration period_;
@@ -47,6 +50,9 @@ private:
     // Readers last: created after, and destroyed before, everything their callbacks touch.
     Reader<msg::PilotCommand> command_reader_;
     Reader<msg::ArmRequest> arm_reader_;
+    Reader<msg::Leak> leak_reader_;
+    Reader<msg::Battery> battery_reader_;
+    Reader<msg::Environment> environment_reader_;
 };
 
 }  // namespace tritonz::propulsion

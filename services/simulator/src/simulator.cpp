@@ -16,6 +16,7 @@ SimConfig load_sim_config(const std::string& path, const std::string& scenario_o
     c.output_timeout_s = root.number("output_timeout_s", c.output_timeout_s, 0.05, 10.0);
     c.start_depth_m = root.number("start_depth_m", c.start_depth_m, 0.0, 100.0);
     const std::string scenario = root.file_path("scenario_file", "");
+    c.sensors = load_sensor_model_params(root);
     root.reject_unknown_keys();
 
     const std::string scenario_path = !scenario_override.empty() ? scenario_override
@@ -40,7 +41,8 @@ Simulator::Simulator(SimConfig config)
       model_(config_.vehicle),
       wrench_matrix_(config_.frame.wrench_matrix()),
       thrusters_(config_.frame.thrusters.size(), ThrusterModel(config_.thruster)),
-      efforts_(config_.frame.thrusters.size(), 0.0) {
+      efforts_(config_.frame.thrusters.size(), 0.0),
+      sensors_(config_.sensors) {
     VehicleState s;
     s.depth_m = config_.start_depth_m;
     model_.set_state(s);
@@ -62,6 +64,7 @@ void Simulator::step() {
     const Eigen::Vector4d w = wrench_matrix_ * thrust;
     wrench_ = BodyWrench{w(0), w(1), w(2), w(3)};
     model_.step(dt, wrench_, environment_at(config_.disturbances, time_s_ - disturbance_start_s_));
+    sensors_.step(dt, efforts_);
     ++steps_;
     time_s_ = static_cast<double>(steps_) * dt;  // no drift from summing dt
 }

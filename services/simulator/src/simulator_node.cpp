@@ -12,7 +12,8 @@ SimulatorNode::SimulatorNode(Participant& participant, Simulator& simulator, Clo
       clock_(clock),
       efforts_(simulator.config().frame.thrusters.size(), 0.0),
       health_(participant, "simulator"),
-      state_writer_(participant.make_writer(topics::sim_ground_truth)) {
+      state_writer_(participant.make_writer(topics::sim_ground_truth)),
+      sensors_writer_(participant.make_writer(topics::sim_sensors)) {
     health_.watch_for_duplicates(participant, [this](const DuplicateService& d) {
         // Two simulators would interleave two worlds on sim/ground_truth.
         spdlog::error("{}{}", d.describe(), d.yields ? "; this one started later and stops" : "; the newer one stops");
@@ -26,6 +27,11 @@ SimulatorNode::SimulatorNode(Participant& participant, Simulator& simulator, Clo
         topics::propulsion_thrusters, [this](const msg::ThrusterOutputs& o) { on_outputs(o); });
     control_reader_ = participant.make_reader(
         topics::sim_control, [this](const msg::SimControl& c) { on_control(c); });
+    // The servo follows the pulse manipulation sends it, as propulsion/thrusters drive the ESCs.
+    gripper_reader_ = participant.make_reader(topics::manipulation_state, [this](const msg::GripperState& g) {
+        std::lock_guard lock(sim_mutex_);
+        sim_.sensors().set_gripper_pulse(g.pwm_us());
+    });
 }
 
 void SimulatorNode::on_control(const msg::SimControl& control) {
@@ -42,6 +48,23 @@ void SimulatorNode::on_control(const msg::SimControl& control) {
             } catch (const ConfigError& e) {
                 spdlog::warn("sim/control: scenario '{}' not loaded: {}", scenario, e.what());
             }
+        }
+    }
+    auto& sensors = sim_.sensors();
+    if (control.leak() != msg::SIM_LEAK_KEEP) {
+        sensors.set_flooding(control.leak() == msg::SIM_LEAK_FLOODING);
+        spdlog::info("hull {}", control.leak() == msg::SIM_LEAK_FLOODING ? "flooding: water is getting in" : "dry");
+    }
+    if (std::isfinite(control.battery_pct()) && control.battery_pct() > 0) {
+        sensors.set_charge_pct(control.battery_pct());
+        spdlog::info("battery set to {:.1f} %", sensors.charge_pct());
+    }
+    if (std::isfinite(control.gripper_object()) && control.gripper_object() != 0) {
+        sensors.set_gripper_object(control.gripper_object());
+        if (control.gripper_object() > 0) {
+            spdlog::info("an object in the gripper's reach: the jaws meet it at {:.2f}", control.gripper_object());
+        } else {
+            spdlog::info("no object in the gripper's reach");
         }
     }
     if (control.reset()) {
@@ -91,6 +114,9 @@ void SimulatorNode::run(const ShutdownSignal& shutdown, double duration_s) {
                  cfg.frame.thrusters.size(), cfg.publish_rate_hz);
 
     msg::VehicleState out;
+    msg::SimSensors sensed;
+    const Duration sensors_period = std::chrono::milliseconds(50);  // 20 Hz
+    TimePoint last_sensors{0};
     while (!shutdown.requested()) {
         std::string yielding;
         {
@@ -121,8 +147,23 @@ void SimulatorNode::run(const ShutdownSignal& shutdown, double duration_s) {
         out.sway_mps(s.v);
         out.heave_mps(s.w);
         out.yaw_rate_radps(s.r);
+        const bool sensors_due = now - last_sensors >= sensors_period;
+        if (sensors_due) {
+            const auto& m = sim_.sensors();
+            sensed.battery_v(static_cast<float>(m.battery_v()));
+            sensed.battery_current_a(static_cast<float>(m.current_a()));
+            sensed.hull_temperature_c(static_cast<float>(m.hull_temperature_c()));
+            sensed.hull_humidity_pct(static_cast<float>(m.hull_humidity_pct()));
+            sensed.leak_probe_wet(m.leak_probe_wet());
+            sensed.gripper_position(static_cast<float>(m.gripper_position()));
+            sensed.gripper_contact(m.gripper_contact());
+            last_sensors = now;
+        }
         sim_lock.unlock();
         state_writer_.publish(out);
+        if (sensors_due) {
+            sensors_writer_.publish(sensed);
+        }
 
         ticker.wait_next();
     }

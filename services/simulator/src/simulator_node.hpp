@@ -37,9 +37,11 @@ private:
     // Writers next.
     HealthReporter health_;
     Writer<msg::VehicleState> state_writer_;
+    Writer<msg::SimSensors> sensors_writer_;
     // Readers last: created after, and destroyed before, everything their callbacks touch.
     Reader<msg::ThrusterOutputs> outputs_reader_;
     Reader<msg::SimControl> control_reader_;
+    Reader<msg::GripperState> gripper_reader_;
 };
 
 }  // namespace tritonz::sim

@@ -39,17 +39,21 @@ inline constexpr std::array<std::string_view, 3> kArmActionNames{
     "ARM_ACTION_DISARM", "ARM_ACTION_ARM", "ARM_ACTION_SET_MODE"};
 inline std::span<const std::string_view> enum_names(ArmAction) { return kArmActionNames; }
 
-inline constexpr std::array<std::string_view, 7> kFailsafeReasonNames{
+inline constexpr std::array<std::string_view, 9> kFailsafeReasonNames{
     "FAILSAFE_NONE", "FAILSAFE_PILOT_LOSS", "FAILSAFE_LEAK",
-    "FAILSAFE_LOW_BATTERY", "FAILSAFE_OVER_TEMPERATURE", "FAILSAFE_OUTPUT_FAULT", "FAILSAFE_DUPLICATE_SERVICE"};
+    "FAILSAFE_LOW_BATTERY", "FAILSAFE_OVER_TEMPERATURE", "FAILSAFE_OUTPUT_FAULT", "FAILSAFE_DUPLICATE_SERVICE",
+    "FAILSAFE_CRITICAL_BATTERY", "FAILSAFE_SENSING_LOST"};
 inline std::span<const std::string_view> enum_names(FailsafeReason) { return kFailsafeReasonNames; }
 
 inline constexpr std::array<std::string_view, 4> kDofNames{"DOF_SURGE", "DOF_SWAY", "DOF_HEAVE", "DOF_YAW"};
 inline std::span<const std::string_view> enum_names(Dof) { return kDofNames; }
 
 inline constexpr std::array<std::string_view, 4> kGripperActionNames{
-    "GRIPPER_ACTION_HOLD", "GRIPPER_ACTION_OPEN", "GRIPPER_ACTION_CLOSE", "GRIPPER_ACTION_POSITION"};
+    "GRIPPER_ACTION_STOP", "GRIPPER_ACTION_OPEN", "GRIPPER_ACTION_CLOSE", "GRIPPER_ACTION_POSITION"};
 inline std::span<const std::string_view> enum_names(GripperAction) { return kGripperActionNames; }
+
+inline constexpr std::array<std::string_view, 3> kSimLeakNames{"SIM_LEAK_KEEP", "SIM_LEAK_DRY", "SIM_LEAK_FLOODING"};
+inline std::span<const std::string_view> enum_names(SimLeak) { return kSimLeakNames; }
 
 inline constexpr std::array<std::string_view, 3> kVideoEncodingNames{
     "VIDEO_ENCODING_JPEG", "VIDEO_ENCODING_MONO8", "VIDEO_ENCODING_BGR8"};
@@ -160,6 +164,10 @@ template <class V> void visit_fields(V& v, GripperState& m) {
     v("pwm_us", m.pwm_us());
     v("moving", m.moving());
     v("stalled", m.stalled());
+    v("at_end_stop", m.at_end_stop());
+    v("feedback", m.feedback());
+    v("source", m.source());
+    v("backend", m.backend());
 }
 
 template <class V> void visit_fields(V& v, Environment& m) {
@@ -176,11 +184,16 @@ template <class V> void visit_fields(V& v, Battery& m) {
     v("current_a", m.current_a(), Range{-200, 200});
     v("remaining_pct", m.remaining_pct(), Range{0, 100});
     v("low", m.low());
+    v("critical", m.critical());
+    v("valid", m.valid());
+    v("read_errors", m.read_errors());
 }
 
 template <class V> void visit_fields(V& v, Leak& m) {
     v("hdr", m.hdr());
     v("detected", m.detected());
+    v("humidity_warning", m.humidity_warning());
+    v("valid", m.valid());
     v("location", m.location());
 }
 
@@ -201,6 +214,20 @@ template <class V> void visit_fields(V& v, SimControl& m) {
     v("hdr", m.hdr());
     v("reset", m.reset());
     v("scenario", m.scenario());
+    v("leak", m.leak());
+    v("battery_pct", m.battery_pct(), Range{0, 100});
+    v("gripper_object", m.gripper_object(), Range{-1, 1});
+}
+
+template <class V> void visit_fields(V& v, SimSensors& m) {
+    v("hdr", m.hdr());
+    v("battery_v", m.battery_v(), Range{0, 60});
+    v("battery_current_a", m.battery_current_a(), Range{-200, 200});
+    v("hull_temperature_c", m.hull_temperature_c(), Range{-40, 125});
+    v("hull_humidity_pct", m.hull_humidity_pct(), Range{0, 100});
+    v("leak_probe_wet", m.leak_probe_wet());
+    v("gripper_position", m.gripper_position(), kFraction);
+    v("gripper_contact", m.gripper_contact());
 }
 
 template <class V> void visit_fields(V& v, VideoFrame& m) {

@@ -59,6 +59,20 @@ struct RequestResult {
     bool ok() const { return outcome == Outcome::Accepted; }
 };
 
+// A source's writer of manipulation/command, at the source's ownership strength: the same
+// ownership rules as pilot/command. Commands are press-and-hold: send them at 10-20 Hz for as
+// long as the gripper should move.
+class GripperClient {
+public:
+    GripperClient(Participant& p, msg::PilotSource source, std::optional<std::uint32_t> strength = std::nullopt);
+    bool send(msg::GripperAction action, float position = 0.0f, float speed = 0.0f);
+
+private:
+    msg::PilotSource source_;
+    msg::GripperCommand command_;
+    Writer<msg::GripperCommand> writer_;
+};
+
 class PilotClient {
 public:
     // `requester` names this tool in propulsion's log (e.g. "tritonz-teleop"). The strength

@@ -50,7 +50,8 @@ struct TopicSpec {
     X(gateway_link, "gateway/link", LinkStatus, Telemetry, Vehicle)                         \
     X(system_health, "system/health", Health, Health, Vehicle)                              \
     X(sim_ground_truth, "sim/ground_truth", VehicleState, Telemetry, Vehicle)               \
-    X(sim_control, "sim/control", SimControl, Request, Pilot)
+    X(sim_control, "sim/control", SimControl, Request, Pilot)                               \
+    X(sim_sensors, "sim/sensors", SimSensors, Telemetry, Vehicle)
 
 namespace topics {
 #define TRITONZ_DECLARE_TOPIC(id, topic_name, type, qos, writers) \

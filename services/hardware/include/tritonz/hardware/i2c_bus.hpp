@@ -17,6 +17,15 @@ public:
     // where it can). Throws HardwareError.
     virtual void write_registers(std::uint8_t address, std::uint8_t reg, const std::vector<std::uint8_t>& bytes) = 0;
     virtual std::uint8_t read_register(std::uint8_t address, std::uint8_t reg) = 0;
+    // `count` bytes from register `reg` in one transaction (e.g. an ADS1115's 16-bit registers,
+    // most significant byte first). The default reads byte by byte, for register-file fakes.
+    virtual std::vector<std::uint8_t> read_registers(std::uint8_t address, std::uint8_t reg, std::size_t count) {
+        std::vector<std::uint8_t> out;
+        for (std::size_t i = 0; i < count; ++i) {
+            out.push_back(read_register(address, static_cast<std::uint8_t>(reg + i)));
+        }
+        return out;
+    }
     // One transaction of `frame` (register address, then data) to `address`, from a fatal-signal
     // handler: no allocation, no exception, no state shared with the other methods.
     virtual bool write_signal_safe(std::uint8_t address, const std::uint8_t* frame, std::uint16_t size) noexcept = 0;
@@ -30,6 +39,7 @@ public:
     LinuxI2cBus& operator=(const LinuxI2cBus&) = delete;
     void write_registers(std::uint8_t address, std::uint8_t reg, const std::vector<std::uint8_t>& bytes) override;
     std::uint8_t read_register(std::uint8_t address, std::uint8_t reg) override;
+    std::vector<std::uint8_t> read_registers(std::uint8_t address, std::uint8_t reg, std::size_t count) override;
     // I2C_RDWR carries the address in the message, so it does not depend on (or disturb) the
     // I2C_SLAVE address another thread may be in the middle of using.
     bool write_signal_safe(std::uint8_t address, const std::uint8_t* frame, std::uint16_t size) noexcept override;

@@ -14,6 +14,7 @@
 // interleave with another process's, so two processes never corrupt each other's channels.
 
 #include <cstdint>
+#include <optional>
 
 #include "tritonz/hardware/i2c_bus.hpp"
 
@@ -40,6 +41,10 @@ public:
     // Pulse of `us` microseconds on `channel`, starting at count 0 of each period.
     void set_pulse_us(int channel, std::uint16_t us);
     std::uint16_t counts_for(std::uint16_t us) const;
+    // The pulse `channel` carries now, read back from the chip; empty when this process
+    // configured the chip (a chip found asleep had no pulses) or the channel is off. A servo
+    // service that restarts resumes from here instead of moving the servo.
+    std::optional<std::uint16_t> pulse_us(int channel) const;
     static std::uint8_t prescale_for(double frequency_hz);
     bool configured_here() const { return configured_here_; }  // false: joined a running chip
     std::uint8_t address() const { return address_; }

@@ -2,6 +2,7 @@
 // The kernel's PWM class (/sys/class/pwm/pwmchipN), e.g. the Pi's two hardware PWM channels.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,9 @@ public:
     SysfsPwmChip(const SysfsPwmChip&) = delete;
     SysfsPwmChip& operator=(const SysfsPwmChip&) = delete;
     void set_pulse_us(int channel, std::uint16_t us) const;
+    // The pulse an enabled channel of `chip` carries now (before this process opens it), or
+    // empty: what a restarted servo service resumes from.
+    static std::optional<std::uint16_t> running_pulse_us(const std::string& chip, int channel);
     // From a fatal-signal handler: write(2) to the duty_cycle file opened at construction.
     bool set_pulse_signal_safe(int channel, std::uint16_t us) const noexcept;
     std::string duty_cycle_path(int channel) const;

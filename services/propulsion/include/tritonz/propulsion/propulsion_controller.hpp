@@ -13,6 +13,7 @@
 #include "tritonz/common/clock.hpp"
 #include "tritonz/common/config.hpp"
 #include "tritonz/propulsion/pwm_mapping.hpp"
+#include "tritonz/propulsion/safety_monitor.hpp"
 #include "tritonz/propulsion/thruster_allocator.hpp"
 
 namespace tritonz::propulsion {
@@ -20,7 +21,8 @@ namespace tritonz::propulsion {
 // These mirror the IDL enums value for value (PilotSource, FailsafeReason, VehicleMode); the node
 // checks that at compile time, so the logic needs no DDS types.
 enum class Source { None, Topside, Web, Handheld, Autopilot, Test };
-enum class FailsafeReason { None, PilotLoss, Leak, LowBattery, OverTemperature, OutputFault, DuplicateService };
+enum class FailsafeReason { None, PilotLoss, Leak, LowBattery, OverTemperature, OutputFault, DuplicateService,
+                            CriticalBattery, SensingLost };
 enum class Mode { Manual, DepthHold, HeadingHold };
 
 // What last made propulsion act for safety; kept until the next successful arm.
@@ -94,6 +96,13 @@ public:
     // The thruster output failed: disarm, and refuse to arm from now on (the hardware is gone).
     void on_output_fault(const std::string& what, TimePoint now);
 
+    // What sensing's conditions demand now (SafetyMonitor::update). A new or stronger demand is
+    // recorded as the last event; Disarm disarms and refuses arming while it lasts; Surface
+    // drives up on the vertical thrusters while armed, until the pilot overrides it (centre the
+    // sticks, then fly); LimitGain caps the gain. When a demand clears, the pilot's command
+    // drives again only after it has been centred once.
+    void set_safety(const SafetyDemand& demand, double limit_gain, double surface_heave, TimePoint now);
+
     // Advances timeouts and slew to `now` and returns what the thrusters get.
     Outputs update(TimePoint now);
 
@@ -114,6 +123,13 @@ private:
     Eigen::VectorXd efforts_;
     std::optional<std::string> output_fault_;
     std::optional<std::string> arming_blocked_;
+    SafetyDemand safety_;
+    double limit_gain_ = 1.0;
+    double surface_heave_ = 0.0;
+    bool surface_overridden_ = false;
+    bool centred_since_surface_ = false;
+    bool needs_centre_ = false;
+    bool pilot_lost_ = false;  // armed and the pilot's input timed out  // a safety demand cleared: wait for centred sticks
 };
 
 }  // namespace tritonz::propulsion

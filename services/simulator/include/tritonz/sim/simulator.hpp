@@ -8,6 +8,7 @@
 
 #include "tritonz/common/frame.hpp"
 #include "tritonz/sim/disturbances.hpp"
+#include "tritonz/sim/sensor_model.hpp"
 #include "tritonz/sim/thruster_model.hpp"
 #include "tritonz/sim/vehicle_model.hpp"
 
@@ -23,6 +24,7 @@ struct SimConfig {
     double output_timeout_s = 0.5;   // ESCs stop when their signal is gone this long
     double start_depth_m = 0.5;
     std::string scenario_dir;        // where sim/control finds scenarios by name
+    SensorModelParams sensors;
 };
 
 // Reads the simulator config; `frame_file` and `scenario_file` inside it are relative to its
@@ -46,6 +48,7 @@ public:
     const VehicleState& state() const { return model_.state(); }
     const SimConfig& config() const { return config_; }
     BodyWrench wrench() const { return wrench_; }
+    SensorModel& sensors() { return sensors_; }
 
 private:
     SimConfig config_;
@@ -53,6 +56,7 @@ private:
     Eigen::Matrix<double, 4, Eigen::Dynamic> wrench_matrix_;  // from the frame, fixed
     std::vector<ThrusterModel> thrusters_;
     std::vector<double> efforts_;
+    SensorModel sensors_;
     BodyWrench wrench_;
     long steps_ = 0;
     double disturbance_start_s_ = 0.0;  // scenario times (wave onset) count from here

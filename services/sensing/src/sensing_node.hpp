@@ -1,0 +1,49 @@
+#pragma once
+// Wires the monitors to a backend and the data space: sensing/environment at 1 Hz,
+// sensing/battery at 2 Hz, sensing/leak on change and at 1 Hz (state class: a late joiner sees a
+// leak at once). Sensors are polled on one 10 Hz loop; the DHT11 on its own schedule.
+
+#include <mutex>
+
+#include "tritonz/common/shutdown.hpp"
+#include "tritonz/runtime/health.hpp"
+#include "tritonz/runtime/participant.hpp"
+#include "tritonz/sensing/monitors.hpp"
+#include "tritonz/sensing/sensor_backend.hpp"
+
+namespace tritonz::sensing {
+
+struct SensingMonitors {
+    EnvironmentMonitor environment;
+    BatteryMonitor battery;
+    LeakMonitor leak;
+    std::string leak_location;
+};
+
+class SensingNode {
+public:
+    SensingNode(Participant& participant, SensingMonitors& monitors, SensorBackend& backend, SimSensorBackend* sim,
+                Clock& clock);
+    void run(const ShutdownSignal& shutdown);
+
+private:
+    void publish_leak(bool force);
+
+    // State first.
+    SensingMonitors& m_;
+    SensorBackend& backend_;
+    Clock& clock_;
+    msg::Environment environment_msg_;
+    msg::Battery battery_msg_;
+    msg::Leak leak_msg_;
+    std::optional<std::pair<bool, bool>> last_leak_;  // (detected, humidity_warning) published last
+    // Writers next.
+    HealthReporter health_;
+    Writer<msg::Environment> environment_writer_;
+    Writer<msg::Battery> battery_writer_;
+    Writer<msg::Leak> leak_writer_;
+    // Readers last.
+    Reader<msg::SimSensors> sim_reader_;
+};
+
+}  // namespace tritonz::sensing
