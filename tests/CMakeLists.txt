@@ -56,6 +56,10 @@ add_test(NAME system_propulsion_loop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sy
   ${CMAKE_BINARY_DIR} ${TRITONZ_DEPLOY_DIR})
 set_tests_properties(system_propulsion_loop PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=31" TIMEOUT 180)
 
+add_test(NAME system_safety_actions COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/safety_actions_test.sh
+  ${CMAKE_BINARY_DIR} ${TRITONZ_DEPLOY_DIR})
+set_tests_properties(system_safety_actions PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=37" TIMEOUT 180)
+
 add_test(NAME system_duplicate_service COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/duplicate_service_test.sh
   ${CMAKE_BINARY_DIR})
 set_tests_properties(system_duplicate_service PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=33" TIMEOUT 120)

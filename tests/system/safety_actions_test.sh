@@ -1,0 +1,114 @@
+#!/usr/bin/env bash
+# System tier, in sim: tritonz-sim, -propulsion, -sensing and -manipulation. Inject a leak and
+# see propulsion surface within its debounce; drain the battery and see the low, then the
+# critical action; close the gripper on an object and see it stall and hold after the commands
+# stop. Missing devices and broken config: one line naming them, exit 1.
+set -uo pipefail
+BUILD=$(cd "$1" && pwd)
+DEPLOY=$(cd "$2" && pwd)
+SIM=$BUILD/services/simulator/tritonz-sim
+PROP=$BUILD/services/propulsion/tritonz-propulsion
+SENS=$BUILD/services/sensing/tritonz-sensing
+MANI=$BUILD/services/manipulation/tritonz-manipulation
+CLI=$BUILD/tools/tritonz
+export TRITONZ_VEHICLE=safety$$
+source "$(dirname "$0")/lib.sh"
+run_with_private_shm "$@"
+
+status() { "$CLI" topic echo propulsion/status --json --once --timeout 3; }
+sim() { "$CLI" topic pub sim/control "$1" --quiet; }
+# wait_for SECONDS COMMAND...: polls every 0.1 s; prints how long it took; fails on timeout.
+wait_for() {
+    local limit=$1 start; shift
+    start=$(date +%s.%N)
+    while ! "$@" > /dev/null 2>&1; do
+        if awk -v s="$start" -v l="$limit" -v n="$(date +%s.%N)" 'BEGIN { exit !(n - s > l) }'; then return 1; fi
+        sleep 0.1
+    done
+    awk -v s="$start" -v n="$(date +%s.%N)" 'BEGIN { printf "%.1f s\n", n - s }'
+}
+reason_is() { status | grep -q "\"failsafe_reason\":\"$1\""; }
+# Mean effort of the four vertical thrusters from one propulsion/thrusters sample (+ pushes down).
+vertical_effort() {
+    "$CLI" topic echo propulsion/thrusters --json --once --timeout 3 |
+        grep -oE '"name":"v_[a-z_]+","effort":-?[0-9.e+-]+' | sed 's/.*"effort"://' | awk '{ s += $1 } END { print s / NR }'
+}
+
+# Missing devices and broken config: one line naming them, exit 1, nothing left running.
+"$SENS" --backend linux 2> "$TMP/gpio.err"; rc=$?
+check "sensing without its GPIO chip: exit 1, one line naming it" \
+    bash -c "test $rc -eq 1 && test \$(wc -l < '$TMP/gpio.err') -eq 1 && grep -q 'GPIO chip gpiochip0 not found' '$TMP/gpio.err'"
+"$MANI" --backend pca9685 2> "$TMP/i2c.err"; rc=$?
+check "manipulation without its I2C bus: exit 1 naming it" bash -c "test $rc -eq 1 && grep -q 'cannot open I2C bus /dev/i2c-1' '$TMP/i2c.err'"
+sed 's/low_pct: 25 /low_pct: 5 /' "$DEPLOY/config/sensing.yaml" > "$TMP/bad-sensing.yaml"
+"$SENS" --config "$TMP/bad-sensing.yaml" 2> "$TMP/cfg.err"; rc=$?
+check "sensing with critical above low: exit 1 naming the key" bash -c "test $rc -eq 1 && grep -q 'battery.critical_pct' '$TMP/cfg.err'"
+
+# The battery debounce is 10 s in the shipped config; 2 s here keeps the test short (the 10 s
+# is timed against a fake clock in unit_sensing).
+sed 's/^  debounce_s: 10/  debounce_s: 2/' "$DEPLOY/config/sensing.yaml" > "$TMP/sensing.yaml"
+grep -q "debounce_s: 2" "$TMP/sensing.yaml" || { echo "FAIL: could not shorten the battery debounce"; exit 1; }
+
+"$SIM" > "$TMP/sim.log" 2>&1 &
+pids+=($!)
+"$PROP" > "$TMP/prop.log" 2>&1 &
+pids+=($!)
+"$SENS" --config "$TMP/sensing.yaml" > "$TMP/sensing.log" 2>&1 &
+pids+=($!)
+"$MANI" > "$TMP/manipulation.log" 2>&1 &
+mani_pid=$!
+pids+=($mani_pid)
+"$CLI" topic pub pilot/command '{gain: 1, source: TOPSIDE}' --rate 20 --strength 40 --quiet &
+pids+=($!)
+sleep 2
+check "armed" "$CLI" arm
+"$CLI" status --once --json > "$TMP/status.json"
+check "status carries battery, leak, environment and gripper" \
+    bash -c "grep -q '\"battery\":{' '$TMP/status.json' && grep -q '\"leak\":{' '$TMP/status.json' && grep -q '\"environment\":{' '$TMP/status.json' && grep -q '\"gripper\":{' '$TMP/status.json'"
+check "the battery reads full and valid" bash -c "grep -qE '\"remaining_pct\":(9[5-9]|100)' '$TMP/status.json' && grep -q '\"valid\":true' '$TMP/status.json'"
+
+# Leak: sensing's probe debounce 0.5 s, then propulsion's 1 s; sensing polls at 10 Hz.
+sim '{leak: SIM_LEAK_FLOODING}'
+sleep 0.5
+not_surfacing() { ! reason_is FAILSAFE_LEAK; }
+check "not surfacing inside the debounce" not_surfacing
+t=$(wait_for 3 reason_is FAILSAFE_LEAK)
+check "leak: propulsion surfaces within its debounce (+1 s margin) (took ${t:-more than 3 s} after the first 0.5 s)" test -n "$t"
+v=$(vertical_effort)
+check "surfacing drives the vertical thrusters up (mean effort $v)" awk -v v="$v" 'BEGIN { exit !(v < -0.3) }'
+event_says() { status | grep -qE "\"detail\":\"$1"; }
+check "the last safety event says why" event_says 'leak detected \(hull\): surfacing'
+
+"$CLI" status --once > "$TMP/status.txt"
+check "status shows the leak" grep -q "LEAK DETECTED (hull)" "$TMP/status.txt"
+sim '{leak: SIM_LEAK_DRY}'
+t=$(wait_for 10 reason_is FAILSAFE_NONE)
+check "dry again: the event clears (probe dry 5 s, then 1 s) (${t:-not within 10 s})" test -n "$t"
+
+# Battery: low at 22 %, critical at 8 %.
+sim '{battery_pct: 22}'
+t=$(wait_for 8 reason_is FAILSAFE_LOW_BATTERY)
+check "low battery: gain limited (${t:-not within 8 s})" test -n "$t"
+check "  and the last event says so" event_says 'battery low \(2[0-9] %\): gain limited'
+sim '{battery_pct: 8}'
+t=$(wait_for 8 reason_is FAILSAFE_CRITICAL_BATTERY)
+check "critical battery: surfacing (${t:-not within 8 s})" test -n "$t"
+v=$(vertical_effort)
+check "  up-thrust (mean effort $v)" awk -v v="$v" 'BEGIN { exit !(v < -0.3) }'
+
+# Gripper on an object: it stalls short of closed, and holds after the commands stop.
+sim '{gripper_object: 0.4}'
+"$CLI" gripper close --timeout 8 > "$TMP/grip.txt"; rc=$?
+cat "$TMP/grip.txt"
+check "gripper close stops on the object and says so" bash -c "test $rc -eq 0 && grep -q 'stalled: holding an object' '$TMP/grip.txt'"
+sleep 2
+g=$("$CLI" topic echo manipulation/state --json --once --timeout 3)
+echo "$g"
+check "2 s after the last command: still stalled, still squeezing" \
+    bash -c "grep -q '\"stalled\":true' <<< '$g' && grep -q '\"source\":\"PILOT_SOURCE_NONE\"' <<< '$g'"
+p1=$(grep -oE '"pwm_us":[0-9]+' <<< "$g")
+check "  at 100 us past the jaws' position (0.40 -> 1320 us)" test "$p1" = '"pwm_us":1320'
+kill -TERM "$mani_pid"; wait "$mani_pid" 2>/dev/null
+check "manipulation stopping says the servo keeps its pulse" grep -q "keeps its last pulse (1320 us)" "$TMP/manipulation.log"
+check "disarm" "$CLI" disarm
+finish
