@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The main job. Set-up and build, then the whole stack against the simulator: tritonz-sim and
-# tritonz-propulsion in the data space, the paper's surge trial flown through them (table, CSV,
+# The main job. Set-up and build, then the whole stack against the simulator: tritonz-sim,
+# -propulsion, -manipulation and -sensing in the data space, the paper's surge trial flown through them (table, CSV,
 # plot), then the live status screen while you fly it with `tritonz teleop` from another terminal.
 # Ctrl-C (or --duration) ends it; every process it started is stopped before it exits.
 set -euo pipefail
@@ -29,10 +29,14 @@ stop_all() {
 trap stop_all EXIT
 trap 'exit 130' INT TERM
 
-echo "== starting tritonz-sim and tritonz-propulsion (logs in $LOGS)"
+echo "== starting tritonz-sim, -propulsion, -manipulation and -sensing (logs in $LOGS)"
 "$BIN/services/simulator/tritonz-sim" > "$LOGS/sim.log" 2>&1 &
 pids+=($!)
 "$BIN/services/propulsion/tritonz-propulsion" > "$LOGS/propulsion.log" 2>&1 &
+pids+=($!)
+"$BIN/services/manipulation/tritonz-manipulation" > "$LOGS/manipulation.log" 2>&1 &
+pids+=($!)
+"$BIN/services/sensing/tritonz-sensing" > "$LOGS/sensing.log" 2>&1 &
 pids+=($!)
 "$CLI" status --once
 
@@ -45,8 +49,11 @@ cat <<MSG
 == your turn: the simulated TritonZ is waiting, disarmed.
    In another terminal, take the controls:
        $CLI teleop
-   (w/s surge, a/d yaw, r/f up/down, +/- gain, x arm, space disarm, Esc quit)
+   (w/s surge, a/d yaw, r/f up/down, o/c gripper, +/- gain, x arm, space disarm, Esc quit)
    Rerun the trial with waves:  $CLI trial surge --waves --out $OUT
+   The gripper:                 $CLI gripper close   (open | stop | set 0.5)
+   Flood the hull and watch propulsion surface:
+       $CLI topic pub sim/control '{leak: SIM_LEAK_FLOODING}'   (then SIM_LEAK_DRY)
 MSG
 
 if [ "$DURATION" != 0 ]; then

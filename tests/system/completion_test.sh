@@ -14,6 +14,7 @@ complete_line() {  # complete_line WORDS...: what <Tab> after the last word offe
     printf '%s\n' "${COMPREPLY[@]}"
 }
 check "verbs" bash -c "test \"\$(echo \$(source '$COMPLETION'; COMP_WORDS=(tritonz t); COMP_CWORD=1; _tritonz; echo \${COMPREPLY[@]}))\" = 'topic teleop trial'"
+check "gripper actions" test "$(echo $(complete_line tritonz gripper ''))" = "open close stop set"
 check "topic subverbs" grep -qx echo <<< "$(complete_line tritonz topic e)"
 check "topic names after a topic verb" grep -qx pilot/command <<< "$(complete_line tritonz topic echo pil)"
 check "topic names after global options" grep -qx propulsion/status <<< "$(complete_line tritonz --vehicle rov topic info propulsion/st)"
@@ -24,7 +25,7 @@ check "modes" grep -qx depth-hold <<< "$(complete_line tritonz mode d)"
 contract=$("$CLI" topic type no/such 2>&1 | sed 's/.*the TritonZ topics are: //; s/, /\n/g' | sort)
 script=$(tr ' ' '\n' <<< "$_tritonz_topics" | sort)
 check "topic names are exactly the contract's" test "$contract" = "$script"
-for verb in "topic list" "topic info" "topic type" "topic echo" "topic hz" "topic pub" "status" "arm" "trial surge"; do
+for verb in "topic list" "topic info" "topic type" "topic echo" "topic hz" "topic pub" "status" "arm" "gripper close" "trial surge"; do
     offered=$(complete_line tritonz $verb pilot/command -- | grep -vE '^--(domain|vehicle|profiles|help|version)$')
     known=$("$CLI" $verb --help 2>&1 | grep -oE '^\s+(-[a-z],)?--[a-z-]+' | sed 's/.*--/--/')
     missing=$(comm -23 <(sort <<< "$offered") <(sort <<< "$known"))

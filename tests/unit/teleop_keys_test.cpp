@@ -41,6 +41,21 @@ TEST(TeleopKeys, AxesAndGain) {
     EXPECT_NEAR(k.gain(), 0.1, 1e-9);  // never zero: a zero gain would look like a dead stick
 }
 
+TEST(TeleopKeys, GripperKeysArePressAndHold) {
+    TeleopKeys k;
+    EXPECT_EQ(k.gripper(TimePoint{0ms}), GripperKey::Released);
+    k.press('c', TimePoint{0ms});
+    k.press('c', TimePoint{500ms});
+    k.press('c', TimePoint{530ms});
+    EXPECT_EQ(k.gripper(TimePoint{560ms}), GripperKey::Close);
+    EXPECT_EQ(k.command(TimePoint{560ms}).surge, 0.0);  // the gripper keys move nothing else
+    EXPECT_EQ(k.gripper(TimePoint{530ms} + TeleopKeys::kRepeatHold + 1ms), GripperKey::Released);
+    k.press('o', TimePoint{2000ms});
+    EXPECT_EQ(k.gripper(TimePoint{2100ms}), GripperKey::Open);
+    k.press('c', TimePoint{2050ms});
+    EXPECT_EQ(k.gripper(TimePoint{2100ms}), GripperKey::Released);  // both: neither
+}
+
 TEST(TeleopKeys, ActionKeys) {
     TeleopKeys k;
     EXPECT_EQ(k.press('x', TimePoint{}), TeleopAction::Arm);

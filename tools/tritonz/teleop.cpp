@@ -56,6 +56,8 @@ private:
 int run_teleop(Context& ctx, std::uint32_t strength) {
     Participant p(ctx.dds);
     PilotClient pilot(p, msg::PILOT_SOURCE_TOPSIDE, "tritonz-teleop", strength);
+    GripperClient gripper(p, msg::PILOT_SOURCE_TOPSIDE, strength);
+    GripperKey last_grip = GripperKey::Released;
     RawTerminal terminal;
     SteadyClock clock;
     TeleopKeys keys;
@@ -103,6 +105,13 @@ int run_teleop(Context& ctx, std::uint32_t strength) {
         cmd.yaw(static_cast<float>(c.yaw));
         cmd.gain(static_cast<float>(c.gain));
         pilot.send(cmd);
+        const GripperKey grip = keys.gripper(clock.now());
+        if (grip != GripperKey::Released) {
+            gripper.send(grip == GripperKey::Open ? msg::GRIPPER_ACTION_OPEN : msg::GRIPPER_ACTION_CLOSE);
+        } else if (last_grip != GripperKey::Released) {
+            gripper.send(msg::GRIPPER_ACTION_STOP);  // key released: hold here now, not after the timeout
+        }
+        last_grip = grip;
 
         std::string line;
         if (const auto s = pilot.propulsion().status()) {
@@ -113,6 +122,9 @@ int run_teleop(Context& ctx, std::uint32_t strength) {
         }
         line += fmt::format(" | surge {:+.0f} sway {:+.0f} heave {:+.0f} yaw {:+.0f} gain {:.1f}", c.surge, c.sway, c.heave,
                             c.yaw, c.gain);
+        if (grip != GripperKey::Released) {
+            line += grip == GripperKey::Open ? " | gripper opening" : " | gripper closing";
+        }
         if (const auto n = note.get(); !n.empty()) {
             line += " | " + n;
         }

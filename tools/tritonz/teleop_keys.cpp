@@ -6,7 +6,7 @@
 namespace tritonz::cli {
 
 std::string TeleopKeys::help() {
-    return "w/s surge  a/d yaw  q/e sway  r/f up/down  +/- gain  x arm  space disarm  Esc quit";
+    return "w/s surge  a/d yaw  q/e sway  r/f up/down  o/c gripper open/close  +/- gain  x arm  space disarm  Esc quit";
 }
 
 TeleopAction TeleopKeys::press(char key, TimePoint now) {
@@ -48,6 +48,12 @@ TeleopCommand TeleopKeys::command(TimePoint now) const {
     c.heave = axis('f', 'r');  // + is down
     c.gain = gain_;
     return c;
+}
+
+GripperKey TeleopKeys::gripper(TimePoint now) const {
+    const bool open = held(keys_['o'], now);
+    const bool close = held(keys_['c'], now);
+    return open == close ? GripperKey::Released : open ? GripperKey::Open : GripperKey::Close;
 }
 
 }  // namespace tritonz::cli

@@ -17,6 +17,7 @@ struct TeleopCommand {
 };
 
 enum class TeleopAction { None, Arm, Disarm, Quit };
+enum class GripperKey { Released, Open, Close };  // o / c held: press-and-hold, like the sticks
 
 class TeleopKeys {
 public:
@@ -29,6 +30,8 @@ public:
     TeleopAction press(char key, TimePoint now);
     // The command from the keys held at `now`: neutral once every key is released.
     TeleopCommand command(TimePoint now) const;
+    // The gripper key held at `now`; both at once cancel out.
+    GripperKey gripper(TimePoint now) const;
     double gain() const { return gain_; }
     static std::string help();
 
