@@ -43,5 +43,21 @@ for _ in $(seq 50); do kill -0 "$sim2" 2>/dev/null || break; sleep 0.1; done
 if kill -0 "$sim2" 2>/dev/null; then kill "$sim2"; rc=running; else wait "$sim2"; rc=$?; fi
 check "the second simulator exits 1 naming the first" \
     bash -c "test '$rc' = 1 && grep -q 'another simulator (pid .*) serves this vehicle; this one started later' '$TMP/sim2.log'"
+
+# Manipulation and sensing yield the same way (HealthReporter::yield_to_older).
+for svc in manipulation sensing; do
+    bin=$BUILD/services/$svc/tritonz-$svc
+    "$bin" > "$TMP/${svc}1.log" 2>&1 &
+    first=$!
+    pids+=($first)
+    sleep 1.5
+    "$bin" > "$TMP/${svc}2.log" 2>&1 &
+    second=$!
+    for _ in $(seq 80); do kill -0 "$second" 2>/dev/null || break; sleep 0.1; done
+    if kill -0 "$second" 2>/dev/null; then kill "$second"; rc=running; else wait "$second"; rc=$?; fi
+    check "a second $svc exits 1 naming the first" \
+        bash -c "test '$rc' = 1 && grep -q 'another $svc (pid $first on .*) serves this vehicle; this one started later' '$TMP/${svc}2.log'"
+    check "  and the first $svc keeps running" kill -0 "$first"
+done
 "$CLI" disarm > /dev/null
 finish

@@ -1,5 +1,7 @@
 #include "tritonz/runtime/health.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include "tritonz/runtime/rtps_guard_transport.hpp"
 
 #include <unistd.h>
@@ -39,6 +41,22 @@ HealthReporter::HealthReporter(Participant& participant, std::string service, Du
 void HealthReporter::watch_for_duplicates(Participant& participant, OnDuplicate on_duplicate) {
     on_duplicate_ = std::move(on_duplicate);
     peers_ = participant.make_reader(topics::system_health, [this](const msg::Health& h) { on_peer(h); });
+}
+
+void HealthReporter::yield_to_older(Participant& participant, std::string harm) {
+    watch_for_duplicates(participant, [this, harm = std::move(harm)](const DuplicateService& d) {
+        spdlog::error("{}{} ({})", d.describe(), d.yields ? "; this one started later and stops" : "; the newer one stops", harm);
+        if (d.yields) {
+            set(msg::HEALTH_ERROR, "duplicate: " + d.describe() + "; stopping");
+            std::lock_guard lock(peers_mutex_);
+            yield_reason_ = d.describe() + "; this one started later and stopped";
+        }
+    });
+}
+
+std::optional<std::string> HealthReporter::yield_reason() const {
+    std::lock_guard lock(peers_mutex_);
+    return yield_reason_;
 }
 
 HealthReporter::~HealthReporter() {

@@ -27,15 +27,7 @@ ManipulationNode::ManipulationNode(Participant& participant, GripperController& 
       health_(participant, "manipulation"),
       state_writer_(participant.make_writer(topics::manipulation_state)) {
     state_msg_.backend(servo.name());
-    health_.watch_for_duplicates(participant, [this](const DuplicateService& d) {
-        // Two gripper services would send one servo two pulses; the newer one stops.
-        spdlog::error("{}{}", d.describe(), d.yields ? "; this one started later and stops" : "; the newer one stops");
-        if (d.yields) {
-            health_.set(msg::HEALTH_ERROR, "duplicate: " + d.describe() + "; stopping");
-            std::lock_guard lock(mutex_);
-            yield_reason_ = d.describe() + "; this one started later and stopped";
-        }
-    });
+    health_.yield_to_older(participant, "two gripper services would send one servo two pulses");
     command_reader_ = participant.make_reader(topics::manipulation_command,
                                               [this](const msg::GripperCommand& c) { on_command(c); });
     if (servo.name() == "sim") {
@@ -101,7 +93,7 @@ void ManipulationNode::run(const ShutdownSignal& shutdown) {
     while (!shutdown.requested()) {
         {
             std::lock_guard lock(mutex_);
-            if (!yield_reason_.empty()) {
+            if (health_.yield_reason()) {
                 break;
             }
             const TimePoint now = clock_.now();
@@ -120,9 +112,8 @@ void ManipulationNode::run(const ShutdownSignal& shutdown) {
     }
     // The pulse stays as it is: the servo keeps holding after this process is gone.
     spdlog::info("stopping; the servo keeps its last pulse ({} us) and holds", written_us_);
-    std::lock_guard lock(mutex_);
-    if (!yield_reason_.empty()) {
-        throw std::runtime_error(yield_reason_);
+    if (const auto reason = health_.yield_reason()) {
+        throw std::runtime_error(*reason);
     }
 }
 

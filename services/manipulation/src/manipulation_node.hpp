@@ -32,7 +32,6 @@ private:
     msg::GripperState state_msg_;
     std::uint16_t written_us_ = 0;
     bool output_failed_ = false;
-    std::string yield_reason_;  // set when an older manipulation serves this vehicle
     // Writers next.
     HealthReporter health_;
     Writer<msg::GripperState> state_writer_;

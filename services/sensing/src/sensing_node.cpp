@@ -18,6 +18,7 @@ SensingNode::SensingNode(Participant& participant, SensingMonitors& monitors, Se
       battery_writer_(participant.make_writer(topics::sensing_battery)),
       leak_writer_(participant.make_writer(topics::sensing_leak)) {
     leak_msg_.location(m_.leak_location);
+    health_.yield_to_older(participant, "two sensing services would publish two readings of one sensor");
     if (sim != nullptr) {
         sim_reader_ = participant.make_reader(topics::sim_sensors, [sim, this](const msg::SimSensors& s) {
             sim->feed({s.battery_v(), s.battery_current_a(), s.hull_temperature_c(), s.hull_humidity_pct(), s.leak_probe_wet()},
@@ -60,6 +61,10 @@ void SensingNode::run(const ShutdownSignal& shutdown) {
         }
     };
     while (!shutdown.requested()) {
+        if (const auto reason = health_.yield_reason()) {
+            shutdown.wait_for(std::chrono::seconds(2));  // visible in health a moment, then gone
+            throw std::runtime_error(*reason);
+        }
         const TimePoint now = clock_.now();
         if (sim != nullptr) {
             sim->set_now(now);

@@ -14,15 +14,7 @@ SimulatorNode::SimulatorNode(Participant& participant, Simulator& simulator, Clo
       health_(participant, "simulator"),
       state_writer_(participant.make_writer(topics::sim_ground_truth)),
       sensors_writer_(participant.make_writer(topics::sim_sensors)) {
-    health_.watch_for_duplicates(participant, [this](const DuplicateService& d) {
-        // Two simulators would interleave two worlds on sim/ground_truth.
-        spdlog::error("{}{}", d.describe(), d.yields ? "; this one started later and stops" : "; the newer one stops");
-        if (d.yields) {
-            health_.set(msg::HEALTH_ERROR, "duplicate: " + d.describe() + "; stopping");
-            std::lock_guard lock(mutex_);
-            yield_reason_ = d.describe() + "; this one started later and stopped";
-        }
-    });
+    health_.yield_to_older(participant, "two simulators would interleave two worlds on sim/ground_truth");
     outputs_reader_ = participant.make_reader(
         topics::propulsion_thrusters, [this](const msg::ThrusterOutputs& o) { on_outputs(o); });
     control_reader_ = participant.make_reader(
@@ -118,15 +110,10 @@ void SimulatorNode::run(const ShutdownSignal& shutdown, double duration_s) {
     const Duration sensors_period = std::chrono::milliseconds(50);  // 20 Hz
     TimePoint last_sensors{0};
     while (!shutdown.requested()) {
-        std::string yielding;
-        {
-            std::lock_guard lock(mutex_);
-            yielding = yield_reason_;
-        }
-        if (!yielding.empty()) {
+        if (const auto yielding = health_.yield_reason()) {
             // No more ground truth from this world; stay visible in health a moment, then go.
             shutdown.wait_for(std::chrono::seconds(2));
-            throw std::runtime_error(yielding);
+            throw std::runtime_error(*yielding);
         }
         const TimePoint now = clock_.now();
         if (duration_s > 0 && to_seconds(now - start) >= duration_s) {

@@ -33,7 +33,6 @@ private:
     bool have_outputs_ = false;
     bool armed_ = false;
     std::vector<std::string> unknown_thrusters_;
-    std::string yield_reason_;  // set when an older simulator serves this vehicle
     // Writers next.
     HealthReporter health_;
     Writer<msg::VehicleState> state_writer_;

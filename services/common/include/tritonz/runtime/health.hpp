@@ -10,6 +10,7 @@
 #include <condition_variable>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
@@ -46,6 +47,12 @@ public:
     // its readers (last): `on_duplicate` runs on a DDS thread and may use all of the node.
     void watch_for_duplicates(Participant& participant, OnDuplicate on_duplicate);
 
+    // The usual answer to a duplicate, for services with nothing to make safe first: log it (with
+    // `harm`, what two of them would do, e.g. "two servo pulses on one gripper"); the newer one
+    // sets its health to ERROR and yield_reason() from then on says why it must stop.
+    void yield_to_older(Participant& participant, std::string harm);
+    std::optional<std::string> yield_reason() const;
+
 private:
     void publish_locked();
     void run();
@@ -60,8 +67,9 @@ private:
     bool stop_ = false;
     // Own samples reach our own reader synchronously inside publish (intraprocess delivery), so
     // the peer check must not take mutex_, which publish_locked holds.
-    std::mutex peers_mutex_;
+    mutable std::mutex peers_mutex_;
     std::set<std::pair<std::string, std::uint32_t>> duplicates_told_;  // (host, pid) already reported
+    std::optional<std::string> yield_reason_;                           // guarded by peers_mutex_
     Writer<msg::Health> writer_;
     std::thread thread_;
     Reader<msg::Health> peers_;  // last: its callback uses everything above
