@@ -120,6 +120,12 @@ check "trial writes CSV and PNG, named by number and time" \
     bash -c "ls '$TMP'/trial/trial-1-still-2*.csv > /dev/null && test -s \$(ls '$TMP'/trial/trial-1-still-2*.png | head -1)"
 s=$(status)
 check "trial disarms at the end" grep -q '"armed":false' <<< "$s"
+scenario_now() { "$CLI" topic echo sim/ground_truth --json --once --timeout 3 | grep -oE '"scenario":"[a-z]*"'; }
+check "the simulator starts in its config's scenario" test "$(scenario_now)" = '"scenario":"still"'
+"$CLI" trial surge --waves --distance 0.1 --timeout 30 --out "$TMP/trial" > "$TMP/waves.txt" 2>&1; rc=$?
+check "a wave trial leaves the simulator in the scenario it found" \
+    bash -c "test $rc -eq 0 && grep -q \"simulator back to scenario 'still'\" '$TMP/waves.txt'"
+check "  as ground truth says" test "$(scenario_now)" = '"scenario":"still"'
 
 "$CLI" status --once --json > "$TMP/status.json"
 check "status shows both services alive and OK" bash -c "grep -q '{\"service\":\"propulsion\",\"lost\":false,\"processes\":1,\"sample\":{[^}]*}[^}]*\"state\":\"HEALTH_OK\"' '$TMP/status.json' && grep -q '{\"service\":\"simulator\",\"lost\":false,\"processes\":1,\"sample\":{[^}]*}[^}]*\"state\":\"HEALTH_OK\"' '$TMP/status.json'"
@@ -143,6 +149,29 @@ done
 kill -INT "$screen_pid"; wait "$screen_pid" 2>/dev/null
 echo "status screen showed the simulator LOST ${lost_after:-never} ms after kill -9"
 check "killed simulator shows LOST on the status screen within 2.5 s" test -n "$lost_after" -a "${lost_after:-9999}" -lt 2500
+
+# A frozen propulsion (SIGSTOP while armed) is shown as stale, never as live (issue 12, item 3).
+pilot '{gain: 1, source: TOPSIDE}'
+sleep 1
+check "armed before the freeze" "$CLI" arm
+"$CLI" status > "$TMP/frozen-screen.txt" &
+screen_pid=$!
+pids+=($screen_pid)
+sleep 1.5
+kill -STOP "$prop_pid"
+sleep 2.5
+last_screen() { tail -c 4000 "$TMP/frozen-screen.txt" | awk '/TritonZ vehicle/ { buf = "" } { buf = buf $0 "\n" } END { printf "%s", buf }'; }
+last_screen > "$TMP/frozen.txt"
+"$CLI" status --once > "$TMP/frozen-once.txt" 2>&1; once_rc=$?
+kill -CONT "$prop_pid"
+kill -INT "$screen_pid"; wait "$screen_pid" 2>/dev/null
+cat "$TMP/frozen.txt"
+check "the status screen says STALE beside the last ARMED it heard" grep -q "propulsion  STALE: last status .* s ago, not the present state" "$TMP/frozen.txt"
+check "  and beside the outputs" grep -q "thrusters   STALE" "$TMP/frozen.txt"
+check "a new status --once shows no propulsion rather than an old ARMED, and exits 1" \
+    bash -c "test $once_rc -eq 1 && grep -q 'no status (tritonz-propulsion not running?)' '$TMP/frozen-once.txt'"
+check "thawed, it answers again" bash -c "'$CLI' disarm"
+kill "$pilot_pid"; wait "$pilot_pid" 2>/dev/null
 
 # Ctrl-C: propulsion leaves every output neutral and exits 0.
 kill -INT "$prop_pid"; wait "$prop_pid"; rc=$?

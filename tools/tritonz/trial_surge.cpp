@@ -75,6 +75,11 @@ int run_trial(Context& ctx, TrialOptions o) {
                              " on vehicle '" + ctx.dds.vehicle + "' within 5 s");
     }
     const bool simulated = control.matched_readers() > 0;
+    std::string scenario_found;
+    {
+        std::lock_guard lock(m);
+        scenario_found = latest->scenario().to_string();
+    }
     if (simulated) {
         msg::SimControl c;
         c.reset(true);
@@ -139,6 +144,15 @@ int run_trial(Context& ctx, TrialOptions o) {
         std::lock_guard lock(m);
         recording = false;
         series = samples;
+    }
+    const std::string scenario_used = o.waves ? "waves" : "still";
+    if (simulated && !scenario_found.empty() && scenario_found != scenario_used) {
+        // Leave the simulator as the trial found it: a pilot flying next expects that water.
+        msg::SimControl c;
+        c.scenario(scenario_found);
+        control.publish(c);
+        control.wait_acknowledged(std::chrono::seconds(1));
+        std::cout << "simulator back to scenario '" << scenario_found << "'\n";
     }
     if (!disarmed.ok()) {
         std::cerr << "tritonz: warning: disarm after the trial: " << disarmed.message << "\n";

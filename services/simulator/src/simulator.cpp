@@ -23,6 +23,7 @@ SimConfig load_sim_config(const std::string& path, const std::string& scenario_o
                                       : scenario;
     if (!scenario_path.empty()) {
         c.disturbances = load_scenario_file(scenario_path);
+        c.scenario_name = std::filesystem::path(scenario_path).stem().string();
     }
     c.scenario_dir = (std::filesystem::path(path).parent_path() / "scenarios").string();
     return c;

@@ -35,7 +35,7 @@ void SimulatorNode::on_control(const msg::SimControl& control) {
             spdlog::warn("sim/control: scenario '{}' refused; give a name from {}", scenario, sim_.config().scenario_dir);
         } else {
             try {
-                sim_.set_disturbances(load_scenario_file(sim_.config().scenario_dir + "/" + scenario + ".yaml"));
+                sim_.set_disturbances(load_scenario_file(sim_.config().scenario_dir + "/" + scenario + ".yaml"), scenario);
                 spdlog::info("scenario '{}' active", scenario);
             } catch (const ConfigError& e) {
                 spdlog::warn("sim/control: scenario '{}' not loaded: {}", scenario, e.what());
@@ -134,6 +134,7 @@ void SimulatorNode::run(const ShutdownSignal& shutdown, double duration_s) {
         out.sway_mps(s.v);
         out.heave_mps(s.w);
         out.yaw_rate_radps(s.r);
+        out.scenario(sim_.config().scenario_name);
         const bool sensors_due = now - last_sensors >= sensors_period;
         if (sensors_due) {
             const auto& m = sim_.sensors();

@@ -208,6 +208,7 @@ template <class V> void visit_fields(V& v, VehicleState& m) {
     v("sway_mps", m.sway_mps());
     v("heave_mps", m.heave_mps());
     v("yaw_rate_radps", m.yaw_rate_radps());
+    v("scenario", m.scenario());
 }
 
 template <class V> void visit_fields(V& v, SimControl& m) {

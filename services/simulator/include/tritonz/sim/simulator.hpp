@@ -24,6 +24,7 @@ struct SimConfig {
     double output_timeout_s = 0.5;   // ESCs stop when their signal is gone this long
     double start_depth_m = 0.5;
     std::string scenario_dir;        // where sim/control finds scenarios by name
+    std::string scenario_name;       // the active scenario's file stem, e.g. "still"
     SensorModelParams sensors;
 };
 
@@ -42,7 +43,11 @@ public:
     void run_for(double seconds);
     // Back to the start pose at rest, thrusters spun down; simulated time keeps running.
     void reset();
-    void set_disturbances(const DisturbanceParams& d) { config_.disturbances = d; disturbance_start_s_ = time_s_; }
+    void set_disturbances(const DisturbanceParams& d, std::string name = "") {
+        config_.disturbances = d;
+        config_.scenario_name = std::move(name);
+        disturbance_start_s_ = time_s_;
+    }
 
     double time_s() const { return time_s_; }
     const VehicleState& state() const { return model_.state(); }
