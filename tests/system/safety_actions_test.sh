@@ -69,11 +69,14 @@ check "the battery reads full and valid" bash -c "grep -qE '\"remaining_pct\":(9
 
 # Leak: sensing's probe debounce 0.5 s, then propulsion's 1 s; sensing polls at 10 Hz.
 sim '{leak: SIM_LEAK_FLOODING}'
-sleep 0.5
-not_surfacing() { ! reason_is FAILSAFE_LEAK; }
-check "not surfacing inside the debounce" not_surfacing
-t=$(wait_for 3 reason_is FAILSAFE_LEAK)
-check "leak: propulsion surfaces within its debounce (+1 s margin) (took ${t:-more than 3 s} after the first 0.5 s)" test -n "$t"
+t=$(wait_for 5 reason_is FAILSAFE_LEAK)
+check "leak: propulsion surfaces (${t:-not within 5 s})" test -n "$t"
+# The time from water in the hull to surfacing, from the two services' log stamps (one clock, ms):
+# at least the two debounces (0.5 s in sensing, 1 s in propulsion), and not much more.
+log_s() { grep -m1 "$2" "$TMP/$1" | cut -c1-12 | awk -F: '{ print $1 * 3600 + $2 * 60 + $3 }'; }
+latency=$(awk -v a="$(log_s sim.log 'hull flooding')" -v b="$(log_s prop.log 'safety: leak detected')" 'BEGIN { printf "%.3f", b - a }')
+check "  after its debounce: 1.5 s <= ${latency} s <= 2.5 s from the water" \
+    awk -v l="$latency" 'BEGIN { exit !(l >= 1.45 && l <= 2.5) }'
 v=$(vertical_effort)
 check "surfacing drives the vertical thrusters up (mean effort $v)" awk -v v="$v" 'BEGIN { exit !(v < -0.3) }'
 event_says() { status | grep -qE "\"detail\":\"$1"; }
