@@ -1,0 +1,150 @@
+#!/usr/bin/env bash
+# System tier, in sim: tritonz-video (sim scene) and a subscriber that saves what it receives:
+# frames decode, arrive in order and stamped, detections name their frames. Then `tritonz web`
+# in a real headless Chromium (Debian's chromium over its DevTools pipe, tools/browser): the page
+# loads, the video updates, telemetry shows live values, a click on "Arm" reaches propulsion and
+# the status shows it, and closing the page makes propulsion fail safe (its commands stop).
+set -uo pipefail
+BUILD=$(cd "$1" && pwd)
+SIM=$BUILD/services/simulator/tritonz-sim
+PROP=$BUILD/services/propulsion/tritonz-propulsion
+VIDEO=$BUILD/services/video/tritonz-video
+CLI=$BUILD/tools/tritonz
+CDP=$BUILD/tools/browser/tritonz-cdp
+export TRITONZ_VEHICLE=video$$
+source "$(dirname "$0")/lib.sh"
+run_with_private_shm "$@"
+PORT=$((20000 + $$ % 20000))
+status() { "$CLI" topic echo propulsion/status --json --once --timeout 3; }
+export CLI
+export -f status json_field
+
+# A camera that is not there: one line, health degraded, the process keeps running and retrying.
+sed 's|^backend: sim .*|backend: v4l2|; s|^device: .*|device: /dev/video-not-plugged|' \
+    "$(dirname "$0")/../../deploy/config/video.yaml" > "$TMP/v4l2.yaml"
+"$VIDEO" --config "$TMP/v4l2.yaml" > "$TMP/v4l2.log" 2>&1 &
+v4l2_pid=$!
+sleep 3.5
+check "missing camera: said once, still running, retrying" \
+    bash -c "kill -0 $v4l2_pid && test \$(grep -c '/dev/video-not-plugged does not exist' '$TMP/v4l2.log') -eq 1"
+kill $v4l2_pid; wait $v4l2_pid 2>/dev/null
+
+"$SIM" > "$TMP/sim.log" 2>&1 &
+pids+=($!)
+"$PROP" > "$TMP/prop.log" 2>&1 &
+pids+=($!)
+# Adaptation at 60 %: a loaded CI machine makes real receivers' frames late, and this test must
+# step the level itself (below) from a known start.
+sed 's|^  step_down_pct: .*|  step_down_pct: 60|' "$(dirname "$0")/../../deploy/config/video.yaml" > "$TMP/video.yaml"
+"$VIDEO" --config "$TMP/video.yaml" > "$TMP/video.log" 2>&1 &
+pids+=($!)
+
+"$CLI" topic echo video/detections --json > "$TMP/detections.json" 2>&1 &
+det_pid=$!
+pids+=($det_pid)
+"$CLI" video save --snapshots "$TMP/frames" --every-frame --frames 60 --timeout 10 > "$TMP/save.out" 2>&1; rc=$?
+cat "$TMP/save.out"
+check "video save: 60 frames received, none out of order or undecodable" \
+    bash -c "test $rc -eq 0 && grep -qE '^saved 60 frames .* 0 out of order, 0 undecodable' '$TMP/save.out'"
+check "  each a JPEG (FF D8), named by increasing sequence, capture-stamped" bash -c "
+    ls '$TMP/frames' | head -60 > '$TMP/names'
+    test \$(wc -l < '$TMP/names') -eq 60 && sort -c '$TMP/names' &&
+    for f in \$(cat '$TMP/names'); do
+        test \"\$(head -c 2 '$TMP/frames/'\$f | od -An -tx1 | tr -d ' ')\" = ffd8 || exit 1
+        ns=\${f##*-}; ns=\${ns%.jpg}; test \$ns -gt 1700000000000000000 || exit 1
+    done"
+check "  capture to receipt under 100 ms (median, loopback)" \
+    bash -c "awk '/median/ { for (i = 1; i <= NF; i++) if (\$i == \"median\") exit !(\$(i+1) < 100) }' '$TMP/save.out'"
+kill $det_pid
+sleep 0.3
+check "detections name a frame and find the scene's markers" \
+    bash -c "grep -q '\"frame_seq\":[1-9]' '$TMP/detections.json' && grep -q '\"label\":\"aruco:7\"' '$TMP/detections.json' && grep -q '\"label\":\"orange\"' '$TMP/detections.json'"
+check "tritonz status shows the camera's setting" \
+    bash -c "'$CLI' status --once | grep -qE '^video +sim [0-9]+x[0-9]+ at [0-9]+ fps  quality [0-9]+  level [0-3]/3'"
+
+# A budget below what the stream needs (quality 95, 150 kB/s, adaptation off): frames are held
+# back to fit and still arrive whole. (Handing them all to the flow controller delivered none:
+# each was replaced, newest-only, before its slices were out.)
+sed 's|^jpeg_quality: .*|jpeg_quality: 95|; s|^budget_bytes_per_s: .*|budget_bytes_per_s: 150000|; s|^  step_down_pct: .*|  step_down_pct: 100|' \
+    "$(dirname "$0")/../../deploy/config/video.yaml" > "$TMP/thin.yaml"
+TRITONZ_VEHICLE=thin$$ "$VIDEO" --config "$TMP/thin.yaml" > "$TMP/thin-video.log" 2>&1 &
+thin_pid=$!
+TRITONZ_VEHICLE=thin$$ "$CLI" video save --snapshots "$TMP/thin" --every-frame --seconds 4 --timeout 4 > "$TMP/thin.out" 2>&1
+kill $thin_pid; wait $thin_pid 2>/dev/null
+cat "$TMP/thin.out"
+thin_n=$(ls "$TMP/thin" 2>/dev/null | wc -l); thin_bytes=$(cat "$TMP/thin"/* 2>/dev/null | wc -c)
+check "video over a thin budget: whole frames still arrive ($thin_n, >= 3), at most the budget's worth ($thin_bytes bytes in 4 s, <= 750000)" \
+    bash -c "test $thin_n -ge 3 && test $thin_bytes -le $((150000 * 5))"
+
+# Snapshots on a key: two presses of s (from a pipe), then q.
+(sleep 2; printf s; sleep 0.5; printf ' '; sleep 0.5; printf q) | "$CLI" video save --snapshots "$TMP/snaps" > "$TMP/snaps.out" 2>&1
+check "video save --snapshots: one JPEG per key press" \
+    bash -c "grep -q '^2 snapshots in' '$TMP/snaps.out' && test \$(ls '$TMP/snaps' | wc -l) -eq 2"
+DISPLAY= WAYLAND_DISPLAY= "$CLI" video view > "$TMP/view.out" 2>&1; rc=$?
+check "video view without a display: exit 1 saying so" bash -c "test $rc -eq 1 && grep -q 'needs a display' '$TMP/view.out'"
+
+# Adaptation: a receiver that lost a third of its frames steps the quality down (once: the next
+# two reports fall within the 2 s hold; three are sent because a best-effort first one may go unseen); clean
+# reports for 5 s bring it back (no other receiver is running now).
+setting() { "$CLI" topic echo video/setting --json --once --timeout 3; }
+export -f setting
+check "the configured level, before the test steps it" eventually 15 bash -c "setting | grep -q '\"level\":0'"
+"$CLI" topic pub video/feedback '{receiver: lossy-test, window_ms: 1000, received: 10, lost: 30}' --wait 3 --rate 2 --count 3 > /dev/null 2>&1
+check "a receiver losing frames: one level down, quality 50, the reason names it" \
+    eventually 5 bash -c "setting | grep -q '\"jpeg_quality\":50' && setting | grep -q '\"level\":1' && setting | grep -q 'lossy-test lost or got late 75 %'"
+"$CLI" topic pub video/feedback '{receiver: lossy-test, window_ms: 1000, received: 30, lost: 0}' --wait 3 --rate 2 --count 14 > /dev/null 2>&1
+check "  frames flow again for 5 s: back to the configured setting" \
+    eventually 4 bash -c "setting | grep -q '\"level\":0' && setting | grep -q '\"jpeg_quality\":80'"
+
+# The web page in headless Chromium.
+if ! command -v chromium > /dev/null; then
+    check "chromium is installed (tools/install-deps.sh)" false
+    finish; exit
+fi
+"$CLI" web --port "$PORT" > "$TMP/web.log" 2>&1 &
+web_pid=$!
+pids+=($web_pid)
+mkdir -p "$TMP/chromium"
+coproc BROWSER { "$CDP" "$TMP/chromium"; }
+pids+=($BROWSER_PID)
+ask() { echo "$1" >&"${BROWSER[1]}"; local line; read -r -t 40 line <&"${BROWSER[0]}" || line="error no answer"; echo "$line"; }
+answered_ok() { local a; a=$(ask "$1"); echo "    $a" >> "$TMP/cdp.log"; [[ $a == ok* ]]; }
+# (The coprocess's pipes are not inherited by child processes: its answers are read here.)
+browser_ready() { local line; read -r -t 30 line <&"${BROWSER[0]}" && [[ $line == 'ok ready' ]]; }
+check "chromium answers on its DevTools pipe" browser_ready || {
+    cat "$TMP/chromium/chromium.log" 2>/dev/null | tail -5; finish; exit; }
+sleep 0.5
+check "the page loads" answered_ok "open http://127.0.0.1:$PORT/"
+check "  its title and controls are there" answered_ok "wait 10 document.title === 'TritonZ pilot' && document.querySelector('#arm') !== null"
+check "  the video updates (frames drawn, newer sequence numbers)" \
+    answered_ok "wait 15 (async () => { const a = window.tritonz.lastSeq; await new Promise(r => setTimeout(r, 1000)); return a > 0 && window.tritonz.lastSeq > a + 10; })()"
+check "  the telemetry shows live values (propulsion disarmed, six thrusters)" \
+    answered_ok "wait 10 document.querySelector('#state').textContent === 'disarmed' && document.querySelectorAll('#thrusters .thruster').length === 6"
+check "  detections arrive and are drawn over their frame" \
+    answered_ok "wait 10 window.tritonz.detections && window.tritonz.detections.objects.some(o => o.label === 'aruco:3')"
+check "  page commands reach propulsion as the web source" \
+    bash -c "for i in \$(seq 30); do status | grep -q '\"active_source\":\"PILOT_SOURCE_WEB\"' && exit 0; sleep 0.2; done; exit 1"
+check "a click on Arm arms" answered_ok "click #arm"
+check "  the page shows ARMED" answered_ok "wait 10 document.querySelector('#state').textContent === 'ARMED'"
+check "  and the tether as the topside sees it" answered_ok "wait 10 /^telemetry \\d+ ms ago, loss [0-9.]+ %/.test(document.querySelector('#tether').textContent)"
+check "  and so does propulsion" bash -c "status | grep -q '\"armed\":true' && grep -q \"armed by 'tritonz-web'\" '$TMP/prop.log'"
+check "  no failsafe while the page is open" bash -c "sleep 1; status | grep -q '\"failsafe_active\":false'"
+"$CLI" topic echo propulsion/thrusters --json --max-rate 20 > "$TMP/thrusters.json" 2>&1 &
+rec_pid=$!
+sleep 1
+check "holding the forward button" answered_ok 'hold 1.5 [data-axis="surge"][data-value="1"]'
+sleep 1.2
+kill $rec_pid; wait $rec_pid 2>/dev/null
+efforts=$(grep -oE '"name":"h_port","effort":-?[0-9.e+-]+' "$TMP/thrusters.json" | sed 's/.*"effort"://')
+check "  drives the horizontal thrusters forward" awk -v e="$(echo "$efforts" | sort -g | tail -1)" 'BEGIN { exit !(e > 0.2) }'
+check "  and releasing it brings them back to neutral" awk -v e="$(echo "$efforts" | tail -1)" 'BEGIN { exit !(e == 0) }'
+check "a NaN or out-of-range command from the page is refused with HTTP 400" \
+    answered_ok "wait 5 (async () => (await fetch('/api/drive?surge=NaN', {method: 'POST'})).status === 400 && (await fetch('/api/drive?yaw=2', {method: 'POST'})).status === 400)()"
+# Measured, not asserted (the benchmark's job): the last 60 frames, well after the page loaded.
+lat=$(ask "eval (() => { const l = window.tritonz.latenciesMs.slice(-60).sort((a, b) => a - b); return l[l.length >> 1]; })()")
+echo "    capture to screen in the browser, median of the last 60 frames: ${lat#ok } ms"
+check "closing the page" answered_ok "close"
+check "  makes propulsion fail safe (pilot loss)" \
+    bash -c "for i in \$(seq 15); do status | grep -q '\"failsafe_reason\":\"FAILSAFE_PILOT_LOSS\"' && exit 0; sleep 0.1; done; exit 1"
+ask "quit" > /dev/null
+finish

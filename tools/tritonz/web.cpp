@@ -1,0 +1,193 @@
+// tritonz web: the pilot's page on localhost, in the spirit of the paper's Flask interface. Live
+// video with the detections drawn over it, telemetry pushed as server-sent events, and controls
+// (arm, disarm, gripper, hold-to-move, keys) that publish as the web source through the shared
+// pilot client. The page sends a command 20 times a second while it is open and nothing when
+// it is closed or hidden: this server never repeats a command on its own, so a browser that
+// stops sending holds nothing and propulsion's failsafe acts.
+#include <httplib.h>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <iostream>
+#include <thread>
+
+#include "context.hpp"
+#include "tritonz/runtime/message_codec.hpp"
+#include "vehicle_snapshot.hpp"
+#include "video_receiver.hpp"
+#include "web_assets.hpp"
+
+namespace tritonz::cli {
+
+namespace {
+
+constexpr const char* kBoundary = "tritonzframe";
+
+// A stick value from the query: finite and in [lo, hi], or the reason it is not.
+std::optional<std::string> read_axis(const httplib::Request& req, const char* key, double lo, double hi, float& out) {
+    if (!req.has_param(key)) {
+        return std::nullopt;  // absent: the default
+    }
+    const std::string text = req.get_param_value(key);
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !std::isfinite(v) || v < lo || v > hi) {
+        return fmt::format("{} must be a number from {} to {}, got '{}'", key, lo, hi, text);
+    }
+    out = static_cast<float>(v);
+    return std::nullopt;
+}
+
+void reply_json(httplib::Response& res, int status, const std::string& body) {
+    res.status = status;
+    res.set_content(body, "application/json");
+}
+
+std::string result_json(const RequestResult& r) {
+    return fmt::format("{{\"ok\":{},\"message\":\"{}\"}}", r.ok() ? "true" : "false", codec_detail::json_escape(r.message));
+}
+
+}  // namespace
+
+void add_web(CLI::App& app, Context& ctx) {
+    struct Options {
+        std::string bind = "127.0.0.1";
+        int port = 8080;
+    };
+    auto o = std::make_shared<Options>();
+    auto* cmd = app.add_subcommand("web", "the pilot's web page: video with detections, telemetry, controls");
+    cmd->add_option("--bind", o->bind, "address to listen on (another than localhost lets the network drive)")
+        ->capture_default_str();
+    cmd->add_option("--port", o->port, "TCP port")->check(CLI::Range(1, 65535))->capture_default_str();
+    cmd->callback([&ctx, o] {
+        Participant p(ctx.dds);
+        PilotClient pilot(p, msg::PILOT_SOURCE_WEB, "tritonz-web");
+        GripperClient gripper(p, msg::PILOT_SOURCE_WEB);
+        VehicleViews vehicle(p);
+        HealthBoard health(p);
+        VideoReceiver video(p, "tritonz-web");
+        std::mutex pilot_mutex;  // handlers run on the server's pool
+
+        httplib::Server svr;
+        svr.set_keep_alive_max_count(100000);  // the page posts 20 commands a second on one connection
+        // Each open connection holds a worker (a page keeps its video, its events and a few
+        // keep-alive connections): room for several pages at once.
+        svr.new_task_queue = [] { return new httplib::ThreadPool(32); };
+        for (const auto& asset : web_assets()) {
+            svr.Get(std::string(asset.path), [&asset](const httplib::Request&, httplib::Response& res) {
+                res.set_content(std::string(asset.body), std::string(asset.mime));
+            });
+        }
+        svr.Get("/", [](const httplib::Request&, httplib::Response& res) { res.set_redirect("/index.html"); });
+
+        // Multipart JPEG, as the paper's Flask server sent it: an <img> shows it as it is, and the
+        // page reads each part's X-Seq and X-Capture-Ns to match detections and time the display.
+        svr.Get("/video.mjpg", [&](const httplib::Request&, httplib::Response& res) {
+            res.set_header("Cache-Control", "no-store");
+            res.set_chunked_content_provider(
+                fmt::format("multipart/x-mixed-replace; boundary={}", kBoundary),
+                [&, last = std::uint64_t{0}](std::size_t, httplib::DataSink& sink) mutable {
+                    while (!ctx.shutdown->requested() && sink.is_writable()) {
+                        const auto f = video.wait_newer(last, std::chrono::milliseconds(200));
+                        if (!f) {
+                            continue;
+                        }
+                        last = f->receipt_ns;
+                        const std::string head = fmt::format(
+                            "--{}\r\nContent-Type: image/jpeg\r\nContent-Length: {}\r\nX-Seq: {}\r\nX-Capture-Ns: {}\r\n\r\n",
+                            kBoundary, f->jpeg.size(), f->seq, f->capture_ns);
+                        if (!sink.write(head.data(), head.size()) ||
+                            !sink.write(reinterpret_cast<const char*>(f->jpeg.data()), f->jpeg.size()) ||
+                            !sink.write("\r\n", 2)) {
+                            return false;
+                        }
+                        return true;
+                    }
+                    return false;
+                });
+        });
+
+        // Telemetry at 5 Hz and detections as they come, pushed as server-sent events.
+        svr.Get("/events", [&](const httplib::Request&, httplib::Response& res) {
+            res.set_header("Cache-Control", "no-store");
+            res.set_chunked_content_provider(
+                "text/event-stream",
+                [&, last_det = std::uint32_t{0}, next_telemetry = std::chrono::steady_clock::time_point{}](
+                    std::size_t, httplib::DataSink& sink) mutable {
+                    if (ctx.shutdown->requested() || !sink.is_writable()) {
+                        return false;
+                    }
+                    std::string out;
+                    if (const auto d = video.detections(); d && d->hdr().seq() != last_det) {
+                        last_det = d->hdr().seq();
+                        out += "event: detections\ndata: " + to_json(*d) + "\n\n";
+                    }
+                    const auto now = std::chrono::steady_clock::now();
+                    if (now >= next_telemetry) {
+                        next_telemetry = now + std::chrono::milliseconds(200);
+                        const auto snap = take(pilot.propulsion(), vehicle, health);
+                        out += "event: telemetry\ndata: " + render_json(ctx.dds.vehicle, ctx.dds.domain, snap) + "\n\n";
+                    }
+                    if (!out.empty() && !sink.write(out.data(), out.size())) {
+                        return false;
+                    }
+                    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+                    return true;
+                });
+        });
+
+        svr.Post("/api/drive", [&](const httplib::Request& req, httplib::Response& res) {
+            float surge = 0, sway = 0, heave = 0, yaw = 0, gain = 0.5f;
+            for (const auto& [key, lo, hi, value] : {std::tuple{"surge", -1.0, 1.0, &surge}, std::tuple{"sway", -1.0, 1.0, &sway},
+                                                     std::tuple{"heave", -1.0, 1.0, &heave}, std::tuple{"yaw", -1.0, 1.0, &yaw},
+                                                     std::tuple{"gain", 0.0, 1.0, &gain}}) {
+                if (const auto why = read_axis(req, key, lo, hi, *value)) {
+                    return reply_json(res, 400, fmt::format("{{\"ok\":false,\"message\":\"{}\"}}", codec_detail::json_escape(*why)));
+                }
+            }
+            msg::PilotCommand c;
+            c.surge(surge);
+            c.sway(sway);
+            c.heave(heave);
+            c.yaw(yaw);
+            c.gain(gain);
+            std::lock_guard lock(pilot_mutex);
+            pilot.send(c);
+            reply_json(res, 200, "{\"ok\":true}");
+        });
+        svr.Post("/api/gripper", [&](const httplib::Request& req, httplib::Response& res) {
+            const std::string action = req.get_param_value("action");
+            const msg::GripperAction a = action == "open"    ? msg::GRIPPER_ACTION_OPEN
+                                         : action == "close" ? msg::GRIPPER_ACTION_CLOSE
+                                                             : msg::GRIPPER_ACTION_STOP;
+            if (action != "open" && action != "close" && action != "stop") {
+                return reply_json(res, 400, "{\"ok\":false,\"message\":\"action must be open, close or stop\"}");
+            }
+            std::lock_guard lock(pilot_mutex);
+            gripper.send(a);
+            reply_json(res, 200, "{\"ok\":true}");
+        });
+        const auto request = [&](bool arm) {
+            return [&, arm](const httplib::Request&, httplib::Response& res) {
+                const auto r = arm ? pilot.arm(std::chrono::seconds(2), ctx.shutdown) : pilot.disarm(std::chrono::seconds(2), ctx.shutdown);
+                reply_json(res, r.ok() ? 200 : 409, result_json(r));
+            };
+        };
+        svr.Post("/api/arm", request(true));
+        svr.Post("/api/disarm", request(false));
+
+        if (!svr.bind_to_port(o->bind, o->port)) {
+            fail(ctx, fmt::format("cannot listen on {}:{} (in use, or not an address of this host)", o->bind, o->port));
+            return;
+        }
+        std::thread server([&] { svr.listen_after_bind(); });
+        std::cout << fmt::format("tritonz web: http://{}:{}/ (vehicle '{}', domain {}); Ctrl-C to stop", o->bind, o->port,
+                                 ctx.dds.vehicle, ctx.dds.domain)
+                  << std::endl;
+        ctx.shutdown->wait_for(std::chrono::hours(24 * 365));
+        svr.stop();
+        server.join();
+    });
+}
+
+}  // namespace tritonz::cli

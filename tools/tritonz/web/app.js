@@ -1,0 +1,235 @@
+// The TritonZ pilot page. Video: the multipart JPEG stream read part by part (each part's X-Seq
+// and X-Capture-Ns headers match detections to frames and time the display). Telemetry: server-
+// sent events. Commands: one POST every 50 ms while the page is open and visible, neutral when
+// nothing is held; nothing at all once it is closed or hidden, so propulsion's failsafe acts.
+"use strict";
+
+const $ = (id) => document.getElementById(id);
+const short = (name, prefix) => (name || "").replace(prefix, "");
+
+// What a test or the benchmark reads over the DevTools protocol.
+window.tritonz = { frames: 0, lastSeq: 0, latenciesMs: [], telemetry: null, detections: null, commandsSent: 0 };
+
+// ---- video --------------------------------------------------------------------------------
+const canvas = $("video");
+const ctx2d = canvas.getContext("2d");
+let detections = null;
+
+function drawDetections(seq) {
+  // Detections name their frame; boxes older than half a second behind the shown frame are gone.
+  if (!detections || seq - detections.frame_seq > 15) return;
+  ctx2d.lineWidth = 2;
+  ctx2d.font = "14px sans-serif";
+  for (const o of detections.objects) {
+    const x = o.x * canvas.width, y = o.y * canvas.height;
+    const w = o.width * canvas.width, h = o.height * canvas.height;
+    ctx2d.strokeStyle = o.label.startsWith("aruco") ? "#40ff60" : "#ff40c0";
+    ctx2d.strokeRect(x, y, w, h);
+    ctx2d.fillStyle = ctx2d.strokeStyle;
+    ctx2d.fillText(`${o.label} ${(o.confidence * 100).toFixed(0)}%`, x, Math.max(12, y - 4));
+  }
+}
+
+function indexOf(buf, len, pattern, from) {
+  outer: for (let i = from; i + pattern.length <= len; i++) {
+    for (let j = 0; j < pattern.length; j++) if (buf[i + j] !== pattern[j]) continue outer;
+    return i;
+  }
+  return -1;
+}
+
+async function showFrame(bytes, seq, captureNs) {
+  const bitmap = await createImageBitmap(new Blob([bytes], { type: "image/jpeg" }));
+  if (canvas.width !== bitmap.width || canvas.height !== bitmap.height) {
+    canvas.width = bitmap.width;
+    canvas.height = bitmap.height;
+  }
+  ctx2d.drawImage(bitmap, 0, 0);
+  bitmap.close();
+  drawDetections(seq);
+  const t = window.tritonz;
+  t.frames++;
+  t.lastSeq = seq;
+  // Same host: the capture stamp is this machine's wall clock too.
+  t.latenciesMs.push(Date.now() - captureNs / 1e6);
+  if (t.latenciesMs.length > 600) t.latenciesMs.shift();
+}
+
+// Reading never waits for drawing: while one frame decodes, only the newest one waits behind it,
+// so a slow decode drops frames instead of queueing them (a queue would be latency).
+let pending = null, drawing = false;
+function offer(jpeg, seq, cap) {
+  pending = [jpeg, seq, cap];
+  window.tritonz.framesReceived = (window.tritonz.framesReceived || 0) + 1;
+  if (!drawing) drawPending();
+}
+async function drawPending() {
+  drawing = true;
+  while (pending) {
+    const [jpeg, seq, cap] = pending;
+    pending = null;
+    try { await showFrame(jpeg, seq, cap); } catch (e) { /* a frame that does not decode costs one frame */ }
+  }
+  drawing = false;
+}
+
+async function readVideo() {
+  const headerEnd = new TextEncoder().encode("\r\n\r\n");
+  for (;;) {
+    try {
+      const res = await fetch("/video.mjpg", { cache: "no-store" });
+      const reader = res.body.getReader();
+      let buf = new Uint8Array(1 << 20), len = 0;
+      for (;;) {
+        const { value, done } = await reader.read();
+        if (done) break;
+        if (len + value.length > buf.length) {
+          const bigger = new Uint8Array(Math.max(buf.length * 2, len + value.length));
+          bigger.set(buf.subarray(0, len));
+          buf = bigger;
+        }
+        buf.set(value, len);
+        len += value.length;
+        for (;;) {
+          const h = indexOf(buf, len, headerEnd, 0);
+          if (h < 0) break;
+          const head = new TextDecoder().decode(buf.subarray(0, h));
+          const size = parseInt((/Content-Length: *(\d+)/i.exec(head) || [])[1], 10);
+          const seq = parseInt((/X-Seq: *(\d+)/i.exec(head) || [0, 0])[1], 10);
+          const cap = Number((/X-Capture-Ns: *(\d+)/i.exec(head) || [0, 0])[1]);
+          const start = h + headerEnd.length;
+          if (!(size >= 0)) { len = 0; break; }  // not our stream: start over
+          if (len < start + size + 2) break;  // the rest of this frame is still coming
+          const jpeg = buf.slice(start, start + size);
+          buf.copyWithin(0, start + size + 2, len);
+          len -= start + size + 2;
+          offer(jpeg, seq, cap);
+        }
+      }
+    } catch (e) {
+      $("video-info").textContent = "video: " + e;
+    }
+    await new Promise((r) => setTimeout(r, 1000));  // the server went away: try again
+  }
+}
+
+setInterval(() => {
+  const t = window.tritonz, l = t.latenciesMs.slice(-30).sort((a, b) => a - b);
+  const fps = t.frames - (t._framesBefore || 0);
+  t._framesBefore = t.frames;
+  $("video-info").textContent = t.frames === 0 ? "no video yet"
+    : `${fps} fps, capture to screen ${l.length ? l[l.length >> 1].toFixed(0) : "-"} ms, frame ${t.lastSeq}`;
+}, 1000);
+
+// ---- telemetry ----------------------------------------------------------------------------
+function age(doc, key) { return doc[key + "_stale"] ? ` <span class="stale">STALE ${doc[key + "_age_s"].toFixed(1)} s</span>` : ""; }
+
+function render(doc) {
+  window.tritonz.telemetry = doc;
+  const p = doc.propulsion;
+  const state = $("state"), fs = $("failsafe");
+  if (!p) {
+    state.textContent = "no propulsion"; state.className = "badge warn";
+    fs.textContent = ""; $("source").textContent = "";
+  } else {
+    state.textContent = doc.propulsion_stale ? "STALE" : p.armed ? "ARMED" : "disarmed";
+    state.className = "badge " + (doc.propulsion_stale ? "warn" : p.armed ? "armed" : "ok");
+    fs.textContent = p.failsafe_active ? "FAILSAFE " + short(p.failsafe_reason, "FAILSAFE_") : "no failsafe";
+    fs.className = "badge " + (p.failsafe_active ? "warn" : "ok");
+    $("source").textContent = "in control: " + short(p.active_source, "PILOT_SOURCE_");
+    const e = p.last_event;
+    $("event").textContent = e && e.stamp_ns > 0 ? `${short(e.reason, "FAILSAFE_")}: ${e.detail}` : "-";
+  }
+  const env = doc.environment;
+  $("environment").innerHTML = env ? `${env.temperature_c.toFixed(1)} C, ${env.humidity_pct.toFixed(0)} % RH${env.valid ? "" : " INVALID"}${age(doc, "environment")}` : "-";
+  const b = doc.battery;
+  $("battery").innerHTML = b ? `${b.voltage_v.toFixed(2)} V, ${b.remaining_pct.toFixed(0)} %${b.critical ? " CRITICAL" : b.low ? " LOW" : ""}${age(doc, "battery")}` : "-";
+  const k = doc.leak;
+  $("leak").innerHTML = k ? (k.detected ? `<b class="stale">LEAK (${k.location})</b>` : "dry") + age(doc, "leak") : "-";
+  const link = doc.tether;
+  $("tether").innerHTML = !link ? "-" : link.lost ? `<b class="stale">LINK LOST</b> (no telemetry for ${(link.telemetry_age_ms / 1000).toFixed(1)} s)`
+    : link.telemetry_age_ms === null ? "no telemetry yet"
+    : `telemetry ${link.telemetry_age_ms.toFixed(0)} ms ago, loss ${link.loss_pct === null ? "-" : link.loss_pct.toFixed(1) + " %"}` +
+      (link.clock_offset_warning ? `, <span class="stale">vehicle clock ${(link.clock_offset_ms / 1000).toFixed(1)} s off</span>` : "");
+  const ln = doc.link;
+  $("link").innerHTML = ln ? `${ln.connected ? "connected" : "NOT HEARD"}, loss ${ln.loss_pct.toFixed(0)} %, ${ln.rssi_dbm} dBm${age(doc, "link")}` : "no gateway";
+  const g = doc.gripper;
+  $("gripper").innerHTML = g ? `position ${g.position.toFixed(2)}${g.stalled ? ", holding an object" : ""}${g.moving ? ", moving" : ""}${age(doc, "gripper")}` : "no gripper";
+  const v = doc.video;
+  $("video-setting").innerHTML = v ? `${v.width}x${v.height} at ${v.fps.toFixed(0)} fps, quality ${v.jpeg_quality}, level ${v.level}${v.level > 0 ? " (" + v.reason + ")" : ""}${age(doc, "video")}` : "no camera";
+  const t = doc.thrusters;
+  $("thrusters").innerHTML = (t ? t.thrusters : []).map((th) => {
+    const e = th.effort, left = e < 0 ? 50 + 50 * e : 50, width = 50 * Math.abs(e);
+    return `<div class="thruster" data-name="${th.name}"><span>${th.name}</span><div class="bar"><div class="fill" style="left:${left}%;width:${width}%"></div></div><span class="effort">${e >= 0 ? "+" : ""}${e.toFixed(2)}</span></div>`;
+  }).join("");
+}
+
+const events = new EventSource("/events");
+events.addEventListener("telemetry", (ev) => { render(JSON.parse(ev.data)); $("conn").textContent = ""; });
+events.addEventListener("detections", (ev) => { detections = JSON.parse(ev.data); window.tritonz.detections = detections; });
+events.onerror = () => { $("conn").textContent = "server not answering"; $("state").textContent = "no link"; $("state").className = "badge warn"; };
+
+// ---- commands -----------------------------------------------------------------------------
+const held = new Map();  // axis -> value, from buttons and keys
+const keys = { w: ["surge", 1], s: ["surge", -1], q: ["sway", -1], e: ["sway", 1], r: ["heave", -1], f: ["heave", 1], a: ["yaw", -1], d: ["yaw", 1] };
+let grip = null;
+
+function axis(name) { let v = 0; for (const [k, val] of held) if (k.startsWith(name + ":")) v += val; return Math.max(-1, Math.min(1, v)); }
+
+async function post(url) {
+  try {
+    const r = await fetch(url, { method: "POST", cache: "no-store" });
+    return await r.json();
+  } catch (e) {
+    return { ok: false, message: String(e) };
+  }
+}
+
+setInterval(() => {
+  if (document.hidden) return;  // a page nobody looks at does not drive
+  const gain = $("gain").value;
+  post(`/api/drive?surge=${axis("surge")}&sway=${axis("sway")}&heave=${axis("heave")}&yaw=${axis("yaw")}&gain=${gain}`);
+  window.tritonz.commandsSent++;
+  if (grip) post(`/api/gripper?action=${grip}`);
+}, 50);
+
+function hold(el, on) {
+  const key = `${el.dataset.axis}:${el.dataset.value}:${el.textContent}`;
+  if (on) held.set(key, Number(el.dataset.value)); else held.delete(key);
+  el.classList.toggle("held", on);
+}
+for (const el of document.querySelectorAll("[data-axis]")) {
+  el.addEventListener("pointerdown", () => hold(el, true));
+  for (const ev of ["pointerup", "pointerleave", "pointercancel"]) el.addEventListener(ev, () => hold(el, false));
+}
+function gripHold(action) {
+  if (grip && !action) post("/api/gripper?action=stop");
+  grip = action;
+}
+for (const el of document.querySelectorAll("[data-grip]")) {
+  el.addEventListener("pointerdown", () => gripHold(el.dataset.grip));
+  for (const ev of ["pointerup", "pointerleave", "pointercancel"]) el.addEventListener(ev, () => gripHold(null));
+}
+window.addEventListener("keydown", (ev) => {
+  const k = ev.key.toLowerCase();
+  if (keys[k]) held.set(`${keys[k][0]}:${keys[k][1]}:key${k}`, keys[k][1]);
+  else if (k === "o" || k === "c") gripHold(k === "o" ? "open" : "close");
+  else if (k === " ") request("disarm");
+});
+window.addEventListener("keyup", (ev) => {
+  const k = ev.key.toLowerCase();
+  if (keys[k]) held.delete(`${keys[k][0]}:${keys[k][1]}:key${k}`);
+  else if (k === "o" || k === "c") gripHold(null);
+});
+window.addEventListener("blur", () => { held.clear(); gripHold(null); });
+
+async function request(what) {
+  $("answer").textContent = what + "...";
+  const r = await post("/api/" + what);
+  $("answer").textContent = r.message || (r.ok ? "ok" : "failed");
+}
+$("arm").addEventListener("click", () => request("arm"));
+$("disarm").addEventListener("click", () => request("disarm"));
+$("gain").addEventListener("input", () => { $("gain-value").textContent = $("gain").value; });
+
+readVideo();
