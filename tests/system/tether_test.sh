@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# System tier (issue 13): the stack over a simulated tether at 20 % random loss each way, 10 Mbit/s,
+# multicast dropped (tests/system/tether.sh does the run). Bounded to about a minute; the sweep
+# over 0-30 % is tools/bench/tether_sweep.sh. Asserts what must hold at 20 %: loss really
+# happened on the veth, propulsion never tripped its failsafe, a running pilot tool's arm and
+# disarm requests were all answered within 0.5 s, telemetry reached the topside fresh.
+set -uo pipefail
+BUILD=$(cd "$1" && pwd)
+source "$(dirname "$0")/lib.sh"
+# Without fresh `tritonz arm` processes: they are measured by the sweep, and their requests can
+# hide this tool's answers (propulsion reports only the last request id; README, "The tether").
+out=$(bash "$(dirname "$0")/tether.sh" "$BUILD" --loss 20 --seconds 45 --profile tether --no-fresh 2>&1)
+echo "$out" | grep '^tether:'
+row=$(grep 'tether: profile=' <<< "$out" | tail -1)
+packets=$(grep 'tether: packets' <<< "$out" | tail -1)
+get() { grep -oE "(^| )$1=[^ ]*" <<< "$2" | head -1 | cut -d= -f2; }
+share() {  # share DROPPED SENT: percent dropped of all UDP offered to the veth
+    awk -v d="$1" -v s="$2" 'BEGIN { printf "%.0f", (d + s) ? 100 * d / (d + s) : 0 }'
+}
+rov_loss=$(share "$(get dropped "${packets#*rov }")" "$(get sent "${packets#*rov }")")
+top_loss=$(share "$(get dropped "${packets#*topside }")" "$(get sent "${packets#*topside }")")
+check "the veth really dropped about 20 % each way (vehicle side $rov_loss %, topside $top_loss %)" \
+    awk -v a="$rov_loss" -v b="$top_loss" 'BEGIN { exit !(a >= 15 && a <= 25 && b >= 15 && b <= 25) }'
+applied=$(get applied "$row") offered=$(get offered "$row")
+check "discovery by unicast only, and most commands applied ($applied of $offered)" \
+    awk -v a="$applied" -v o="$offered" 'BEGIN { exit !(o > 500 && a >= 0.7 * o) }'
+check "no failsafe trip: longest gap between applied commands $(get gap_max_ms "$row") ms (< 500)" \
+    test "$(get trips "$row")" = 0
+arms=$(get tool_arm "$row") disarms=$(get tool_disarm "$row") arm_p99=$(get tool_arm_p99_ms "$row")
+check "a running pilot tool's arm requests all answered ($arms, p99 $arm_p99 ms < 500)" \
+    awk -v ok="${arms%/*}" -v n="${arms#*/}" -v p="$arm_p99" 'BEGIN { exit !(n >= 5 && ok == n && p < 500) }'
+check "and its disarm requests ($disarms)" test "${disarms%/*}" = "${disarms#*/}"
+check "telemetry age at the topside p99 $(get telemetry_age_p99_ms "$row") ms (< 200)" \
+    awk -v p="$(get telemetry_age_p99_ms "$row")" 'BEGIN { exit !(p != "" && p < 200) }'
+finish
