@@ -32,6 +32,7 @@ target_compile_options(tritonz_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(TritonzService)
+include(TritonzOpenCV)
 
 # Where processes find the shipped profiles and configs when nothing else is given.
 set(TRITONZ_DEPLOY_DIR "${CMAKE_CURRENT_SOURCE_DIR}/deploy")
@@ -43,6 +44,8 @@ add_subdirectory(services/simulator)
 add_subdirectory(services/propulsion)
 add_subdirectory(services/manipulation)
 add_subdirectory(services/sensing)
+add_subdirectory(services/video)
+add_subdirectory(gateway)
 add_subdirectory(tools)
 
 if(TRITONZ_BUILD_TESTS)

@@ -16,7 +16,7 @@ endfunction()
 
 tritonz_test(unit_common 10 LABELS unit
   SOURCES unit/config_test.cpp unit/clock_test.cpp unit/frame_test.cpp unit/surge_trial_test.cpp
-    unit/rtps_guard_test.cpp
+    unit/rtps_guard_test.cpp unit/serial_frame_test.cpp
   LIBS tritonz_common)
 tritonz_test(unit_sim 11 LABELS unit
   SOURCES unit/sim_calibration_test.cpp unit/sim_model_test.cpp unit/sim_sensors_test.cpp
@@ -34,6 +34,12 @@ tritonz_test(unit_sensing 17 LABELS unit
 tritonz_test(unit_hardware 15 LABELS unit
   SOURCES unit/pca9685_sharing_test.cpp
   LIBS tritonz_hardware)
+tritonz_test(unit_gateway 18 LABELS unit
+  SOURCES unit/gateway_test.cpp
+  LIBS tritonz_gateway tritonz_cli_logic)
+tritonz_test(unit_video 19 LABELS unit
+  SOURCES unit/video_test.cpp
+  LIBS tritonz_video)
 tritonz_test(unit_teleop 14 LABELS unit
   SOURCES unit/teleop_keys_test.cpp
   LIBS tritonz_cli_logic)
@@ -60,6 +66,18 @@ add_test(NAME system_safety_actions COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sys
   ${CMAKE_BINARY_DIR} ${TRITONZ_DEPLOY_DIR})
 set_tests_properties(system_safety_actions PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=37" TIMEOUT 180)
 
+add_test(NAME system_gateway COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/gateway_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(system_gateway PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=38" TIMEOUT 180)
+
+add_test(NAME system_video_web COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/video_web_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(system_video_web PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=42" TIMEOUT 180)
+
+add_test(NAME system_mcu COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/mcu_test.sh ${CMAKE_BINARY_DIR} ${TRITONZ_DEPLOY_DIR})
+set_tests_properties(system_mcu PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=39" TIMEOUT 180)
+
+add_test(NAME system_frozen_peers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/frozen_peers_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(system_frozen_peers PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=41" TIMEOUT 180)
+
 add_test(NAME system_duplicate_service COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/duplicate_service_test.sh
   ${CMAKE_BINARY_DIR})
 set_tests_properties(system_duplicate_service PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=33" TIMEOUT 120)
@@ -76,6 +94,14 @@ add_test(NAME system_firewall COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/fi
   ${CMAKE_SOURCE_DIR}/deploy/firewall/tritonz.nft)
 set_tests_properties(system_firewall PROPERTIES LABELS system TIMEOUT 60)
 
+# Issue 13: pilot tools an hour off the vehicle's clock, and the vehicle's clock stepped by days.
+add_test(NAME system_clock COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/clock_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(system_clock PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=45" TIMEOUT 180)
+# Issue 13: the stack over two network namespaces at 20 % loss (own domain 7 inside the namespaces).
+# Serial: its gaps and ages are timings, which a neighbour's CPU load would stretch.
+add_test(NAME system_tether COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/tether_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(system_tether PROPERTIES LABELS system TIMEOUT 240 RUN_SERIAL TRUE)
+
 # Throws mutated RTPS datagrams at running services (the guard's system test).
 add_executable(tritonz-rtps-flood system/rtps_flood.cpp)
 target_link_libraries(tritonz-rtps-flood PRIVATE CLI11::CLI11 tritonz_warnings)
@@ -83,16 +109,37 @@ add_test(NAME system_rtps_flood COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/
   ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
 set_tests_properties(system_rtps_flood PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=34" TIMEOUT 120)
 
-# The RTPS guard under libFuzzer, Fast DDS behind it, 60 s from the recorded corpus (clang build).
-add_test(NAME fuzz_rtps_guard COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh ${CMAKE_BINARY_DIR} 60)
-# Alone: a core at 100 % for a minute would squeeze the timing windows of the system tests.
-set_tests_properties(fuzz_rtps_guard PROPERTIES LABELS fuzz ENVIRONMENT "TRITONZ_DOMAIN=35" TIMEOUT 300 RUN_SERIAL TRUE)
+# The libFuzzer targets (tests/fuzz, built with clang by tests/fuzz/run.sh into build/fuzz), run for a
+# bounded time when clang++ is installed (tools/install-deps.sh installs it); -DTRITONZ_FUZZ=OFF skips them.
+find_program(TRITONZ_CLANGXX clang++)
+if(TRITONZ_CLANGXX)
+  set(_fuzz_default ON)
+else()
+  set(_fuzz_default OFF)
+endif()
+option(TRITONZ_FUZZ "Run the libFuzzer targets in the test suite (needs clang++)" ${_fuzz_default})
+if(TRITONZ_FUZZ)
+  # The RTPS guard under libFuzzer, Fast DDS behind it, 60 s from the recorded corpus (clang build).
+  add_test(NAME fuzz_rtps_guard COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh ${CMAKE_BINARY_DIR} 60 rtps_guard_fuzz)
+  # Alone: a core at 100 % for a minute would squeeze the timing windows of the system tests.
+  set_tests_properties(fuzz_rtps_guard PROPERTIES LABELS fuzz ENVIRONMENT "TRITONZ_DOMAIN=35" TIMEOUT 300 RUN_SERIAL TRUE)
+  # The serial frame decoder (radio and I/O board links), 30 s from PROTOCOL.md's worked examples.
+  add_test(NAME fuzz_serial_frame COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh ${CMAKE_BINARY_DIR} 30 serial_frame_fuzz)
+  set_tests_properties(fuzz_serial_frame PROPERTIES LABELS fuzz TIMEOUT 300 RUN_SERIAL TRUE)
+endif()
 
 # The benchmark runs end to end (figures are read from its output, not asserted here: exit 3
 # means it ran but this machine missed a target, which is a finding, not a broken build).
 add_test(NAME bench_smoke COMMAND bash -c "\"$0\" command --samples 100 --startups 2; rc=$?; test $rc -eq 0 -o $rc -eq 3"
   $<TARGET_FILE:tritonz-bench>)
 set_tests_properties(bench_smoke PROPERTIES LABELS bench ENVIRONMENT "TRITONZ_DOMAIN=32" TIMEOUT 120)
+add_test(NAME bench_gateway_smoke COMMAND bash -c "\"$0\" gateway --samples 50; rc=$?; test $rc -eq 0 -o $rc -eq 3"
+  $<TARGET_FILE:tritonz-bench>)
+set_tests_properties(bench_gateway_smoke PROPERTIES LABELS bench ENVIRONMENT "TRITONZ_DOMAIN=40" TIMEOUT 120)
+add_test(NAME bench_video_smoke COMMAND bash -c "\"$0\" video --seconds 2 --samples 50; rc=$?; test $rc -eq 0 -o $rc -eq 3"
+  $<TARGET_FILE:tritonz-bench>)
+# Serial: two video services and a browser at once would load whatever ran beside it.
+set_tests_properties(bench_video_smoke PROPERTIES LABELS bench ENVIRONMENT "TRITONZ_DOMAIN=43" TIMEOUT 120 RUN_SERIAL TRUE)
 
 # A second, strict IDL 4 compiler (Cyclone DDS's idlc): what another vendor's toolchain would
 # reject, e.g. a member named like its struct in another case, fails here, not in the field.

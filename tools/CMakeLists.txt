@@ -1,24 +1,37 @@
-# OpenCV without its CMake package (libopencv-dev would pull every module): the two we draw with.
-find_path(OPENCV_INCLUDE_DIR opencv2/imgcodecs.hpp PATH_SUFFIXES opencv4 REQUIRED)
-find_library(OPENCV_CORE opencv_core REQUIRED)
-find_library(OPENCV_IMGPROC opencv_imgproc REQUIRED)
-find_library(OPENCV_IMGCODECS opencv_imgcodecs REQUIRED)
+add_subdirectory(browser)
 
 # Teleop key handling: plain logic, unit-tested without a terminal.
-add_library(tritonz_cli_logic STATIC tritonz/teleop_keys.cpp)
+add_library(tritonz_cli_logic STATIC tritonz/teleop_keys.cpp tritonz/handheld_script.cpp tritonz/mcu_board.cpp)
 target_include_directories(tritonz_cli_logic PUBLIC tritonz)
-target_link_libraries(tritonz_cli_logic PUBLIC tritonz_common PRIVATE tritonz_warnings)
+target_link_libraries(tritonz_cli_logic PUBLIC tritonz_common tritonz_gateway PRIVATE tritonz_warnings)
+
+# The web page's files, built in: the binary serves them with nothing read from disk.
+set(WEB_FILES index.html app.js style.css)
+list(TRANSFORM WEB_FILES PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/tritonz/web/" OUTPUT_VARIABLE WEB_PATHS)
+list(JOIN WEB_FILES "," WEB_FILES_ARG)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/tritonz/web
+          -DFILES=${WEB_FILES_ARG} -P ${CMAKE_SOURCE_DIR}/cmake/EmbedFiles.cmake
+  DEPENDS ${WEB_PATHS} ${CMAKE_SOURCE_DIR}/cmake/EmbedFiles.cmake VERBATIM)
+
+# Debian builds cpp-httplib as a library: the header declares, libcpp-httplib defines.
+find_library(CPP_HTTPLIB_LIBRARY cpp-httplib REQUIRED)
 
 add_executable(tritonz
   tritonz/main.cpp tritonz/topic_list.cpp tritonz/topic_info.cpp tritonz/topic_type.cpp tritonz/topic_endpoints.cpp tritonz/topic_echo.cpp tritonz/topic_hz.cpp tritonz/topic_pub.cpp
-  tritonz/request_verb.cpp tritonz/arm.cpp tritonz/disarm.cpp tritonz/gripper.cpp tritonz/mode.cpp tritonz/status.cpp tritonz/teleop.cpp
-  tritonz/trial_surge.cpp tritonz/trial_plot.cpp)
-target_include_directories(tritonz SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
-target_compile_definitions(tritonz PRIVATE TRITONZ_VERSION="${PROJECT_VERSION}")
-target_link_libraries(tritonz PRIVATE tritonz_runtime tritonz_cli_logic
-  ${OPENCV_IMGCODECS} ${OPENCV_IMGPROC} ${OPENCV_CORE} tritonz_warnings)
+  tritonz/request_verb.cpp tritonz/arm.cpp tritonz/disarm.cpp tritonz/gripper.cpp tritonz/mode.cpp tritonz/status.cpp tritonz/vehicle_snapshot.cpp tritonz/teleop.cpp
+  tritonz/trial_surge.cpp tritonz/trial_plot.cpp tritonz/handheld.cpp tritonz/mcu_emulator.cpp
+  tritonz/video_receiver.cpp tritonz/video_save.cpp tritonz/video_view.cpp tritonz/web.cpp ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp)
+target_compile_definitions(tritonz PRIVATE TRITONZ_VERSION="${PROJECT_VERSION}" TRITONZ_DEPLOY_DIR="${TRITONZ_DEPLOY_DIR}")
+target_include_directories(tritonz PRIVATE tritonz)
+target_link_libraries(tritonz PRIVATE tritonz_runtime tritonz_cli_logic tritonz_hardware tritonz_video tritonz::opencv_videoio tritonz::opencv_highgui ${CPP_HTTPLIB_LIBRARY}
+  tritonz::opencv_imgcodecs tritonz::opencv_imgproc tritonz::opencv_core tritonz_warnings)
 
-add_executable(tritonz-bench bench/bench_command.cpp)
+add_executable(tritonz-bench bench/bench_command.cpp bench/bench_support.cpp bench/bench_gateway.cpp bench/bench_video.cpp bench/bench_tether.cpp
+  tritonz/video_receiver.cpp)
 target_compile_definitions(tritonz-bench PRIVATE TRITONZ_PROPULSION_BIN="$<TARGET_FILE:tritonz-propulsion>"
+  TRITONZ_GATEWAY_BIN="$<TARGET_FILE:tritonz-gateway>" TRITONZ_VIDEO_BIN="$<TARGET_FILE:tritonz-video>"
+  TRITONZ_CLI_BIN="$<TARGET_FILE:tritonz>" TRITONZ_DEPLOY_DIR="${TRITONZ_DEPLOY_DIR}"
   TRITONZ_RTPS_CORPUS_DIR="${CMAKE_SOURCE_DIR}/tests/fuzz/corpus")
-target_link_libraries(tritonz-bench PRIVATE tritonz_runtime tritonz_warnings)
+target_include_directories(tritonz-bench PRIVATE tritonz)
+target_link_libraries(tritonz-bench PRIVATE tritonz_runtime tritonz_hardware tritonz_video tritonz_cdp tritonz_warnings)

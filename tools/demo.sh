@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job. Set-up and build, then the whole stack against the simulator: tritonz-sim,
-# -propulsion, -manipulation and -sensing in the data space, the paper's surge trial flown through them (table, CSV,
+# -propulsion, -manipulation, -sensing, -gateway and -video in the data space, the web page on localhost, the paper's surge trial flown through them (table, CSV,
 # plot), then the live status screen while you fly it with `tritonz teleop` from another terminal.
 # Ctrl-C (or --duration) ends it; every process it started is stopped before it exits.
 set -euo pipefail
@@ -29,7 +29,7 @@ stop_all() {
 trap stop_all EXIT
 trap 'exit 130' INT TERM
 
-echo "== starting tritonz-sim, -propulsion, -manipulation and -sensing (logs in $LOGS)"
+echo "== starting tritonz-sim, -propulsion, -manipulation, -sensing, -gateway, -video and the web page (logs in $LOGS)"
 "$BIN/services/simulator/tritonz-sim" > "$LOGS/sim.log" 2>&1 &
 pids+=($!)
 "$BIN/services/propulsion/tritonz-propulsion" > "$LOGS/propulsion.log" 2>&1 &
@@ -37,6 +37,13 @@ pids+=($!)
 "$BIN/services/manipulation/tritonz-manipulation" > "$LOGS/manipulation.log" 2>&1 &
 pids+=($!)
 "$BIN/services/sensing/tritonz-sensing" > "$LOGS/sensing.log" 2>&1 &
+pids+=($!)
+# The radio gateway waits for its serial device; `tritonz handheld` below creates it (a pty).
+"$BIN/gateway/tritonz-gateway" --device "$LOGS/radio" > "$LOGS/gateway.log" 2>&1 &
+pids+=($!)
+"$BIN/services/video/tritonz-video" > "$LOGS/video.log" 2>&1 &
+pids+=($!)
+"$CLI" web --port 8080 > "$LOGS/web.log" 2>&1 &
 pids+=($!)
 "$CLI" status --once
 
@@ -49,9 +56,14 @@ cat <<MSG
 == your turn: the simulated TritonZ is waiting, disarmed.
    In another terminal, take the controls:
        $CLI teleop
+   Or in a browser on this machine: http://127.0.0.1:8080/  (live video with detections, telemetry,
+   Arm / Disarm, hold-to-move buttons and the same keys; the page that closes stops driving)
    (w/s surge, a/d yaw, r/f up/down, o/c gripper, +/- gain, x arm, space disarm, Esc quit)
    Rerun the trial with waves:  $CLI trial surge --waves --out $OUT
    The gripper:                 $CLI gripper close   (open | stop | set 0.5)
+   Or fly it with the paper's handheld radio controller, emulated (its LCD prints below the keys):
+       $CLI handheld --device $LOGS/radio
+   (teleop, when running, outranks the handheld; stop teleop and the handheld drives again)
    Flood the hull and watch propulsion surface:
        $CLI topic pub sim/control '{leak: SIM_LEAK_FLOODING}'   (then SIM_LEAK_DRY)
 MSG

@@ -13,8 +13,9 @@ PACKAGES=(
   cyclonedds-tools
   clang libclang-rt-14-dev
   nftables iproute2
-  libopencv-imgcodecs-dev libopencv-imgproc-dev
-  procps
+  libopencv-imgcodecs-dev libopencv-imgproc-dev libopencv-videoio-dev libopencv-highgui-dev libopencv-contrib-dev
+  libcpp-httplib-dev chromium
+  procps tmux faketime
 )
 
 SUDO=""

@@ -1,5 +1,5 @@
 # tritonz-manipulation: the paper's servo gripper. Units are in the key names.
-backend: sim             # sim | pca9685 | sysfs-pwm
+backend: sim             # sim | pca9685 | sysfs-pwm | mcu (the I/O board on a serial port)
 rate_hz: 50              # the ramp; manipulation/state is published at 20 Hz
 
 servo:
@@ -21,3 +21,7 @@ pca9685:                 # the thrusters' board; propulsion uses channels 0-5
 sysfs_pwm:
   chip: /sys/class/pwm/pwmchip0
   channel: 1
+mcu:                     # the I/O board (gateway/PROTOCOL.md), shared with propulsion's mcu backend
+  device: /dev/ttyACM0
+  baud: 115200
+  channel: 6

@@ -1,6 +1,6 @@
 # tritonz-propulsion. Units are in the key names.
 frame_file: frame.yaml
-backend: sim             # sim | pca9685 | sysfs-pwm
+backend: sim             # sim | pca9685 | sysfs-pwm | mcu (the I/O board on a serial port)
 rate_hz: 50              # control loop; pilot commands are also handled the moment they arrive
 
 control:
@@ -28,6 +28,12 @@ pca9685:
   address: 0x40
 sysfs_pwm:
   chip: /sys/class/pwm/pwmchip0
+mcu:                     # the I/O board (gateway/PROTOCOL.md); thruster channels are its outputs 0-7
+  device: /dev/ttyACM0
+  baud: 115200
+  relays: false          # true: one-way ESCs and a polarity relay per motor (the paper's build)
+  one_way_min_us: 1000   # with relays: stopped ...
+  one_way_max_us: 2000   # ... and full
 
 safety:                  # what propulsion does about what sensing reports
   # action: warn | limit-gain | surface | disarm; debounce_s: how long the condition must hold

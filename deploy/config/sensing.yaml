@@ -1,5 +1,5 @@
 # tritonz-sensing. Units are in the key names.
-backend: sim             # sim (readings from tritonz-sim) | linux (GPIO and I2C devices)
+backend: sim             # sim (readings from tritonz-sim) | linux (GPIO and I2C devices) | mcu (the I/O board)
 
 environment:             # DHT11 in the hull
   interval_s: 2.0        # between reads (the sensor allows one a second at most)
@@ -32,3 +32,7 @@ adc:                     # linux backend: ADS1115, AIN0 divided battery, AIN2-AI
   divider_ratio: 11.0
   shunt_ohm: 0.001
   amplifier_gain: 50
+mcu:                     # mcu backend: the I/O board's Sensors frames (gateway/PROTOCOL.md)
+  device: /dev/ttyACM0
+  baud: 115200
+  stale_after_s: 3       # readings older than this are missing

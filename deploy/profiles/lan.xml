@@ -26,7 +26,10 @@
     </participant>
 
     <!-- command: pilot/command, manipulation/command. A stale command is worse than a lost one:
-         best effort, only the newest, dropped after 250 ms; the strongest live source owns it. -->
+         best effort, only the newest; the strongest live source owns it. No lifespan: Fast DDS
+         checks it against the sender's clock, so a topside clock 0.25 s behind the vehicle's
+         dropped every command. Staleness is judged by arrival, on the vehicle's monotonic clock
+         (propulsion's 0.5 s pilot timeout), and keep-last-1 never queues an old command. -->
     <data_writer profile_name="command_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
@@ -35,7 +38,6 @@
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <ownershipStrength><value>10</value></ownershipStrength>
         <deadline><period><sec>0</sec><nanosec>200000000</nanosec></period></deadline>
-        <lifespan><duration><sec>0</sec><nanosec>250000000</nanosec></duration></lifespan>
         <liveliness>
           <kind>AUTOMATIC</kind>
           <lease_duration><sec>1</sec></lease_duration>
@@ -50,7 +52,6 @@
         <durability><kind>VOLATILE</kind></durability>
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <deadline><period><sec>0</sec><nanosec>250000000</nanosec></period></deadline>
-        <lifespan><duration><sec>0</sec><nanosec>250000000</nanosec></duration></lifespan>
         <liveliness>
           <kind>AUTOMATIC</kind>
           <lease_duration><sec>2</sec></lease_duration>
@@ -148,7 +149,11 @@
 
     <!-- video: video/frame. Never starves control: asynchronous writer (a flow controller capping
          bytes/s is attached in code, from config: Fast DDS 2.9 cannot declare one in XML),
-         only the newest frame, dropped when older than 500 ms. -->
+         only the newest frame, and one queued behind the budget for 500 ms is dropped: that
+         lifespan is on the writer only, which checks it against its own clock; a reader's
+         lifespan would compare the camera host's stamp with its own clock (see the command
+         class). Receivers judge lateness against the delay floor they measure
+         (ClockOffsetEstimator). -->
     <data_writer profile_name="video_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
@@ -163,7 +168,6 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <lifespan><duration><sec>0</sec><nanosec>500000000</nanosec></duration></lifespan>
       </qos>
     </data_reader>
   </profiles>

@@ -4,6 +4,6 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod)
 add_library(tritonz_hardware STATIC src/i2c_bus.cpp src/pca9685.cpp src/ads1115.cpp src/sysfs_pwm.cpp
-  src/fatal_neutral.cpp src/gpio.cpp)
+  src/fatal_neutral.cpp src/gpio.cpp src/serial_port.cpp src/framed_port.cpp)
 target_include_directories(tritonz_hardware PUBLIC include)
 target_link_libraries(tritonz_hardware PUBLIC tritonz_common PRIVATE PkgConfig::GPIOD tritonz_warnings)

@@ -6,7 +6,9 @@
 #include "../test_support.hpp"
 
 #include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
+#include <filesystem>
 #include <fstream>
 #include <thread>
 
@@ -34,7 +36,8 @@ TEST(QosProfiles, EachClassGetsItsPolicies) {
     EXPECT_EQ(cq.ownership().kind, EXCLUSIVE_OWNERSHIP_QOS);
     EXPECT_EQ(cq.ownership_strength().value, 40u);  // from code, over the profile's default
     EXPECT_EQ(cq.deadline().period.to_ns(), 200'000'000);
-    EXPECT_EQ(cq.lifespan().duration.to_ns(), 250'000'000);
+    // No lifespan: Fast DDS would judge it by the sender's clock (issue 13).
+    EXPECT_EQ(cq.lifespan().duration, eprosima::fastrtps::c_TimeInfinite);
 
     auto request = p.make_writer(topics::propulsion_arm);
     EXPECT_EQ(request.raw()->get_qos().reliability().kind, RELIABLE_RELIABILITY_QOS);
@@ -51,7 +54,12 @@ TEST(QosProfiles, EachClassGetsItsPolicies) {
 
     auto video = p.make_writer(topics::video_frame);
     EXPECT_EQ(video.raw()->get_qos().publish_mode().kind, ASYNCHRONOUS_PUBLISH_MODE);
+    // The writer drops a frame queued for 500 ms, by its own clock; readers judge no stamps.
     EXPECT_EQ(video.raw()->get_qos().lifespan().duration.to_ns(), 500'000'000);
+    auto video_reader = p.make_reader(topics::video_frame);
+    EXPECT_EQ(video_reader.raw()->get_qos().lifespan().duration, eprosima::fastrtps::c_TimeInfinite);
+    auto command_reader = p.make_reader(topics::pilot_command);
+    EXPECT_EQ(command_reader.raw()->get_qos().lifespan().duration, eprosima::fastrtps::c_TimeInfinite);
 
     auto health = p.make_writer(topics::system_health);
     EXPECT_EQ(health.raw()->get_qos().liveliness().kind, AUTOMATIC_LIVELINESS_QOS);
@@ -117,6 +125,34 @@ TEST(QosProfiles, BrokenAndMissingProfileFilesAreRefusedWithAReason) {
         FAIL() << "a missing profile file was accepted";
     } catch (const DdsError& e) {
         EXPECT_STREQ(e.what(), "QoS profiles file '/nonexistent/profiles.xml' does not exist");
+    }
+}
+
+TEST(QosProfiles, ShippedProfilesByNameAndFilesByPath) {
+    EXPECT_TRUE(resolve_profiles_file("tether").ends_with("/profiles/tether.xml"));
+    EXPECT_TRUE(std::filesystem::exists(resolve_profiles_file("tether")));
+    EXPECT_EQ(resolve_profiles_file("lan"), default_profiles_file());
+    EXPECT_EQ(resolve_profiles_file("./mine.xml"), "./mine.xml");
+    try {
+        resolve_profiles_file("tehter");
+        FAIL() << "a misspelt profile name was accepted";
+    } catch (const DdsError& e) {
+        EXPECT_STREQ(e.what(), "unknown QoS profile 'tehter': use lan, tether or the path of an XML file");
+    }
+}
+
+TEST(QosProfiles, PeersComeFromTheEnvironmentAndBadOnesAreRefused) {
+    setenv("TRITONZ_PEERS", "192.168.2.2,,10.0.0.7", 1);
+    const auto o = DdsOptions::from_environment();
+    unsetenv("TRITONZ_PEERS");
+    EXPECT_EQ(o.peers, (std::vector<std::string>{"192.168.2.2", "10.0.0.7"}));
+    DdsOptions bad = options("peers");
+    bad.peers = {"rov.local"};
+    try {
+        Participant p(bad);
+        FAIL() << "a host name was accepted as a peer address";
+    } catch (const DdsError& e) {
+        EXPECT_THAT(e.what(), ::testing::HasSubstr("TRITONZ_PEERS: 'rov.local' is not an IPv4 address"));
     }
 }
 

@@ -18,13 +18,12 @@ pids+=($prop1)
 "$CLI" topic pub pilot/command '{gain: 1, source: TOPSIDE}' --rate 20 --strength 40 --quiet &
 pids+=($!)
 sleep 1.5
-check "the first propulsion arms" "$CLI" arm
+check "the first propulsion arms" arm_when_ready
 
 # A second propulsion on the same vehicle: it stops, naming the first; the first disarms.
 "$PROP" > "$TMP/prop2.log" 2>&1 &
 prop2=$!
-for _ in $(seq 50); do kill -0 "$prop2" 2>/dev/null || break; sleep 0.1; done
-if kill -0 "$prop2" 2>/dev/null; then kill "$prop2"; rc=running; else wait "$prop2"; rc=$?; fi
+await_exit "$prop2" 5
 cat "$TMP/prop2.log"
 check "the second propulsion exits 1 within 5 s" test "$rc" = 1
 check "it names the one already running" grep -q "another propulsion (pid $prop1 on .*) serves this vehicle; this one started later" "$TMP/prop2.log"
@@ -34,13 +33,12 @@ s=$("$CLI" topic echo propulsion/status --json --once --timeout 3)
 check "the first one disarmed" grep -q '^{"hdr":{[^}]*},"armed":false' <<< "$s"
 check "and shows why in the last safety event" grep -q '"reason":"FAILSAFE_DUPLICATE_SERVICE","disarmed":true' <<< "$s"
 sleep 1  # the departed one's last status ages out of every pilot tool's view
-check "with one propulsion left, arming works again" "$CLI" arm
+check "with one propulsion left, arming works again" arm_when_ready
 
 # A second simulator: it stops too; ground truth stays one world.
 "$SIM" > "$TMP/sim2.log" 2>&1 &
 sim2=$!
-for _ in $(seq 50); do kill -0 "$sim2" 2>/dev/null || break; sleep 0.1; done
-if kill -0 "$sim2" 2>/dev/null; then kill "$sim2"; rc=running; else wait "$sim2"; rc=$?; fi
+await_exit "$sim2" 5
 check "the second simulator exits 1 naming the first" \
     bash -c "test '$rc' = 1 && grep -q 'another simulator (pid .*) serves this vehicle; this one started later' '$TMP/sim2.log'"
 
@@ -53,8 +51,7 @@ for svc in manipulation sensing; do
     sleep 1.5
     "$bin" > "$TMP/${svc}2.log" 2>&1 &
     second=$!
-    for _ in $(seq 80); do kill -0 "$second" 2>/dev/null || break; sleep 0.1; done
-    if kill -0 "$second" 2>/dev/null; then kill "$second"; rc=running; else wait "$second"; rc=$?; fi
+    await_exit "$second" 8
     check "a second $svc exits 1 naming the first" \
         bash -c "test '$rc' = 1 && grep -q 'another $svc (pid $first on .*) serves this vehicle; this one started later' '$TMP/${svc}2.log'"
     check "  and the first $svc keeps running" kill -0 "$first"

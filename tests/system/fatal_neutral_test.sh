@@ -32,7 +32,7 @@ fly_full_surge() {  # starts propulsion, arms it and holds full surge; pids in p
     pilot_pid=$!
     pids+=($pilot_pid)
     sleep 1.5
-    "$CLI" arm > /dev/null
+    arm_when_ready > /dev/null
     kill "$pilot_pid"; wait "$pilot_pid" 2>/dev/null
     "$CLI" topic pub pilot/command '{surge: 1, gain: 1, source: TOPSIDE}' --rate 20 --strength 40 --quiet &
     pilot_pid=$!

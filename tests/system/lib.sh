@@ -1,10 +1,12 @@
 # Shared by the system tests: process cleanup, checks that count, JSON field reading.
 TMP=$(mktemp -d)
 pids=()
+cleanup_hooks=()  # commands run first by cleanup, e.g. to stop a tmux server
 # A process that does not stop within 5 s of SIGTERM is named (a hung service is a finding, not
 # a reason for the test to hang until ctest's timeout), then killed.
 cleanup() {
-    local p waited
+    local p waited h
+    for h in "${cleanup_hooks[@]}"; do eval "$h"; done
     for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done
     for p in "${pids[@]}"; do
         for waited in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
@@ -24,6 +26,29 @@ check() {  # check NAME COMMAND...: runs the command, counts a failure when it f
     local name=$1; shift
     checks=$((checks + 1))
     if "$@"; then echo "ok: $name"; else echo "FAIL: $name"; failures=$((failures + 1)); return 1; fi
+}
+# await_exit PID SECONDS: waits up to SECONDS for PID (a child of this shell) to exit; sets rc to its
+# exit status, or to "running" after killing it.
+await_exit() {
+    local pid=$1 _
+    for _ in $(seq $(($2 * 10))); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+    if kill -0 "$pid" 2>/dev/null; then kill "$pid"; rc=running; else wait "$pid"; rc=$?; fi
+}
+eventually() {  # eventually SECONDS COMMAND...: polls every 0.1 s until the command succeeds
+    local limit=$(( $1 * 10 )) _; shift
+    for _ in $(seq "$limit"); do "$@" > /dev/null 2>&1 && return 0; sleep 0.1; done
+    return 1
+}
+# arm_when_ready [SECONDS]: arms with `$CLI arm`, retrying while propulsion refuses (a pilot
+# writer just started may not have reached it yet on a loaded machine); the last answer is printed.
+arm_when_ready() {
+    local limit=$(( ${1:-10} * 2 )) _ out
+    for _ in $(seq "$limit"); do
+        out=$("$CLI" arm --timeout 1 2>&1) && { echo "$out"; return 0; }
+        sleep 0.4
+    done
+    echo "$out"
+    return 1
 }
 json_field() { sed -E "s/.*\"$1\":(\"[^\"]*\"|-?[0-9.e+-]+|null|true|false).*/\1/"; }
 finish() {

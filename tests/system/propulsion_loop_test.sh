@@ -53,7 +53,7 @@ kill "$pilot_pid"; wait "$pilot_pid" 2>/dev/null
 
 pilot '{gain: 1, source: TOPSIDE}'
 sleep 1.5
-check "arm with a centred live pilot" "$CLI" arm
+check "arm with a centred live pilot" arm_when_ready
 kill "$pilot_pid"; wait "$pilot_pid" 2>/dev/null
 pilot '{surge: 1, gain: 1, source: TOPSIDE}'
 sleep 2
@@ -153,7 +153,7 @@ check "killed simulator shows LOST on the status screen within 2.5 s" test -n "$
 # A frozen propulsion (SIGSTOP while armed) is shown as stale, never as live (issue 12, item 3).
 pilot '{gain: 1, source: TOPSIDE}'
 sleep 1
-check "armed before the freeze" "$CLI" arm
+check "armed before the freeze" arm_when_ready
 "$CLI" status > "$TMP/frozen-screen.txt" &
 screen_pid=$!
 pids+=($screen_pid)

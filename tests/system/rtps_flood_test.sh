@@ -28,7 +28,7 @@ pids+=($sim_pid $prop_pid)
 pilot_pid=$!
 pids+=($pilot_pid)
 sleep 2
-check "armed before the flood" "$CLI" arm
+check "armed before the flood" arm_when_ready
 # Sticks centred to arm, then the pilot pushes surge through the flood.
 kill "$pilot_pid"; wait "$pilot_pid" 2>/dev/null
 "$CLI" topic pub pilot/command '{surge: 0.5, gain: 1, source: TOPSIDE}' --rate 20 --strength 40 --quiet &

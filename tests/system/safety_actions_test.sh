@@ -61,7 +61,7 @@ pids+=($mani_pid)
 "$CLI" topic pub pilot/command '{gain: 1, source: TOPSIDE}' --rate 20 --strength 40 --quiet &
 pids+=($!)
 sleep 2
-check "armed" "$CLI" arm
+check "armed" arm_when_ready
 "$CLI" status --once --json > "$TMP/status.json"
 check "status carries battery, leak, environment and gripper" \
     bash -c "grep -q '\"battery\":{' '$TMP/status.json' && grep -q '\"leak\":{' '$TMP/status.json' && grep -q '\"environment\":{' '$TMP/status.json' && grep -q '\"gripper\":{' '$TMP/status.json'"

@@ -23,7 +23,8 @@ namespace {
 #define TRITONZ_IDL_STRUCTS(X)                                                                                   \
     X(Header) X(PilotCommand) X(ArmRequest) X(ThrusterOutput) X(ThrusterOutputs) X(SafetyEvent)                  \
     X(PropulsionStatus) X(GripperCommand) X(GripperState) X(Environment) X(Battery) X(Leak) X(VehicleState)      \
-    X(SimControl) X(SimSensors) X(VideoFrame) X(Detection) X(Detections) X(LinkStatus) X(Health)
+    X(SimControl) X(SimSensors) X(VideoFrame) X(Detection) X(Detections) X(VideoFeedback) X(VideoSetting) X(LinkStatus) \
+    X(Health)
 #define TRITONZ_IDL_ENUMS(X) \
     X(PilotSource) X(VehicleMode) X(ArmAction) X(FailsafeReason) X(Dof) X(GripperAction) X(SimLeak) X(VideoEncoding) X(HealthState)
 

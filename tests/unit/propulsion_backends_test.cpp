@@ -172,6 +172,21 @@ TEST_F(SysfsPwmTest, SetsPeriodNeutralAndEnable) {
     EXPECT_EQ(read("pwm5/duty_cycle"), "1250000");
 }
 
+TEST_F(SysfsPwmTest, EachTickRewritesTheOpenFileWhole) {
+    SysfsPwmOutput out(chip_, two_channels());
+    out.write({1900, 1500});
+    out.write({900, 1500});  // shorter text: no tail of the old value may remain
+    std::ifstream in(chip_ + "/pwm0/duty_cycle");
+    const std::string whole((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(whole, "900000");
+    // Ticks go through the descriptor opened at start, not a fresh open(O_TRUNC) each time:
+    // a file put in the path's place later is not written.
+    std::filesystem::remove(chip_ + "/pwm0/duty_cycle");
+    std::ofstream(chip_ + "/pwm0/duty_cycle") << "untouched";
+    out.write({1700, 1500});
+    EXPECT_EQ(read("pwm0/duty_cycle"), "untouched");
+}
+
 TEST_F(SysfsPwmTest, AnAbortingProcessLeavesItsChannelsNeutral) {
     const std::string chip = chip_;
     const bool aborted = child_dies_of_abort([chip] {
@@ -214,6 +229,102 @@ TEST(OutputConfig, BackendIsChosenInConfig) {
     EXPECT_THROW(make_output(c, two_channels(), PwmRange{}), OutputError);  // no /dev/i2c-7 here
     OutputConfig sim;
     EXPECT_EQ(make_output(sim, two_channels(), PwmRange{}).output->name(), "sim");
+}
+
+}  // namespace
+}  // namespace tritonz::propulsion
+
+// The mcu backend: Thrusters frames on a real pseudo-terminal, read back as the board would.
+#include "tritonz/hardware/serial_port.hpp"
+#include "tritonz/propulsion/mcu_output.hpp"
+
+namespace tritonz::propulsion {
+namespace {
+
+std::vector<ThrusterChannel> six_channels() {
+    std::vector<ThrusterChannel> c;
+    for (int i = 0; i < 6; ++i) {
+        c.push_back({"t" + std::to_string(i), i, false});
+    }
+    return c;
+}
+
+std::vector<serial::ThrustersMsg> board_reads(hardware::PseudoTerminal& pty) {
+    std::vector<serial::ThrustersMsg> out;
+    serial::FrameDecoder d;
+    std::array<std::uint8_t, 1024> buf;
+    for (std::size_t n; (n = pty.read_some(buf, std::chrono::milliseconds(50))) > 0;) {
+        d.feed(std::span(buf).first(n), [&](const serial::Frame& f) {
+            if (auto m = serial::parse_as<serial::ThrustersMsg>(f)) {
+                out.push_back(*m);
+            }
+        });
+    }
+    EXPECT_EQ(d.stats().rejected(), 0u);
+    return out;
+}
+
+TEST(McuOutput, NeutralOnOpenThenAFramePerWriteThenNeutralOnClose) {
+    const std::string link = testing::TempDir() + "/tritonz-mcu-" + std::to_string(getpid());
+    hardware::PseudoTerminal pty(link);
+    McuConfig c;
+    c.device = link;
+    {
+        McuOutput out(c, six_channels(), PwmRange{});
+        out.write({1700, 1300, 1500, 1500, 1500, 1900});
+        const auto frames = board_reads(pty);
+        ASSERT_EQ(frames.size(), 2u);
+        EXPECT_EQ(frames[0].count, 6);
+        EXPECT_EQ(frames[0].pulse_us[0], 1500);
+        EXPECT_EQ(frames[1].pulse_us[0], 1700);
+        EXPECT_EQ(frames[1].pulse_us[1], 1300);
+        EXPECT_EQ(frames[1].pulse_us[5], 1900);
+        EXPECT_EQ(frames[1].pulse_us[6], 0);
+        EXPECT_EQ(frames[1].relays, 0);
+    }
+    const auto last = board_reads(pty);
+    ASSERT_EQ(last.size(), 1u);
+    EXPECT_EQ(last[0].pulse_us[0], 1500);
+}
+
+TEST(McuOutput, MissingBoardIsAnOutputErrorNamingTheDevice) {
+    McuConfig c;
+    c.device = "/nonexistent/ttyACM9";
+    try {
+        McuOutput out(c, six_channels(), PwmRange{});
+        FAIL() << "opened a missing device";
+    } catch (const OutputError& e) {
+        EXPECT_THAT(e.what(), testing::HasSubstr("/nonexistent/ttyACM9"));
+    }
+}
+
+TEST(McuFrameMapper, OneWayEscsGetTheMagnitudeAndARelayThatFlipsOnlyAtStop) {
+    McuConfig c;
+    c.relays = true;
+    McuFrameMapper m(six_channels(), PwmRange{}, c);
+    EXPECT_EQ(m.neutral().pulse_us[0], 1000);  // one-way stopped
+    auto f = m.map({1700, 1500, 1500, 1500, 1500, 1500});  // half ahead
+    EXPECT_EQ(f.pulse_us[0], 1500);
+    EXPECT_EQ(f.relays, 0);
+    f = m.map({1300, 1500, 1500, 1500, 1500, 1500});  // half astern: stop, flip the relay ...
+    EXPECT_EQ(f.pulse_us[0], 1000);
+    EXPECT_EQ(f.relays, 0b1);
+    f = m.map({1300, 1500, 1500, 1500, 1500, 1500});  // ... then drive
+    EXPECT_EQ(f.pulse_us[0], 1500);
+    EXPECT_EQ(f.relays, 0b1);
+    f = m.map({1100, 1500, 1500, 1500, 1500, 1900});  // full astern; another motor full ahead
+    EXPECT_EQ(f.pulse_us[0], 2000);
+    EXPECT_EQ(f.pulse_us[5], 2000);
+    EXPECT_EQ(f.relays, 0b1);
+    f = m.map({1500, 1500, 1500, 1500, 1500, 1500});  // stopped: the relay stays, nothing switches
+    EXPECT_EQ(f.pulse_us[0], 1000);
+    EXPECT_EQ(f.relays, 0b1);
+}
+
+TEST(McuFrameMapper, RejectsAChannelTheBoardDoesNotHave) {
+    auto channels = six_channels();
+    channels[5].channel = 8;
+    EXPECT_THROW(McuFrameMapper(channels, PwmRange{}, McuConfig{}), OutputError);
 }
 
 }  // namespace

@@ -287,12 +287,12 @@ TEST(Leak, HumidityRiseIsAnEarlyWarning) {
 }
 
 TEST(SimBackend, AStaleSampleIsNoReading) {
-    SimSensorBackend b;
-    b.set_now(TimePoint{0});
+    FakeClock clock;
+    SimSensorBackend b(clock);
     EXPECT_FALSE(b.read_battery().value);
-    b.feed({12.4, 2.0, 25, 45, false}, TimePoint{0});
+    b.feed({12.4, 2.0, 25, 45, false});
     EXPECT_TRUE(b.read_battery().value);
-    b.set_now(TimePoint{1500ms});
+    clock.set(TimePoint{1500ms});
     EXPECT_FALSE(b.read_leak_probe().value);
 }
 

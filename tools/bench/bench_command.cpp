@@ -23,6 +23,7 @@
 #include <mutex>
 #include <thread>
 
+#include "bench_support.hpp"
 #include "tritonz/common/rtps_guard.hpp"
 #include "tritonz/common/shutdown.hpp"
 #include "tritonz/runtime/participant.hpp"
@@ -40,22 +41,6 @@ using namespace std::chrono_literals;
 // The echo's topics: the same types and QoS classes as pilot/command and propulsion/thrusters.
 constexpr TopicSpec<msg::PilotCommand, msg::PilotCommandPubSubType> kEchoIn{"bench/command", QosClass::Command, Writers::Pilot};
 constexpr TopicSpec<msg::ThrusterOutputs, msg::ThrusterOutputsPubSubType> kEchoOut{"bench/outputs", QosClass::Telemetry, Writers::Vehicle};
-
-// How a bench participant reaches the others: the default transports, or UDP only (the path a
-// tether uses, where the RTPS guard works) with or without the guard.
-struct Path {
-    bool udp_only = false;
-    bool guard = true;
-};
-
-DdsOptions bench_options(const std::string& vehicle, Path path = {}) {
-    DdsOptions o = DdsOptions::from_environment();
-    o.vehicle = vehicle;
-    o.participant_name = "tritonz-bench";
-    o.shared_memory = !path.udp_only;
-    o.rtps_guard = path.guard;
-    return o;
-}
 
 // Child mode: answers every command with a six-thruster output carrying its seq, nothing else.
 int run_echo(const std::string& vehicle, Path path) {
@@ -76,116 +61,6 @@ int run_echo(const std::string& vehicle, Path path) {
     });
     shutdown.wait_for(std::chrono::hours(1));
     return 0;
-}
-
-pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
-    std::vector<char*> argv;
-    for (const auto& a : args) {
-        argv.push_back(const_cast<char*>(a.c_str()));
-    }
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    pid_t pid = 0;
-    const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) {
-        throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
-    }
-    return pid;
-}
-
-void stop(pid_t pid) {
-    kill(pid, SIGINT);
-    waitpid(pid, nullptr, 0);
-}
-
-// Sends commands one at a time and times each until an output carrying its seq comes back.
-class RoundTrip {
-public:
-    template <class InSpec, class OutSpec>
-    RoundTrip(Participant& p, const InSpec& in, const OutSpec& out) {
-        WriterOptions o;
-        o.ownership_strength = ownership_strength(msg::PILOT_SOURCE_TOPSIDE) + 60;  // outranks every pilot
-        writer_ = p.make_writer(in, o);
-        reader_ = p.make_reader(out, [this](const msg::ThrusterOutputs& o2) {
-            {
-                std::lock_guard lock(m_);
-                ++received_;
-                last_seq_ = std::max(last_seq_, o2.command_seq());
-                arrived_ = Clock::now();
-            }
-            cv_.notify_all();
-        });
-        cmd_.gain(1.0f);
-        cmd_.source(msg::PILOT_SOURCE_TEST);
-    }
-
-    bool wait_connected(Duration timeout) const {
-        return writer_.wait_matched(timeout) && reader_.wait_matched(timeout);
-    }
-
-    // The latency of one command, or nullopt when nothing came back within `timeout`.
-    std::optional<double> once(double surge, Duration timeout = 200ms) {
-        cmd_.surge(static_cast<float>(surge));
-        const auto sent = Clock::now();
-        writer_.publish(cmd_);
-        const std::uint32_t seq = writer_.last_seq();
-        std::unique_lock lock(m_);
-        if (!cv_.wait_for(lock, timeout, [&] { return last_seq_ >= seq; })) {
-            return std::nullopt;
-        }
-        return std::chrono::duration<double, std::micro>(arrived_ - sent).count();
-    }
-
-    std::uint32_t last_seq() {
-        std::lock_guard lock(m_);
-        return last_seq_;
-    }
-    void publish(double surge) {
-        cmd_.surge(static_cast<float>(surge));
-        writer_.publish(cmd_);
-    }
-    void reset() {
-        std::lock_guard lock(m_);
-        last_seq_ = 0;
-        received_ = 0;
-    }
-    std::uint64_t received() {
-        std::lock_guard lock(m_);
-        return received_;
-    }
-
-private:
-    // State first, the reader last (its callback uses the state; see service_main.hpp).
-    msg::PilotCommand cmd_;
-    std::mutex m_;
-    std::condition_variable cv_;
-    std::uint32_t last_seq_ = 0;
-    std::uint64_t received_ = 0;
-    Clock::time_point arrived_;
-    Writer<msg::PilotCommand> writer_;
-    Reader<msg::ThrusterOutputs> reader_;
-};
-
-struct Stats {
-    double p50 = 0, p99 = 0, max = 0;
-    std::size_t n = 0, lost = 0;
-};
-
-Stats summarise(std::vector<double> v, std::size_t lost) {
-    Stats s;
-    s.lost = lost;
-    std::sort(v.begin(), v.end());
-    s.n = v.size();
-    if (!v.empty()) {
-        s.p50 = v[v.size() / 2];
-        s.p99 = v[std::min(v.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(v.size())))];
-        s.max = v.back();
-    }
-    return s;
 }
 
 // Alternates one round trip on each path, so both see the same machine noise.
@@ -310,21 +185,7 @@ int run_bench(int samples, int startups, const std::string& self, const std::str
         stop(prop);
         throw std::runtime_error("the echo or tritonz-propulsion never matched (log: " + log + ")");
     }
-    // Arming needs live, centred input, which the round trips' own writer provides.
-    PilotClient arming(p, msg::PILOT_SOURCE_TEST, "tritonz-bench");
-    for (int i = 0; i < 10; ++i) {
-        through.once(0.0);
-    }
-    std::atomic<bool> armed_done{false};
-    std::thread keepalive([&] {
-        while (!armed_done) {
-            through.publish(0.0);
-            std::this_thread::sleep_for(20ms);
-        }
-    });
-    const auto armed = arming.arm(5s);
-    armed_done = true;
-    keepalive.join();
+    const auto armed = arm_through(p, through);
     if (!armed.ok()) {
         stop(echo);
         stop(prop);
@@ -411,8 +272,33 @@ int main(int argc, char** argv) {
     cmd->add_option("--samples", samples, "round trips per measurement")->check(CLI::Range(10, 1000000))->capture_default_str();
     cmd->add_option("--startups", startups, "launches for the start-up figure")->check(CLI::Range(1, 100))->capture_default_str();
     cmd->add_option("--propulsion", propulsion, "tritonz-propulsion binary")->capture_default_str();
+    auto* vid = app.add_subcommand("video", "video capture to receipt and to the browser, and command latency under video");
+    double video_seconds = 10;
+    int video_samples = 2000;
+    vid->add_option("--seconds", video_seconds, "receipt window")->check(CLI::Range(1.0, 600.0))->capture_default_str();
+    vid->add_option("--samples", video_samples, "command round trips per block")->check(CLI::Range(10, 100000))->capture_default_str();
+    auto* gw = app.add_subcommand("gateway", "handheld button press to ESC pulse through the gateway, against the serial link alone");
+    int presses = 300;
+    std::string gateway = TRITONZ_GATEWAY_BIN;
+    gw->add_option("--samples", presses, "presses per path")->check(CLI::Range(10, 100000))->capture_default_str();
+    gw->add_option("--gateway", gateway, "tritonz-gateway binary")->capture_default_str();
+    gw->add_option("--propulsion", propulsion, "tritonz-propulsion binary")->capture_default_str();
+    auto* tether = app.add_subcommand("tether-pilot", "the topside half of tests/system/tether.sh: a steady pilot, timed arm/disarm, telemetry age");
+    double tether_seconds = 60, tether_every = 3;
+    tether->add_option("--seconds", tether_seconds, "how long")->check(CLI::Range(1.0, 7200.0))->capture_default_str();
+    tether->add_option("--request-every", tether_every, "seconds between arm/disarm requests")->check(CLI::Range(0.5, 600.0))->capture_default_str();
     CLI11_PARSE(app, argc, argv);
     try {
+        if (tether->parsed()) {
+            return tritonz::bench::run_tether_pilot(tether_seconds, tether_every);
+        }
+        if (vid->parsed()) {
+            return tritonz::bench::run_video_bench(video_seconds, video_samples,
+                                                   {TRITONZ_VIDEO_BIN, propulsion, TRITONZ_CLI_BIN, TRITONZ_DEPLOY_DIR});
+        }
+        if (gw->parsed()) {
+            return tritonz::bench::run_gateway_bench(presses, gateway, propulsion, TRITONZ_DEPLOY_DIR);
+        }
         return tritonz::bench::run_bench(samples, startups, "/proc/self/exe", propulsion);
     } catch (const std::exception& e) {
         std::cerr << "tritonz-bench: " << e.what() << "\n";

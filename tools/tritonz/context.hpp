@@ -44,5 +44,10 @@ void add_mode(CLI::App& app, Context& ctx);
 void add_status(CLI::App& app, Context& ctx);
 void add_teleop(CLI::App& app, Context& ctx);
 void add_trial(CLI::App& app, Context& ctx);
+void add_handheld(CLI::App& app, Context& ctx);
+void add_mcu_emulator(CLI::App& app, Context& ctx);
+void add_web(CLI::App& app, Context& ctx);
+void add_video_save(CLI::App& video, Context& ctx);
+void add_video_view(CLI::App& video, Context& ctx);
 
 }  // namespace tritonz::cli

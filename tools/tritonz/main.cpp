@@ -57,6 +57,13 @@ int main(int argc, char** argv) {
     tritonz::cli::add_status(app, ctx);
     tritonz::cli::add_teleop(app, ctx);
     tritonz::cli::add_trial(app, ctx);
+    tritonz::cli::add_handheld(app, ctx);
+    tritonz::cli::add_mcu_emulator(app, ctx);
+    tritonz::cli::add_web(app, ctx);
+    auto* video = app.add_subcommand("video", "the camera's frames: save them, or view them in a window");
+    video->require_subcommand(1);
+    tritonz::cli::add_video_save(*video, ctx);
+    tritonz::cli::add_video_view(*video, ctx);
 
     try {
         app.parse(argc, argv);

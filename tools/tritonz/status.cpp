@@ -10,6 +10,7 @@
 #include <map>
 
 #include "context.hpp"
+#include "vehicle_snapshot.hpp"
 #include "tritonz/runtime/latest.hpp"
 #include "tritonz/runtime/message_codec.hpp"
 #include "tritonz/runtime/pilot_client.hpp"
@@ -18,127 +19,27 @@ namespace tritonz::cli {
 
 namespace {
 
-// Propulsion publishes status at 10 Hz and outputs at 50 Hz; older than this, a value is no
-// longer the vehicle's present state (the process is frozen, dead or out of reach).
-constexpr Duration kStaleAfter = std::chrono::milliseconds(1500);
-
-struct HealthRow {
-    msg::Health health;
-    bool lost = false;
-    int processes = 1;  // more than one: the same service runs twice on this vehicle
-};
-
-// Health comes at 1 Hz; a process heard within this long still counts as running.
-constexpr auto kProcessWindow = std::chrono::seconds(3);
-
-class HealthBoard {
-public:
-    explicit HealthBoard(Participant& p) {
-        // Two ways to see a process die: its writer's liveliness lease, and its health instance
-        // missing the 1.5 s deadline. Fast DDS 2.9 can miss a lost lease while another process's
-        // writers stay alive, so the deadline is what makes "gone within about a second" hold.
-        ReaderEvents events;
-        events.on_liveliness_changed = [this](int, int, const EntityId& writer) {
-            mark_lost([&](const Entry& e) { return e.writer == writer; });
-        };
-        events.on_deadline_missed = [this](const EntityId& instance) {
-            mark_lost([&](const Entry& e) { return e.instance == instance; });
-        };
-        reader_ = p.make_reader(
-            topics::system_health,
-            [this](const msg::Health& h, const SampleMeta& meta) {
-                std::lock_guard lock(mutex_);
-                auto& e = entries_[h.service().to_string()];
-                e.row.health = h;
-                e.row.lost = false;
-                e.seen[{h.host().to_string(), h.pid()}] = std::chrono::steady_clock::now();
-                e.writer = meta.writer;
-                e.instance = meta.instance;
-            },
-            events);
-    }
-
-    std::map<std::string, HealthRow> rows() const {
-        std::lock_guard lock(mutex_);
-        std::map<std::string, HealthRow> out;
-        const auto now = std::chrono::steady_clock::now();
-        for (const auto& [name, e] : entries_) {
-            out[name] = e.row;
-            out[name].processes = static_cast<int>(std::count_if(
-                e.seen.begin(), e.seen.end(), [&](const auto& kv) { return now - kv.second < kProcessWindow; }));
-        }
-        return out;
-    }
-
-private:
-    struct Entry {
-        HealthRow row;
-        EntityId writer;
-        EntityId instance;
-        std::map<std::pair<std::string, std::uint32_t>, std::chrono::steady_clock::time_point> seen;  // (host, pid)
-    };
-    // Alive again shows through the next sample; here only losses matter.
-    template <class Pred> void mark_lost(Pred pred) {
-        std::lock_guard lock(mutex_);
-        for (auto& [name, e] : entries_) {
-            if (pred(e) && e.row.health.state() != msg::HEALTH_STOPPING) {
-                e.row.lost = true;
-            }
-        }
-    }
-    mutable std::mutex mutex_;
-    std::map<std::string, Entry> entries_;
-    Reader<msg::Health> reader_;
-};
-
-// The gripper and sensing, as they last reported (gripper at 20 Hz, environment at 1 Hz,
-// battery at 2 Hz, leak at 1 Hz): older than kSensingStale, shown as stale.
-constexpr Duration kSensingStale = std::chrono::milliseconds(3000);
-
-struct VehicleViews {
-    explicit VehicleViews(Participant& p)
-        : gripper(p, topics::manipulation_state), environment(p, topics::sensing_environment),
-          battery(p, topics::sensing_battery), leak(p, topics::sensing_leak) {}
-    Latest<msg::GripperState> gripper;
-    Latest<msg::Environment> environment;
-    Latest<msg::Battery> battery;
-    Latest<msg::Leak> leak;
-};
-
-template <class T>
-struct Seen {
-    std::optional<T> value;
-    std::optional<Duration> age;
-    bool stale() const { return age && *age > kSensingStale; }
-};
-template <class T>
-Seen<T> seen(const Latest<T>& l) {
-    return {l.value(), l.age()};
-}
-
-struct Snapshot {
-    Seen<msg::GripperState> gripper;
-    Seen<msg::Environment> environment;
-    Seen<msg::Battery> battery;
-    Seen<msg::Leak> leak;
-    std::optional<msg::PropulsionStatus> status;
-    std::optional<Duration> status_age;
-    std::optional<msg::ThrusterOutputs> outputs;
-    std::optional<Duration> outputs_age;
-    std::map<std::string, HealthRow> health;
-
-    bool status_stale() const { return status_age && *status_age > kStaleAfter; }
-    bool outputs_stale() const { return outputs_age && *outputs_age > kStaleAfter; }
-};
-
-Snapshot take(const PropulsionView& view, const VehicleViews& v, const HealthBoard& board) {
-    return {seen(v.gripper), seen(v.environment), seen(v.battery), seen(v.leak), view.status(), view.status_age(),
-            view.outputs(),  view.outputs_age(),  board.rows()};
-}
-
 template <class T>
 std::string stale_mark(const Seen<T>& s) {
     return s.stale() ? fmt::format("STALE ({:.1f} s old) ", to_seconds(*s.age)) : "";
+}
+
+// The link to the vehicle, as pilots of other ROV software ask for it: loud when telemetry stops.
+std::string render_tether(const TetherMonitor::View& t) {
+    if (!t.since_last) {
+        return "tether      no telemetry from the vehicle yet\n";
+    }
+    if (t.lost) {
+        return fmt::format("tether      *** LINK LOST: no telemetry from the vehicle for {:.1f} s ***\n", to_seconds(*t.since_last));
+    }
+    std::string clock = "-";
+    if (t.clock_offset_ns) {
+        const double s = static_cast<double>(*t.clock_offset_ns) / 1e9;
+        clock = fmt::format("vehicle {}{:.3f} s from this host{}", s >= 0 ? "+" : "", s,
+                            t.offset_warning ? " (WARNING: clocks disagree; nothing depends on them, but logs will)" : "");
+    }
+    return fmt::format("tether      telemetry {:.0f} ms ago  loss {}  clock {}\n", to_seconds(*t.since_last) * 1e3,
+                       t.loss_pct ? fmt::format("{:.1f} %", *t.loss_pct) : std::string("-"), clock);
 }
 
 std::string render_vehicle(const Snapshot& snap) {
@@ -168,6 +69,23 @@ std::string render_vehicle(const Snapshot& snap) {
     }
     if (!snap.environment.value && !snap.battery.value && !snap.leak.value) {
         out += "sensing     no readings (tritonz-sensing not running?)\n";
+    }
+    out += render_tether(snap.tether);
+    // Shown only where a gateway runs: a vehicle without the handheld is not missing anything.
+    if (const auto& k = snap.link.value) {
+        const float age_ms = k->last_frame_age_ms();
+        out += fmt::format("handheld    {}{}  loss {:.0f} %  rssi {} dBm  crc errors {}  frames {}  last frame {}\n",
+                           stale_mark(snap.link), k->connected() ? "connected" : "NOT HEARD", k->loss_pct(), k->rssi_dbm(),
+                           k->crc_errors(), k->frames_received(),
+                           age_ms < 0 ? std::string("never") : fmt::format("{:.1f} s ago", age_ms / 1000.0));
+    }
+    // Shown only where a camera runs.
+    if (const auto& v = snap.video.value) {
+        out += fmt::format("video       {}{} {}x{} at {:.0f} fps  quality {}  level {}/{}{}  {:.0f} of {:.0f} kB/s  encode {:.1f} ms\n",
+                           stale_mark(snap.video), v->backend().to_string(), v->width(), v->height(), v->fps(),
+                           v->jpeg_quality(), v->level(), std::max(1, v->levels() - 1),
+                           v->level() > 0 ? " (" + v->reason().to_string() + ")" : std::string(), v->sent_bytes_per_s() / 1e3,
+                           v->budget_bytes_per_s() / 1e3, v->encode_ms());
     }
     return out;
 }
@@ -236,38 +154,6 @@ std::string render_text(const Context& ctx, const Snapshot& snap) {
     return out;
 }
 
-std::string age_json(const std::optional<Duration>& age) {
-    return age ? fmt::format("{:.3f}", to_seconds(*age)) : "null";
-}
-
-std::string render_json(const Context& ctx, const Snapshot& snap) {
-    std::string out = fmt::format("{{\"vehicle\":\"{}\",\"domain\":{}", codec_detail::json_escape(ctx.dds.vehicle), ctx.dds.domain);
-    out += ",\"propulsion\":" + (snap.status ? to_json(*snap.status) : std::string("null"));
-    out += ",\"propulsion_age_s\":" + age_json(snap.status_age);
-    out += std::string(",\"propulsion_stale\":") + (snap.status_stale() ? "true" : "false");
-    out += ",\"thrusters\":" + (snap.outputs ? to_json(*snap.outputs) : std::string("null"));
-    out += ",\"thrusters_age_s\":" + age_json(snap.outputs_age);
-    out += std::string(",\"thrusters_stale\":") + (snap.outputs_stale() ? "true" : "false");
-    const auto part = [&](const char* name, const auto& seen_part) {
-        out += fmt::format(",\"{}\":{},\"{}_age_s\":{},\"{}_stale\":{}", name,
-                           seen_part.value ? to_json(*seen_part.value) : std::string("null"), name, age_json(seen_part.age),
-                           name, seen_part.stale() ? "true" : "false");
-    };
-    part("gripper", snap.gripper);
-    part("environment", snap.environment);
-    part("battery", snap.battery);
-    part("leak", snap.leak);
-    out += ",\"health\":[";
-    bool first = true;
-    for (const auto& [name, row] : snap.health) {
-        out += (first ? "" : ",") + fmt::format("{{\"service\":\"{}\",\"lost\":{},\"processes\":{},\"sample\":{}}}",
-                                                codec_detail::json_escape(name), row.lost ? "true" : "false",
-                                                row.processes, to_json(row.health));
-        first = false;
-    }
-    return out + "]}";
-}
-
 }  // namespace
 
 void add_status(CLI::App& app, Context& ctx) {
@@ -286,9 +172,12 @@ void add_status(CLI::App& app, Context& ctx) {
         VehicleViews vehicle(p);
         HealthBoard health(p);
         if (*once) {
+            // 1.5 s for discovery; then up to 1.5 s more for 1 Hz topics whose writer matched late.
             ctx.shutdown->wait_for(std::chrono::milliseconds(1500));
+            for (int i = 0; i < 15 && vehicle.pending() && !ctx.shutdown->wait_for(std::chrono::milliseconds(100)); ++i) {
+            }
             const auto snap = take(view, vehicle, health);
-            std::cout << (*json ? render_json(ctx, snap) + "\n" : render_text(ctx, snap));
+            std::cout << (*json ? render_json(ctx.dds.vehicle, ctx.dds.domain, snap) + "\n" : render_text(ctx, snap));
             if (!snap.status) {
                 ctx.exit_code = 1;
             }

@@ -1,6 +1,5 @@
 // tritonz teleop: fly the vehicle from the terminal keyboard at 20 Hz, with a live status line.
 #include <poll.h>
-#include <termios.h>
 #include <unistd.h>
 
 #include <iostream>
@@ -9,32 +8,12 @@
 
 #include "context.hpp"
 #include "tritonz/runtime/pilot_client.hpp"
+#include "raw_terminal.hpp"
 #include "teleop_keys.hpp"
 
 namespace tritonz::cli {
 
 namespace {
-
-// Raw, unechoed keys for the session; the terminal is restored however teleop ends.
-class RawTerminal {
-public:
-    RawTerminal() {
-        if (!isatty(STDIN_FILENO) || tcgetattr(STDIN_FILENO, &saved_) != 0) {
-            throw std::runtime_error("teleop needs an interactive terminal on standard input");
-        }
-        termios raw = saved_;
-        raw.c_lflag &= static_cast<tcflag_t>(~(ICANON | ECHO));  // ISIG stays: Ctrl-C still stops us cleanly
-        raw.c_cc[VMIN] = 0;
-        raw.c_cc[VTIME] = 0;
-        tcsetattr(STDIN_FILENO, TCSANOW, &raw);
-    }
-    ~RawTerminal() { tcsetattr(STDIN_FILENO, TCSANOW, &saved_); }
-    RawTerminal(const RawTerminal&) = delete;
-    RawTerminal& operator=(const RawTerminal&) = delete;
-
-private:
-    termios saved_{};
-};
 
 // The arming thread's answer, shown by the screen loop.
 class Note {
@@ -58,7 +37,7 @@ int run_teleop(Context& ctx, std::uint32_t strength) {
     PilotClient pilot(p, msg::PILOT_SOURCE_TOPSIDE, "tritonz-teleop", strength);
     GripperClient gripper(p, msg::PILOT_SOURCE_TOPSIDE, strength);
     GripperKey last_grip = GripperKey::Released;
-    RawTerminal terminal;
+    RawTerminal terminal("teleop");
     SteadyClock clock;
     TeleopKeys keys;
     std::cout << "tritonz teleop, vehicle '" << ctx.dds.vehicle << "' (strength " << strength << ")\n"

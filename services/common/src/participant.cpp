@@ -10,7 +10,11 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/flowcontrol/FlowControllerDescriptor.hpp>
+#include <fastrtps/utils/IPLocator.h>
 #include <tinyxml2.h>
+
+#include <arpa/inet.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -31,6 +35,10 @@
 namespace tritonz {
 
 using namespace eprosima::fastdds::dds;
+
+namespace {
+constexpr const char* kVideoFlowController = "tritonz_video";
+}
 
 std::string_view profile_stem(QosClass c) {
     switch (c) {
@@ -62,12 +70,45 @@ private:
     std::vector<std::string>* out_;
 };
 
+// Unicast discovery to `peers`, on top of what the profile announces to. A profile without its
+// own list keeps Fast DDS's default (multicast) and gains this host's loopback, since an explicit
+// list replaces the default one.
+void add_initial_peers(DomainParticipantQos& pqos, const std::vector<std::string>& peers) {
+    if (peers.empty()) return;
+    auto& list = pqos.wire_protocol().builtin.initialPeersList;
+    auto add = [&list](const std::string& address) {
+        in_addr parsed{};
+        if (::inet_pton(AF_INET, address.c_str(), &parsed) != 1) {
+            throw DdsError("TRITONZ_PEERS: '" + address + "' is not an IPv4 address (give addresses, comma-separated)");
+        }
+        eprosima::fastrtps::rtps::Locator_t locator;  // UDPv4, port 0: Fast DDS fills in the domain's ports
+        eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, address);
+        list.push_back(locator);
+    };
+    if (list.empty()) {
+        add("239.255.0.1");
+        add("127.0.0.1");
+    }
+    for (const auto& host : peers) add(host);
+}
+
 std::mutex g_profiles_mutex;
 std::set<std::string> g_loaded_profiles;
 
 }  // namespace
 
-std::string default_profiles_file() { return std::string(TRITONZ_DEPLOY_DIR) + "/profiles/lan.xml"; }
+std::string default_profiles_file() { return resolve_profiles_file("lan"); }
+
+std::string resolve_profiles_file(const std::string& name_or_path) {
+    if (name_or_path.find('/') != std::string::npos || name_or_path.ends_with(".xml")) {
+        return name_or_path;
+    }
+    const std::string shipped = std::string(TRITONZ_DEPLOY_DIR) + "/profiles/" + name_or_path + ".xml";
+    if (!std::filesystem::exists(shipped)) {
+        throw DdsError("unknown QoS profile '" + name_or_path + "': use lan, tether or the path of an XML file");
+    }
+    return shipped;
+}
 
 void dds_log_errors_only() { Log::SetVerbosity(Log::Error); }
 
@@ -86,6 +127,18 @@ DdsOptions DdsOptions::from_environment() {
     }
     if (const char* p = std::getenv("FASTDDS_DEFAULT_PROFILES_FILE"); p != nullptr && *p != '\0') {
         o.profiles_file = p;
+    }
+    if (const char* p = std::getenv("TRITONZ_PROFILE"); p != nullptr && *p != '\0') {
+        o.profiles_file = p;
+    }
+    if (const char* p = std::getenv("TRITONZ_PEERS"); p != nullptr) {
+        std::string_view rest(p);
+        while (!rest.empty()) {
+            const auto comma = rest.find(',');
+            const std::string_view host = rest.substr(0, comma);
+            if (!host.empty()) o.peers.emplace_back(host);
+            rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
+        }
     }
     return o;
 }
@@ -163,9 +216,8 @@ struct ParticipantCore::Impl {
 
 ParticipantCore::ParticipantCore(DdsOptions opts, DomainParticipantListener* listener)
     : options(std::move(opts)), impl_(std::make_unique<Impl>()) {
-    if (options.profiles_file.empty()) {
-        options.profiles_file = default_profiles_file();
-    }
+    options.profiles_file =
+        options.profiles_file.empty() ? default_profiles_file() : resolve_profiles_file(options.profiles_file);
     if (options.domain < 0 || options.domain > 232) {
         throw DdsError("domain id must be from 0 to 232, got " + std::to_string(options.domain));
     }
@@ -180,8 +232,18 @@ ParticipantCore::ParticipantCore(DdsOptions opts, DomainParticipantListener* lis
     if (!options.shared_memory) {
         udp_only(pqos);
     }
+    add_initial_peers(pqos, options.peers);
     if (options.rtps_guard) {
         guard_transports(pqos);
+    }
+    if (options.video_budget_bytes_per_s > 0) {
+        // Ten slices a second: a frame waits at most 100 ms for its share, and the budget is
+        // never spent in one burst that would fill the tether's queue ahead of commands.
+        auto controller = std::make_shared<eprosima::fastdds::rtps::FlowControllerDescriptor>();
+        controller->name = kVideoFlowController;
+        controller->max_bytes_per_period = static_cast<std::int32_t>(std::max<std::uint32_t>(options.video_budget_bytes_per_s / 10, 1));
+        controller->period_ms = 100;
+        pqos.flow_controllers().push_back(controller);
     }
     pqos.name(options.participant_name);
     participant = factory->create_participant(static_cast<DomainId_t>(options.domain), pqos, listener,
@@ -219,6 +281,9 @@ DataWriter* ParticipantCore::create_writer(std::string_view topic_name, TopicDat
     }
     if (options_.ownership_strength) {
         wqos.ownership_strength().value = *options_.ownership_strength;
+    }
+    if (qos == QosClass::Video && options.video_budget_bytes_per_s > 0) {
+        wqos.publish_mode().flow_controller_name = kVideoFlowController;
     }
     DataWriter* writer = impl_->publisher->create_datawriter(topic, wqos);
     if (writer == nullptr) {

@@ -205,9 +205,7 @@ RequestResult PilotClient::request(msg::ArmAction action, msg::VehicleMode mode,
     return {Outcome::Refused, "refused: " + (reason.empty() ? std::string("propulsion gave no reason") : reason)};
 }
 
-}  // namespace tritonz
-
-namespace tritonz {
+// ---- GripperClient ----
 
 GripperClient::GripperClient(Participant& p, msg::PilotSource source, std::optional<std::uint32_t> strength)
     : source_(source),

@@ -63,15 +63,21 @@ bool SysfsPwmChip::set_pulse_signal_safe(int channel, std::uint16_t us) const no
     for (int i = 0; i < n; ++i) {
         text[i] = digits[n - 1 - i];
     }
+    const int fd = duty_fd(channel);
+    if (fd < 0) return false;
+    // sysfs takes the value at offset 0; in a test's plain file, ftruncate drops a longer old
+    // value's tail (on sysfs it is a no-op or fails harmlessly). Writing before truncating means
+    // a process killed in between never leaves the file empty.
+    const bool ok = ::lseek(fd, 0, SEEK_SET) == 0 && ::write(fd, text, static_cast<std::size_t>(n)) == n;
+    (void)::ftruncate(fd, n);
+    return ok;
+}
+
+int SysfsPwmChip::duty_fd(int channel) const noexcept {
     for (const auto& [c, fd] : duty_fds_) {
-        if (c != channel) continue;
-        // sysfs takes the value at offset 0; in a test's plain file, ftruncate drops a longer
-        // old value's tail (on sysfs it is a no-op or fails harmlessly).
-        const bool ok = ::lseek(fd, 0, SEEK_SET) == 0 && ::write(fd, text, static_cast<std::size_t>(n)) == n;
-        (void)::ftruncate(fd, n);
-        return ok;
+        if (c == channel) return fd;
     }
-    return false;
+    return -1;
 }
 
 std::string SysfsPwmChip::duty_cycle_path(int channel) const {
@@ -79,6 +85,15 @@ std::string SysfsPwmChip::duty_cycle_path(int channel) const {
 }
 
 void SysfsPwmChip::set_pulse_us(int channel, std::uint16_t us) const {
+    // Once the channel is open, every tick reuses its descriptor: no open/close 300 times a
+    // second, and no O_TRUNC that a kill could leave as an empty file.
+    if (duty_fd(channel) >= 0) {
+        if (!set_pulse_signal_safe(channel, us)) {
+            throw HardwareError("cannot write " + std::to_string(us) + " us to " + duty_cycle_path(channel) + ": " +
+                                std::strerror(errno));
+        }
+        return;
+    }
     put(duty_cycle_path(channel), std::to_string(static_cast<long>(us) * 1000));
 }
 

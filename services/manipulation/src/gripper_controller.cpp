@@ -25,19 +25,19 @@ GripperParams load_gripper_params(const ConfigSection& root) {
 
 GripperController::GripperController(GripperParams params, std::optional<std::uint16_t> resume_pulse_us)
     : params_(params) {
-    const double start = resume_pulse_us ? position_for(*resume_pulse_us) : params_.start_position;
+    const double start = resume_pulse_us ? params_.position_for(*resume_pulse_us) : params_.start_position;
     status_.commanded = status_.target = status_.position = start;
-    status_.pulse_us = pulse_for(start);
-    status_.at_end_stop = start <= params_.end_tolerance || start >= 1.0 - params_.end_tolerance;
+    status_.pulse_us = params_.pulse_for(start);
+    status_.at_end_stop = params_.at_end_stop(start);
 }
 
-std::uint16_t GripperController::pulse_for(double position) const {
+std::uint16_t GripperParams::pulse_for(double position) const {
     const double p = std::clamp(position, 0.0, 1.0);
-    return static_cast<std::uint16_t>(std::lround(params_.closed_us + p * (params_.open_us - params_.closed_us)));
+    return static_cast<std::uint16_t>(std::lround(closed_us + p * (open_us - closed_us)));
 }
 
-double GripperController::position_for(std::uint16_t pulse_us) const {
-    return std::clamp((pulse_us - static_cast<double>(params_.closed_us)) / (params_.open_us - static_cast<double>(params_.closed_us)), 0.0, 1.0);
+double GripperParams::position_for(std::uint16_t pulse_us) const {
+    return std::clamp((pulse_us - static_cast<double>(closed_us)) / (open_us - static_cast<double>(closed_us)), 0.0, 1.0);
 }
 
 bool GripperController::on_command(const GripperCommandIn& c, TimePoint now) {
@@ -104,10 +104,10 @@ const GripperStatus& GripperController::update(TimePoint now) {
     }
     status_.moving = std::abs(next - status_.commanded) > 1e-9;
     status_.commanded = std::clamp(next, 0.0, 1.0);
-    status_.pulse_us = pulse_for(status_.commanded);
+    status_.pulse_us = params_.pulse_for(status_.commanded);
     status_.position = measured_ ? *measured_ : status_.commanded;
     status_.stalled = press_start_ && now - press_start_->first >= params_.stall_time;
-    status_.at_end_stop = status_.position <= params_.end_tolerance || status_.position >= 1.0 - params_.end_tolerance;
+    status_.at_end_stop = params_.at_end_stop(status_.position);
     return status_;
 }
 

@@ -15,7 +15,7 @@ public:
     };
     static void add_options(CLI::App& app, Options& o) {
         app.add_option("--backend", o.backend, "override the config's servo backend")
-            ->check(CLI::IsMember({"sim", "pca9685", "sysfs-pwm"}));
+            ->check(CLI::IsMember({"sim", "pca9685", "sysfs-pwm", "mcu"}));
     }
 
     ManipulationService(ServiceEnv& env, const Options& o)
@@ -24,8 +24,7 @@ public:
         if (!o.backend.empty()) {
             servo.backend = o.backend;
         }
-        GripperController probe(params_);
-        stack_ = make_servo(servo, probe.pulse_for(params_.start_position));
+        stack_ = make_servo(servo, params_.pulse_for(params_.start_position));
         const auto resume = stack_.output->resume_pulse();
         controller_.emplace(params_, resume);
         if (resume) {

@@ -1,5 +1,8 @@
 #include "tritonz/manipulation/servo_output.hpp"
 
+#include "tritonz/common/serial_protocol.hpp"
+#include "tritonz/hardware/serial_port.hpp"
+
 namespace tritonz::manipulation {
 
 namespace {
@@ -43,11 +46,35 @@ private:
     int channel_;
 };
 
+// The board keeps a servo's last pulse by itself (the grip), so a frame per change is enough.
+class McuServo final : public ServoOutput {
+public:
+    McuServo(const std::string& device, int baud, int channel, std::uint16_t start_us)
+        : port_(device, baud), channel_(static_cast<std::uint8_t>(channel)) {
+        port_.write_all(std::vector<std::uint8_t>{0});  // ends any half frame the board holds
+        write(start_us);
+    }
+    void write(std::uint16_t us) override {
+        try {
+            port_.write_all(serial::encode_frame(serial::to_frame(serial::ServoMsg{channel_, us}, ++seq_)));
+        } catch (const hardware::DeviceGone& e) {
+            throw hardware::HardwareError(std::string("I/O board: ") + e.what());
+        }
+    }
+    std::optional<std::uint16_t> resume_pulse() const override { return std::nullopt; }
+    std::string name() const override { return "mcu"; }
+
+private:
+    hardware::SerialPort port_;
+    std::uint8_t channel_;
+    std::uint16_t seq_ = 0;
+};
+
 }  // namespace
 
 ServoConfig load_servo_config(const ConfigSection& root) {
     ServoConfig c;
-    c.backend = root.choice("backend", c.backend, {"sim", "pca9685", "sysfs-pwm"});
+    c.backend = root.choice("backend", c.backend, {"sim", "pca9685", "sysfs-pwm", "mcu"});
     const auto pca = root.section("pca9685");
     c.i2c_device = pca.text("device", c.i2c_device);
     c.i2c_address = static_cast<std::uint8_t>(pca.integer("address", c.i2c_address, 0x03, 0x77));
@@ -55,6 +82,10 @@ ServoConfig load_servo_config(const ConfigSection& root) {
     const auto sysfs = root.section("sysfs_pwm");
     c.pwm_chip = sysfs.text("chip", c.pwm_chip);
     c.pwm_channel = static_cast<int>(sysfs.integer("channel", c.pwm_channel, 0, 63));
+    const auto mcu = root.section("mcu");
+    c.mcu_device = mcu.text("device", c.mcu_device);
+    c.mcu_baud = static_cast<int>(mcu.integer("baud", c.mcu_baud, 9600, 921600));
+    c.mcu_channel = static_cast<int>(mcu.integer("channel", c.mcu_channel, 0, 15));
     return c;
 }
 
@@ -69,6 +100,8 @@ ServoStack make_servo(const ServoConfig& config, std::uint16_t start_us) {
         s.output = make_pca9685_servo(*s.bus, config.i2c_address, config.pca9685_channel, start_us);
     } else if (config.backend == "sysfs-pwm") {
         s.output = std::make_unique<SysfsServo>(config.pwm_chip, config.pwm_channel, start_us);
+    } else if (config.backend == "mcu") {
+        s.output = std::make_unique<McuServo>(config.mcu_device, config.mcu_baud, config.mcu_channel, start_us);
     } else {
         s.output = std::make_unique<SimServo>();
     }

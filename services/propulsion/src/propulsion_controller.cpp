@@ -240,10 +240,9 @@ Outputs PropulsionController::update(TimePoint now) {
     Eigen::VectorXd target = Eigen::VectorXd::Zero(efforts_.size());
     status_.saturated = false;
     status_.unachievable_requested = false;
-    if (status_.armed && surfacing) {
+    if (surfacing) {
         target = allocator_.allocate(Eigen::Vector4d(0, 0, -surface_heave_, 0)).efforts;
-    } else if (status_.armed && !pilot_lost_ && !output_fault_ && last_input_ && !needs_centre_ &&
-               !(safety_.action == SafetyAction::Surface && !surface_overridden_)) {
+    } else if (status_.armed && !pilot_lost_ && !output_fault_ && last_input_ && !needs_centre_) {
         const auto& c = *last_input_;
         const double gain = limiting ? std::min(c.gain, limit_gain_) : c.gain;
         const Allocation a = allocator_.allocate(Eigen::Vector4d(c.surge, c.sway, c.heave, c.yaw) * gain);

@@ -1,5 +1,7 @@
 #include "tritonz/propulsion/pwm_output.hpp"
 
+#include "tritonz/propulsion/mcu_output.hpp"
+
 namespace tritonz::propulsion {
 
 namespace {
@@ -42,12 +44,13 @@ void SysfsPwmOutput::write(const std::vector<std::uint16_t>& pulse_us) {
 
 OutputConfig load_output_config(const ConfigSection& root) {
     OutputConfig c;
-    c.backend = root.choice("backend", "sim", {"sim", "pca9685", "sysfs-pwm"});
+    c.backend = root.choice("backend", "sim", {"sim", "pca9685", "sysfs-pwm", "mcu"});
     const auto pca = root.section("pca9685");
     c.i2c_device = pca.text("device", c.i2c_device);
     c.i2c_address = static_cast<std::uint8_t>(pca.integer("address", 0x40, 0x03, 0x77));
     const auto sysfs = root.section("sysfs_pwm");
     c.pwm_chip = sysfs.text("chip", c.pwm_chip);
+    c.mcu = load_mcu_config(root);
     return c;
 }
 
@@ -58,6 +61,8 @@ OutputStack make_output(const OutputConfig& config, const std::vector<ThrusterCh
         s.output = std::make_unique<Pca9685Output>(*s.bus, config.i2c_address, channels, 50.0, range.neutral_us);
     } else if (config.backend == "sysfs-pwm") {
         s.output = std::make_unique<SysfsPwmOutput>(config.pwm_chip, channels, range.neutral_us);
+    } else if (config.backend == "mcu") {
+        s.output = std::make_unique<McuOutput>(config.mcu, channels, range);
     } else {
         s.output = std::make_unique<SimPwmOutput>();
     }

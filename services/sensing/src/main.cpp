@@ -13,7 +13,7 @@ public:
         std::string backend;
     };
     static void add_options(CLI::App& app, Options& o) {
-        app.add_option("--backend", o.backend, "override the config's sensor backend")->check(CLI::IsMember({"sim", "linux"}));
+        app.add_option("--backend", o.backend, "override the config's sensor backend")->check(CLI::IsMember({"sim", "linux", "mcu"}));
     }
 
     SensingService(ServiceEnv& env, const Options& o)
@@ -25,7 +25,7 @@ public:
         if (!o.backend.empty()) {
             c.backend = o.backend;
         }
-        backend_ = make_backend(c);
+        backend_ = make_backend(c, env.clock());
         node_.emplace(env.participant(), monitors_, *backend_, dynamic_cast<SimSensorBackend*>(backend_.get()), env.clock());
         spdlog::info("backend {}", backend_->name());
     }

@@ -12,6 +12,7 @@ SensingNode::SensingNode(Participant& participant, SensingMonitors& monitors, Se
                          SimSensorBackend* sim, Clock& clock)
     : m_(monitors),
       backend_(backend),
+      sim_(sim),
       clock_(clock),
       health_(participant, "sensing"),
       environment_writer_(participant.make_writer(topics::sensing_environment)),
@@ -19,10 +20,9 @@ SensingNode::SensingNode(Participant& participant, SensingMonitors& monitors, Se
       leak_writer_(participant.make_writer(topics::sensing_leak)) {
     leak_msg_.location(m_.leak_location);
     health_.yield_to_older(participant, "two sensing services would publish two readings of one sensor");
-    if (sim != nullptr) {
-        sim_reader_ = participant.make_reader(topics::sim_sensors, [sim, this](const msg::SimSensors& s) {
-            sim->feed({s.battery_v(), s.battery_current_a(), s.hull_temperature_c(), s.hull_humidity_pct(), s.leak_probe_wet()},
-                      clock_.now());
+    if (sim_ != nullptr) {
+        sim_reader_ = participant.make_reader(topics::sim_sensors, [this](const msg::SimSensors& s) {
+            sim_->feed({s.battery_v(), s.battery_current_a(), s.hull_temperature_c(), s.hull_humidity_pct(), s.leak_probe_wet()});
         });
     }
 }
@@ -51,7 +51,6 @@ void SensingNode::publish_leak(bool force) {
 
 void SensingNode::run(const ShutdownSignal& shutdown) {
     health_.set(msg::HEALTH_OK, "backend " + backend_.name());
-    auto* sim = dynamic_cast<SimSensorBackend*>(&backend_);
     Ticker ticker(clock_, kTick);
     long tick = 0;
     bool degraded = false;
@@ -66,9 +65,6 @@ void SensingNode::run(const ShutdownSignal& shutdown) {
             throw std::runtime_error(*reason);
         }
         const TimePoint now = clock_.now();
-        if (sim != nullptr) {
-            sim->set_now(now);
-        }
         log(m_.leak.on_probe(backend_.read_leak_probe(), now));
         if (m_.environment.due(now)) {
             log(m_.environment.on_read(backend_.read_environment(), now));

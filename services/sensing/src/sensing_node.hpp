@@ -32,6 +32,7 @@ private:
     // State first.
     SensingMonitors& m_;
     SensorBackend& backend_;
+    SimSensorBackend* sim_;  // the same backend when it is the simulator's: fed from sim/sensors
     Clock& clock_;
     msg::Environment environment_msg_;
     msg::Battery battery_msg_;

@@ -1,5 +1,7 @@
 #include "tritonz/sensing/sensor_backend.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <fmt/format.h>
 
 #include "tritonz/hardware/hardware_error.hpp"
@@ -51,20 +53,15 @@ Raw<bool> LinuxSensorBackend::read_leak_probe() {
     }
 }
 
-void SimSensorBackend::feed(const Sample& s, TimePoint now) {
+void SimSensorBackend::feed(const Sample& s) {
     std::lock_guard lock(mutex_);
     last_ = s;
-    last_at_ = now;
-}
-
-void SimSensorBackend::set_now(TimePoint now) {
-    std::lock_guard lock(mutex_);
-    now_ = now;
+    last_at_ = clock_.now();
 }
 
 std::optional<SimSensorBackend::Sample> SimSensorBackend::fresh() const {
     std::lock_guard lock(mutex_);
-    if (!last_ || now_ - last_at_ > stale_after_) {
+    if (!last_ || clock_.now() - last_at_ > stale_after_) {
         return std::nullopt;
     }
     return last_;
@@ -94,9 +91,109 @@ Raw<bool> SimSensorBackend::read_leak_probe() {
     return {s->leak_probe_wet, {}};
 }
 
+McuSensorBackend::McuSensorBackend(const McuSensorConfig& c, const Clock& clock)
+    : config_(c), clock_(clock), port_(c.device, c.baud), thread_([this] { loop(); }) {}
+
+McuSensorBackend::~McuSensorBackend() {
+    stop_ = true;
+    thread_.join();
+}
+
+void McuSensorBackend::loop() {
+    TimePoint next_heartbeat{0};
+    std::optional<TimePoint> board_heard;
+    bool board_silent = false;
+    const auto on_frame = [&](const serial::Frame& f) {
+        if (serial::parse_as<serial::HeartbeatMsg>(f)) {
+            board_heard = clock_.now();
+            if (board_silent) {
+                spdlog::info("I/O board heartbeat back on {}", config_.device);
+                board_silent = false;
+            }
+            return;
+        }
+        if (const auto m = serial::parse_as<serial::SensorsMsg>(f)) {
+            std::lock_guard lock(mutex_);
+            last_ = m;
+            last_at_ = clock_.now();
+        }
+    };
+    const auto on_event = [this](hardware::FramedPort::Event e, const std::string& detail) {
+        std::lock_guard lock(mutex_);
+        port_problem_ = e == hardware::FramedPort::Event::Lost ? detail : "";
+    };
+    while (!stop_) {
+        port_.poll(std::chrono::milliseconds(50), on_frame, on_event);
+        const TimePoint now = clock_.now();
+        // The board beats at 10 Hz: a second without one is a hung or unplugged board, said once.
+        if (board_heard && !board_silent && now - *board_heard > std::chrono::seconds(1)) {
+            spdlog::warn("I/O board on {} silent for 1 s (no heartbeat); its readings go invalid after {:.0f} s",
+                         config_.device, to_seconds(config_.stale_after));
+            board_silent = true;
+        }
+        if (port_.is_open() && now >= next_heartbeat) {
+            port_.send(static_cast<std::uint8_t>(serial::MessageType::Heartbeat),
+                       serial::HeartbeatMsg{static_cast<std::uint32_t>(now.count() / 1000000), 0}.payload());
+            next_heartbeat = now + std::chrono::milliseconds(500);
+        }
+    }
+}
+
+std::optional<serial::SensorsMsg> McuSensorBackend::fresh(std::string& why) const {
+    std::lock_guard lock(mutex_);
+    if (!port_problem_.empty()) {
+        why = "I/O board unavailable: " + port_problem_;
+        return std::nullopt;
+    }
+    if (!last_ || clock_.now() - last_at_ > config_.stale_after) {
+        why = "no Sensors frame from the I/O board on " + config_.device + " within " +
+              std::to_string(static_cast<int>(to_seconds(config_.stale_after))) + " s";
+        return std::nullopt;
+    }
+    return last_;
+}
+
+namespace {
+// A reading from the latest frame: missing when the frame is, invalid when the board says so.
+template <class T, class Make>
+Raw<T> board_reading(const std::optional<serial::SensorsMsg>& m, const std::string& why, std::uint8_t valid_bit,
+                     const char* invalid, Make make) {
+    if (!m) {
+        return {std::nullopt, why};
+    }
+    if ((m->valid & valid_bit) == 0) {
+        return {std::nullopt, invalid};
+    }
+    return {make(*m), {}};
+}
+}  // namespace
+
+Raw<EnvironmentValue> McuSensorBackend::read_environment() {
+    std::string why;
+    const auto m = fresh(why);
+    return board_reading<EnvironmentValue>(m, why, 1, "the I/O board's DHT11 read failed", [](const serial::SensorsMsg& s) {
+        return EnvironmentValue{s.temperature_dc / 10.0, s.humidity_dpct / 10.0};
+    });
+}
+
+Raw<BatteryValue> McuSensorBackend::read_battery() {
+    std::string why;
+    const auto m = fresh(why);
+    return board_reading<BatteryValue>(m, why, 2, "the I/O board's battery reading is not valid", [](const serial::SensorsMsg& s) {
+        return BatteryValue{s.battery_mv / 1000.0, s.current_ma / 1000.0};
+    });
+}
+
+Raw<bool> McuSensorBackend::read_leak_probe() {
+    std::string why;
+    const auto m = fresh(why);
+    return board_reading<bool>(m, why, 4, "the I/O board could not read the leak probe",
+                               [](const serial::SensorsMsg& s) { return s.leak_wet != 0; });
+}
+
 BackendConfig load_backend_config(const ConfigSection& root) {
     BackendConfig c;
-    c.backend = root.choice("backend", c.backend, {"sim", "linux"});
+    c.backend = root.choice("backend", c.backend, {"sim", "linux", "mcu"});
     auto& l = c.hw;
     const auto gpio = root.section("gpio");
     l.gpio_chip = gpio.text("chip", l.gpio_chip);
@@ -112,14 +209,21 @@ BackendConfig load_backend_config(const ConfigSection& root) {
     l.adc.divider_ratio = adc.number("divider_ratio", l.adc.divider_ratio, 1.0, 100.0);
     l.adc.shunt_ohm = adc.number("shunt_ohm", l.adc.shunt_ohm, 1e-5, 10.0);
     l.adc.amplifier_gain = adc.number("amplifier_gain", l.adc.amplifier_gain, 1.0, 1000.0);
+    const auto mcu = root.section("mcu");
+    c.mcu.device = mcu.text("device", c.mcu.device);
+    c.mcu.baud = static_cast<int>(mcu.integer("baud", c.mcu.baud, 9600, 921600));
+    c.mcu.stale_after = from_seconds(mcu.number("stale_after_s", to_seconds(c.mcu.stale_after), 1.5, 30.0));
     return c;
 }
 
-std::unique_ptr<SensorBackend> make_backend(const BackendConfig& c) {
+std::unique_ptr<SensorBackend> make_backend(const BackendConfig& c, const Clock& clock) {
     if (c.backend == "linux") {
         return std::make_unique<LinuxSensorBackend>(c.hw);
     }
-    return std::make_unique<SimSensorBackend>();
+    if (c.backend == "mcu") {
+        return std::make_unique<McuSensorBackend>(c.mcu, clock);
+    }
+    return std::make_unique<SimSensorBackend>(clock);
 }
 
 }  // namespace tritonz::sensing

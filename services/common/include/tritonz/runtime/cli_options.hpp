@@ -30,7 +30,8 @@ inline void add_dds_options(CLI::App& app, DdsOptions& options) {
     app.add_option("--vehicle", options.vehicle, "vehicle name; entities live in partition tritonz/<vehicle> (env TRITONZ_VEHICLE)")
         ->capture_default_str();
     app.add_option("--profiles", options.profiles_file,
-                   "Fast DDS XML QoS profiles (env FASTDDS_DEFAULT_PROFILES_FILE; default: shipped LAN profile)");
+                   "QoS profiles: lan, tether, or a Fast DDS XML file (env TRITONZ_PROFILE, "
+                   "FASTDDS_DEFAULT_PROFILES_FILE; default: lan)");
 }
 
 }  // namespace tritonz

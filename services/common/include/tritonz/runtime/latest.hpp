@@ -34,6 +34,9 @@ public:
         }
         return std::chrono::duration_cast<Duration>(std::chrono::steady_clock::now() - at_);
     }
+    // A writer is matched but nothing has arrived yet: a one-shot view that prints now would
+    // call "not heard" what is merely slower (1 Hz topics) than its discovery.
+    bool pending() const { return reader_.matched_writers() > 0 && !value(); }
 
 private:
     mutable std::mutex mutex_;

@@ -255,6 +255,31 @@ template <class V> void visit_fields(V& v, Detections& m) {
     v("objects", m.objects(), Range{0, 32});
 }
 
+template <class V> void visit_fields(V& v, VideoFeedback& m) {
+    v("hdr", m.hdr());
+    v("receiver", m.receiver());
+    v("window_ms", m.window_ms());
+    v("received", m.received());
+    v("lost", m.lost());
+    v("late", m.late());
+    v("latency_p50_ms", m.latency_p50_ms());
+}
+
+template <class V> void visit_fields(V& v, VideoSetting& m) {
+    v("hdr", m.hdr());
+    v("backend", m.backend());
+    v("width", m.width());
+    v("height", m.height());
+    v("fps", m.fps());
+    v("jpeg_quality", m.jpeg_quality(), Range{1, 100});
+    v("level", m.level());
+    v("levels", m.levels());
+    v("budget_bytes_per_s", m.budget_bytes_per_s());
+    v("sent_bytes_per_s", m.sent_bytes_per_s());
+    v("encode_ms", m.encode_ms());
+    v("reason", m.reason());
+}
+
 template <class V> void visit_fields(V& v, LinkStatus& m) {
     v("hdr", m.hdr());
     v("link", m.link());

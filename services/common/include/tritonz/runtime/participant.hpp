@@ -23,6 +23,7 @@
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #include "tritonz/common/clock.hpp"
 #include "tritonz/common/shutdown.hpp"
@@ -38,21 +39,32 @@ public:
 struct DdsOptions {
     int domain = 0;
     std::string vehicle = "tritonz";
-    std::string profiles_file;  // empty: FASTDDS_DEFAULT_PROFILES_FILE, then the shipped LAN profile
+    // A shipped profile by name ("lan", "tether") or a file path; empty: the LAN profile.
+    std::string profiles_file;
+    // IPv4 addresses of hosts that discovery announcements also go to by unicast, for
+    // links that lose or block multicast: the vehicle lists the topside and the topside the vehicle.
+    std::vector<std::string> peers;
     std::string participant_name = "tritonz";
     // The RTPS guard (rtps_guard_transport.hpp) in front of the network transports, and shared
     // memory between processes of one host. Only the command benchmark turns these off: to
     // measure the guard on the UDP path a tether uses, on one machine.
     bool rtps_guard = true;
     bool shared_memory = true;
+    // Bytes per second that all of this participant's video-class writers may send together,
+    // through one Fast DDS flow controller (2.9 cannot declare one in XML). 0: no cap.
+    std::uint32_t video_budget_bytes_per_s = 0;
 
-    // Defaults overridden by TRITONZ_DOMAIN, TRITONZ_VEHICLE and FASTDDS_DEFAULT_PROFILES_FILE.
+    // Defaults overridden by TRITONZ_DOMAIN, TRITONZ_VEHICLE, TRITONZ_PEERS (comma-separated),
+    // and TRITONZ_PROFILE, else FASTDDS_DEFAULT_PROFILES_FILE.
     static DdsOptions from_environment();
     std::string partition() const { return "tritonz/" + vehicle; }
 };
 
 // Path of the profile file shipped in deploy/profiles, used when nothing else is given.
 std::string default_profiles_file();
+// "lan" or "tether": that shipped file; anything else is taken as a path. Throws DdsError for
+// a bare name that is not shipped.
+std::string resolve_profiles_file(const std::string& name_or_path);
 
 // Loads a profiles file once per process. Throws DdsError with Fast DDS's own reason on failure.
 void load_profiles(const std::string& path);

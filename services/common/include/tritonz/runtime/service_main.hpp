@@ -62,6 +62,8 @@ public:
     // config: keys nobody read are rejected here, before the process joins the data space.
     Participant& participant();
     Clock& clock() { return clock_; }
+    // Before participant(): what the participant will be made with (e.g. the video budget).
+    DdsOptions& dds() { return dds_; }
 
 private:
     std::string name_;

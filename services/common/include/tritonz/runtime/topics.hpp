@@ -47,6 +47,8 @@ struct TopicSpec {
     X(sensing_leak, "sensing/leak", Leak, State, Vehicle)                                   \
     X(video_frame, "video/frame", VideoFrame, Video, Vehicle)                               \
     X(video_detections, "video/detections", Detections, Telemetry, Vehicle)                 \
+    X(video_feedback, "video/feedback", VideoFeedback, Telemetry, Pilot)                    \
+    X(video_setting, "video/setting", VideoSetting, State, Vehicle)                         \
     X(gateway_link, "gateway/link", LinkStatus, Telemetry, Vehicle)                         \
     X(system_health, "system/health", Health, Health, Vehicle)                              \
     X(sim_ground_truth, "sim/ground_truth", VehicleState, Telemetry, Vehicle)               \

@@ -29,6 +29,7 @@ public:
 
 private:
     void put(const std::string& path, const std::string& value) const;
+    int duty_fd(int channel) const noexcept;  // -1 until the channel is open
     std::string chip_;
     std::vector<std::pair<int, int>> duty_fds_;  // (channel, fd of its duty_cycle)
 };

@@ -35,6 +35,10 @@ struct GripperParams {
     Duration stall_time = std::chrono::milliseconds(300);
     double end_tolerance = 0.02;     // within this of 0 or 1 counts as at the end stop
     double start_position = 1.0;     // where the servo is sent at start when nothing says better
+
+    std::uint16_t pulse_for(double position) const;  // clamped to the end stops
+    double position_for(std::uint16_t pulse_us) const;
+    bool at_end_stop(double position) const { return position <= end_tolerance || position >= 1.0 - end_tolerance; }
 };
 
 // Reads the `servo` and `control` parts of manipulation.yaml.
@@ -75,8 +79,6 @@ public:
 
     const GripperStatus& status() const { return status_; }
     const GripperParams& params() const { return params_; }
-    std::uint16_t pulse_for(double position) const;
-    double position_for(std::uint16_t pulse_us) const;
 
 private:
     GripperParams params_;

@@ -5,6 +5,8 @@
 //   pca9685    one channel of the PCA9685 that also drives the thrusters (pca9685.hpp: the
 //              second process joins the running chip and writes only its own channel)
 //   sysfs-pwm  a kernel PWM channel
+//   mcu        a servo output of the I/O board, as Servo frames on its serial port
+//              (gateway/PROTOCOL.md), sent whenever the pulse changes
 // Unlike a thruster, a servo is not made neutral when the process dies: the last pulse is the
 // grip, and keeping it is what holds the object. A restarted service reads the pulse back and
 // resumes from it.
@@ -37,6 +39,9 @@ struct ServoConfig {
     int pca9685_channel = 6;
     std::string pwm_chip = "/sys/class/pwm/pwmchip0";
     int pwm_channel = 1;
+    std::string mcu_device = "/dev/ttyACM0";
+    int mcu_baud = 115200;
+    int mcu_channel = 6;
 };
 ServoConfig load_servo_config(const ConfigSection& root);
 

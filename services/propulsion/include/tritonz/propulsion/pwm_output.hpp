@@ -3,6 +3,7 @@
 //   sim        the outputs exist only on propulsion/thrusters, which the simulator consumes
 //   pca9685    a PCA9685 16-channel PWM chip on Linux i2c-dev, at 50 Hz
 //   sysfs-pwm  the kernel's /sys/class/pwm interface (e.g. the Pi's hardware PWM)
+//   mcu        the I/O board on a serial port (mcu_output.hpp, gateway/PROTOCOL.md)
 // A backend that cannot reach its device throws OutputError at construction, with the reason.
 // The hardware backends start at neutral, and go back to neutral when the process dies of a
 // fatal signal (hardware/fatal_neutral.hpp).
@@ -69,11 +70,23 @@ private:
     hardware::FatalNeutral fatal_neutral_;  // neutral from the fatal-signal handler
 };
 
+// The I/O board's serial link (the mcu backend, mcu_output.hpp).
+struct McuConfig {
+    std::string device = "/dev/ttyACM0";
+    int baud = 115200;
+    // One-way ESCs with a polarity relay per motor (the paper's build) instead of bidirectional ones.
+    bool relays = false;
+    std::uint16_t one_way_min_us = 1000;  // stopped
+    std::uint16_t one_way_max_us = 2000;  // full
+};
+McuConfig load_mcu_config(const ConfigSection& root);
+
 struct OutputConfig {
     std::string backend = "sim";
     std::string i2c_device = "/dev/i2c-1";
     std::uint8_t i2c_address = 0x40;
     std::string pwm_chip = "/sys/class/pwm/pwmchip0";
+    McuConfig mcu;
 };
 
 OutputConfig load_output_config(const ConfigSection& root);

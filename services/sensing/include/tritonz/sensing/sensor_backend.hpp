@@ -3,15 +3,22 @@
 //   linux  the DHT11 and the leak probe on GPIO lines (libgpiod), the battery through an
 //          ADS1115 on i2c-dev (a divider on one input, a current shunt across two others)
 //   sim    the simulator's sim/sensors topic (the node feeds it each sample)
+//   mcu    the I/O board's Sensors frames on its serial port (gateway/PROTOCOL.md), read on a
+//          thread of its own; the port is reopened when the board comes back
 // A missing GPIO chip or I2C bus throws hardware::HardwareError at construction, naming it.
 
+#include <atomic>
 #include <memory>
 #include <mutex>
+#include <thread>
 #include <optional>
 #include <string>
 
+#include "tritonz/common/clock.hpp"
 #include "tritonz/common/config.hpp"
+#include "tritonz/common/serial_protocol.hpp"
 #include "tritonz/hardware/ads1115.hpp"
+#include "tritonz/hardware/framed_port.hpp"
 #include "tritonz/hardware/gpio.hpp"
 #include "tritonz/hardware/i2c_bus.hpp"
 #include "tritonz/sensing/monitors.hpp"
@@ -69,9 +76,10 @@ public:
         double battery_v, battery_current_a, hull_temperature_c, hull_humidity_pct;
         bool leak_probe_wet;
     };
-    explicit SimSensorBackend(Duration stale_after = std::chrono::seconds(1)) : stale_after_(stale_after) {}
-    void feed(const Sample& s, TimePoint now);
-    void set_now(TimePoint now);  // the node's clock, for staleness
+    // `clock`: the node's, which stamps each sample as it arrives and judges its age.
+    explicit SimSensorBackend(const Clock& clock, Duration stale_after = std::chrono::seconds(1))
+        : clock_(clock), stale_after_(stale_after) {}
+    void feed(const Sample& s);
     Raw<EnvironmentValue> read_environment() override;
     Raw<BatteryValue> read_battery() override;
     Raw<bool> read_leak_probe() override;
@@ -79,18 +87,49 @@ public:
 
 private:
     std::optional<Sample> fresh() const;
+    const Clock& clock_;
     Duration stale_after_;
     mutable std::mutex mutex_;
     std::optional<Sample> last_;
     TimePoint last_at_{0};
-    TimePoint now_{0};
+};
+
+struct McuSensorConfig {
+    std::string device = "/dev/ttyACM0";
+    int baud = 115200;
+    Duration stale_after = std::chrono::seconds(3);
+};
+
+class McuSensorBackend final : public SensorBackend {
+public:
+    McuSensorBackend(const McuSensorConfig& c, const Clock& clock);
+    ~McuSensorBackend() override;
+    Raw<EnvironmentValue> read_environment() override;
+    Raw<BatteryValue> read_battery() override;
+    Raw<bool> read_leak_probe() override;
+    std::string name() const override { return "mcu"; }
+
+private:
+    void loop();
+    // The latest Sensors frame if it is fresh, else the reason it is not.
+    std::optional<serial::SensorsMsg> fresh(std::string& why) const;
+    McuSensorConfig config_;
+    const Clock& clock_;
+    hardware::FramedPort port_;
+    mutable std::mutex mutex_;
+    std::optional<serial::SensorsMsg> last_;
+    TimePoint last_at_{0};
+    std::string port_problem_;
+    std::atomic<bool> stop_{false};
+    std::thread thread_;  // last: started when everything it uses exists
 };
 
 struct BackendConfig {
     std::string backend = "sim";
     LinuxSensorConfig hw;  // the linux backend's devices
+    McuSensorConfig mcu;
 };
 BackendConfig load_backend_config(const ConfigSection& root);
-std::unique_ptr<SensorBackend> make_backend(const BackendConfig& c);
+std::unique_ptr<SensorBackend> make_backend(const BackendConfig& c, const Clock& clock);
 
 }  // namespace tritonz::sensing

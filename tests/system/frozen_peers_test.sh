@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# System tier (issue 12, item 4): peers on the same host frozen (SIGSTOP) and killed (SIGKILL) in
+# the middle of traffic, repeatedly: a reader of propulsion's outputs, a weaker pilot writer, a
+# sensing process, and at last the simulator. Propulsion must keep following its pilot the whole
+# time, with no gap in its outputs as long as the pilot timeout, and must never die.
+set -uo pipefail
+BUILD=$(cd "$1" && pwd)
+SIM=$BUILD/services/simulator/tritonz-sim
+PROP=$BUILD/services/propulsion/tritonz-propulsion
+SENS=$BUILD/services/sensing/tritonz-sensing
+CLI=$BUILD/tools/tritonz
+export TRITONZ_VEHICLE=frozen$$
+source "$(dirname "$0")/lib.sh"
+run_with_private_shm "$@"
+
+"$SIM" > "$TMP/sim.log" 2>&1 &
+sim_pid=$!
+pids+=($sim_pid)
+"$PROP" > "$TMP/prop.log" 2>&1 &
+prop_pid=$!
+pids+=($prop_pid)
+"$CLI" topic pub pilot/command '{gain: 1, source: TOPSIDE}' --rate 20 --strength 40 --quiet &
+centred=$!
+pids+=($centred)
+check "armed" arm_when_ready
+kill $centred
+"$CLI" topic pub pilot/command '{surge: 0.5, gain: 1, source: TOPSIDE}' --rate 20 --strength 40 --quiet &
+pids+=($!)
+"$CLI" topic echo propulsion/thrusters --json --max-rate 20 > "$TMP/thrusters.json" 2>&1 &
+pids+=($!)
+# The rounds start once propulsion follows the surge: on a loaded machine the new pilot writer
+# and the echo take a varying time to match, and those first samples say nothing about peers.
+for _ in $(seq 100); do grep -q '"name":"h_port","effort":0.5,' "$TMP/thrusters.json" && break; sleep 0.1; done
+skip=$(( $(wc -l < "$TMP/thrusters.json") - 1 ))
+sleep 1
+rounds=5
+for i in $(seq $rounds); do
+    "$CLI" topic echo propulsion/thrusters > /dev/null 2>&1 &
+    reader=$!
+    "$CLI" topic pub pilot/command '{surge: 0.1, gain: 1, source: TEST}' --rate 50 --strength 1 --quiet > /dev/null 2>&1 &
+    writer=$!
+    "$SENS" > "$TMP/sensing$i.log" 2>&1 &
+    sensing=$!
+    sleep 1.2
+    kill -STOP $reader $writer $sensing
+    sleep 2
+    kill -9 $reader $writer $sensing
+    wait $reader $writer $sensing 2>/dev/null
+    sleep 0.5
+done
+# discovery_delay: how long a participant started now takes to receive propulsion's status (a
+# State topic: reliable, transient local), in $late.
+discovery_delay() {
+    local since=$(date +%s%N) _
+    late="not within 10 s"
+    for _ in $(seq 5); do
+        "$CLI" topic echo propulsion/status --json --once --timeout 2 > /dev/null 2>&1 &&
+            { late="$(( ($(date +%s%N) - since) / 1000000 )) ms"; return 0; }
+    done
+    return 1
+}
+
+# Then the simulator, a peer matched with propulsion both ways: frozen, then killed.
+kill -STOP $sim_pid
+sleep 2
+kill -9 $sim_pid
+wait $sim_pid 2>/dev/null
+sleep 1
+check "propulsion survived $rounds rounds of frozen and killed peers, and the simulator's" kill -0 $prop_pid
+tail -n +$((skip + 1)) "$TMP/thrusters.json" > "$TMP/rounds.json"
+gap=$(grep -oE '"stamp_ns":[0-9]+' "$TMP/rounds.json" | cut -d: -f2 |
+    awk 'p { d = ($1 - p) / 1e6; if (d > m) m = d } { p = $1 } END { printf "%.0f", m }')
+n=$(grep -c '"h_port"' "$TMP/rounds.json")
+driving=$(grep -c '"name":"h_port","effort":0.5,' "$TMP/rounds.json")
+check "  its outputs flowed throughout: longest gap ${gap} ms (< 500 ms, the pilot timeout)" test "${gap:-9999}" -lt 500
+others=$(grep -oE '"name":"h_port","effort":[-0-9.e]+' "$TMP/rounds.json" | grep -v '"effort":0.5$' |
+    sed 's/.*effort"://' | sort | uniq -c | awk '{ printf "%s x%s ", $2, $1 }')
+check "  and drove at the pilot's surge: $driving of $n samples (others: ${others:-none})" awk -v d="$driving" -v n="$n" 'BEGIN { exit !(n > 200 && d >= 0.97 * n) }'
+check "  nothing in propulsion's log about a lock or a dead owner" bash -c "! grep -qiE 'mutex|deadlock|owner died' '$TMP/prop.log'"
+# Known defect, measured and printed, not asserted (issue 12, item 4): after peers on the host were
+# frozen and then killed, a participant started afterwards may not discover propulsion for tens of
+# seconds (23 s and over 10 s measured here), while every endpoint matched before keeps working.
+discovery_delay
+echo "known defect: after the frozen peers' kills, a new reader got propulsion's status: $late"
+finish
