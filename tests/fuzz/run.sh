@@ -43,11 +43,12 @@ else
     grep -v '^#' "$work/fuzz.log" | tail -40
     finding=$(ls -t "$BUILD/fuzz/findings" | head -1)
     # One finding is known and open (README, "Security"): a heap overflow inside Fast DDS 2.9, strlen in
-    # ParticipantProxyData::get_persistence_guid() while a new participant's endpoints are assigned, not yet
-    # reproduced on purpose. It is reported, not failed on; any other finding fails the test. (libFuzzer stops
-    # at its first finding, so such a run fuzzes for less than its time.)
+    # ParticipantProxyData::get_persistence_guid() while a new participant's endpoints are assigned (by WLP or
+    # by EDP: both callers have been seen), not yet reproduced on purpose. It is reported, not failed on; any
+    # other finding fails the test. (libFuzzer stops at its first finding, so such a run fuzzes for less than
+    # its time.)
     if grep -qE '^    #1 .*ParticipantProxyData::get_persistence_guid' "$work/fuzz.log" &&
-       grep -qE '^    #2 .*WLP::assignRemoteEndpoints' "$work/fuzz.log"; then
+       grep -qE '^    #2 .*(WLP|EDPSimple)::assignRemoteEndpoints' "$work/fuzz.log"; then
         grep -E "^stat::number_of_executed_units" "$work/fuzz.log" || true
         echo "fuzz: $TARGET hit the known open Fast DDS finding (get_persistence_guid), see $finding; not failed on"
         exit 0
