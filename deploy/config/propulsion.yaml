@@ -2,6 +2,7 @@
 frame_file: frame.yaml
 backend: sim             # sim | pca9685 | sysfs-pwm | mcu (the I/O board on a serial port)
 rate_hz: 50              # control loop; pilot commands are also handled the moment they arrive
+nice: -5                 # the control path first on the Pi's cores (video runs at 10); needs root or CAP_SYS_NICE
 
 control:
   pilot_timeout_s: 0.5   # thrusters neutral after this long without pilot input (0.1-3)

@@ -4,18 +4,20 @@
 // capture to displayed in a headless Chromium through `tritonz web`; and the command latency of
 // the propulsion benchmark again while video fills its flow controller's byte budget (received by
 // a viewer process, and then inside the bench), against the same measurement without video in the
-// same run (before and after).
+// same run, in alternating blocks.
 #include <signal.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <optional>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "bench_support.hpp"
 #include "cdp_browser.hpp"
@@ -241,16 +243,41 @@ int run_video_bench(double seconds, int samples, const VideoBenchBinaries& bins)
         stop(video);
         return s;
     };
+    // The p99 of one block of a few seconds is set by one or two scheduler stalls on a shared
+    // machine (one run here: 190 us, then 1.4 ms with video, then 214 us without again), so blocks
+    // with and without video alternate and the ratio is of the medians of their p99s.
+    constexpr int kRounds = 3;
     double video_bytes_per_s = 0, shared_bytes_per_s = 0;
-    const Stats during = with_video(false, video_bytes_per_s);
+    std::vector<Stats> without{before}, with;
+    for (int round = 0; round < kRounds; ++round) {
+        with.push_back(with_video(false, video_bytes_per_s));
+        without.push_back(measure_commands(through, samples));
+    }
     const Stats shared = with_video(true, shared_bytes_per_s);
-    const Stats after = measure_commands(through, samples);
     stop(prop);
     std::remove(log.c_str());
     std::remove(full.c_str());
 
-    const double base_p99 = std::max(before.p99, after.p99) > 0 ? (before.p99 + after.p99) / 2 : 0;
-    const double p99_ratio = base_p99 > 0 ? during.p99 / base_p99 : 0;
+    const auto median_of = [](const std::vector<Stats>& blocks, double Stats::*field) {
+        std::vector<double> v;
+        for (const auto& b : blocks) {
+            v.push_back(b.*field);
+        }
+        std::sort(v.begin(), v.end());
+        return v.size() % 2 == 1 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
+    };
+    const auto blocks_p99 = [](const std::vector<Stats>& blocks) {
+        std::string out;
+        std::size_t lost = 0;
+        for (const auto& b : blocks) {
+            out += fmt::format(" {:.0f}", b.p99);
+            lost += b.lost;
+        }
+        return fmt::format("(p99 of each block:{}; lost {})", out, lost);
+    };
+    const double base_p99 = median_of(without, &Stats::p99);
+    const double video_p99 = median_of(with, &Stats::p99);
+    const double p99_ratio = base_p99 > 0 ? video_p99 / base_p99 : 0;
     (void)shared_bytes_per_s;
     std::cout << fmt::format("video, 640x480 at 30 fps, quality 80, sim scene, {:.0f} s on UDP loopback\n", seconds)
               << fmt::format("  capture to DDS receipt  p50 {:6.2f} ms  p99 {:6.2f} ms  max {:6.2f} ms  (target p50 < 30 ms)\n",
@@ -267,17 +294,17 @@ int run_video_bench(double seconds, int samples, const VideoBenchBinaries& bins)
         std::cout << "  browser figures: not measured: " << page.why_not << "\n";
     }
     std::cout << fmt::format("  anchors: BlueOS UDP H.264 about 128 ms; an RTSP pipeline on a Pi 4 about 34 ms\n")
-              << fmt::format("command latency through tritonz-propulsion, {} samples each (microseconds)\n", samples)
-              << fmt::format("  {:<34} p50 {:8.1f}  p99 {:8.1f}  lost {}\n", "without video (before)", before.p50, before.p99,
-                             before.lost)
-              << fmt::format("  {:<34} p50 {:8.1f}  p99 {:8.1f}  lost {}\n",
-                             fmt::format("video at its budget ({:.0f} kB/s) to a viewer", video_bytes_per_s / 1e3), during.p50,
-                             during.p99, during.lost)
-              << fmt::format("  {:<34} p50 {:8.1f}  p99 {:8.1f}  lost {}  (no target: see README)\n",
+              << fmt::format("command latency through tritonz-propulsion, blocks of {} samples, alternating (microseconds, "
+                             "medians over the blocks)\n",
+                             samples)
+              << fmt::format("  {:<34} p50 {:8.1f}  p99 {:8.1f}  {}\n", "without video", median_of(without, &Stats::p50),
+                             base_p99, blocks_p99(without))
+              << fmt::format("  {:<34} p50 {:8.1f}  p99 {:8.1f}  {}\n",
+                             fmt::format("video at its budget ({:.0f} kB/s) to a viewer", video_bytes_per_s / 1e3),
+                             median_of(with, &Stats::p50), video_p99, blocks_p99(with))
+              << fmt::format("  {:<34} p50 {:8.1f}  p99 {:8.1f}  lost {}  (one block, no target: see README)\n",
                              "  same, received in the bench", shared.p50, shared.p99, shared.lost)
-              << fmt::format("  {:<34} p50 {:8.1f}  p99 {:8.1f}  lost {}\n", "without video (after)", after.p50, after.p99,
-                             after.lost)
-              << fmt::format("  ratio p99 with video / without: {:.2f}  (target <= 2)\n", p99_ratio);
+              << fmt::format("  ratio of median p99s, with video / without: {:.2f}  (target <= 2)\n", p99_ratio);
     const bool ok = receipt.latency_ms.p50 < 30 && receipt.fps >= 29 && page.ran && page.p50_ms < 60 && p99_ratio <= 2.0;
     std::cout << (ok ? "all targets met\n" : "TARGETS MISSED\n");
     return ok ? 0 : 3;

@@ -1,8 +1,11 @@
 #include "tritonz/runtime/service_main.hpp"
 
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 
 #include "tritonz/common/fatal.hpp"
@@ -27,9 +30,28 @@ const ConfigSection& ServiceEnv::config() {
     return *config_;
 }
 
+namespace {
+
+// The config's `nice`: the control path above video on the Pi's few cores. Linux keeps the nice
+// value per thread and new threads inherit it, so it is set before the participant starts its own.
+void apply_nice(int nice) {
+    if (nice == 0) {
+        return;
+    }
+    if (setpriority(PRIO_PROCESS, 0, nice) != 0) {
+        const int err = errno;
+        spdlog::warn("cannot run at nice {}: {}{}; running at nice 0", nice, std::strerror(err),
+                     nice < 0 && err == EACCES ? " (a raised priority needs root or CAP_SYS_NICE; the systemd unit has it)"
+                                               : "");
+    }
+}
+
+}  // namespace
+
 Participant& ServiceEnv::participant() {
     if (!participant_) {
         if (config_) {
+            apply_nice(static_cast<int>(config_->integer("nice", 0, -20, 19)));
             config_->reject_unknown_keys();
         }
         dds_.participant_name = "tritonz-" + name_;

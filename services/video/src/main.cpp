@@ -1,9 +1,5 @@
 // tritonz-video: the camera as JPEG frames on video/frame, objects found on video/detections.
 #include <spdlog/spdlog.h>
-#include <sys/resource.h>
-
-#include <cerrno>
-#include <cstring>
 
 #include "tritonz/runtime/latest.hpp"
 #include "tritonz/runtime/service_main.hpp"
@@ -41,12 +37,6 @@ public:
         VideoNodeParams params;
         params.budget_bytes_per_s =
             static_cast<std::uint32_t>(config.integer("budget_bytes_per_s", 3000000, 10000, 100000000));
-        // Video is the part that may wait: at a lower priority than the control path's processes
-        // on the Pi's cores. Set before the participant exists, so its threads inherit it.
-        const int nice = static_cast<int>(config.integer("nice", 10, 0, 19));
-        if (nice > 0 && setpriority(PRIO_PROCESS, 0, nice) != 0) {
-            spdlog::warn("cannot lower the priority to nice {}: {}", nice, std::strerror(errno));
-        }
         detector_.emplace(load_detector_config(config.section("detection")));
         adapter_.emplace(make_ladder(configured, low_quality), ap);
         env.dds().video_budget_bytes_per_s = params.budget_bytes_per_s;
