@@ -11,8 +11,9 @@
 # `tritonz arm` / `tritonz disarm` processes one after another.
 #
 # usage: tether.sh BUILD --loss PCT --seconds S [--profile tether|lan] [--video] [--no-fresh]
-# --no-fresh: no fresh `tritonz arm` processes (their requests can hide the running tool's
-# answers: propulsion reports only the last request id it handled).
+# --no-fresh: no fresh `tritonz arm` processes (each must discover the vehicle over the lossy link:
+# the slow part, and the part a bounded CI run need not repeat).
+# TETHER_KEEP_LOGS=DIR: the run's logs and tables are copied to DIR.
 # Prints "tether: key=value ..." lines; the last is the summary row. Exit 0 when it ran.
 set -uo pipefail
 BUILD=$(cd "$1" && pwd); shift

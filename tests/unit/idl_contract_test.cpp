@@ -21,7 +21,7 @@ namespace {
 // Every struct and enum of the IDL, by name. A struct added to the IDL but not here fails the
 // first test; once here, it needs a visit_fields to compile.
 #define TRITONZ_IDL_STRUCTS(X)                                                                                   \
-    X(Header) X(PilotCommand) X(ArmRequest) X(ThrusterOutput) X(ThrusterOutputs) X(SafetyEvent)                  \
+    X(Header) X(PilotCommand) X(ArmRequest) X(ThrusterOutput) X(ThrusterOutputs) X(SafetyEvent) X(RequestAnswer)                  \
     X(PropulsionStatus) X(GripperCommand) X(GripperState) X(Environment) X(Battery) X(Leak) X(VehicleState)      \
     X(SimControl) X(SimSensors) X(VideoFrame) X(Detection) X(Detections) X(VideoFeedback) X(VideoSetting) X(LinkStatus) \
     X(Health)

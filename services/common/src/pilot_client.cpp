@@ -174,7 +174,16 @@ RequestResult PilotClient::request(msg::ArmAction action, msg::VehicleMode mode,
     // is a fault that no request may paper over.
     const int propulsions = std::max(1, arm_writer_.matched_readers());
     arm_writer_.publish(req);
-    const auto answered = [id](const msg::PropulsionStatus& s) { return s.last_request_id() == id; };
+    const auto answer_in = [id](const msg::PropulsionStatus& s) -> const msg::RequestAnswer* {
+        for (const auto& a : s.recent_answers()) {
+            if (a.request_id() == id) {
+                return &a;
+            }
+        }
+        return nullptr;
+    };
+    // A propulsion of an older build has no recent_answers: its last_request_id is the answer.
+    const auto answered = [&](const msg::PropulsionStatus& s) { return s.last_request_id() == id || answer_in(s); };
     if (!view_.wait_every_status(answered, propulsions, left(), shutdown)) {
         if (shutdown != nullptr && shutdown->requested()) {
             return {Outcome::Cancelled, "cancelled"};
@@ -193,15 +202,18 @@ RequestResult PilotClient::request(msg::ArmAction action, msg::VehicleMode mode,
                                        std::to_string(armed) + " armed); there must be one: stop the extra one"};
     }
     const auto s = all.empty() ? *view_.status() : all.front();
-    const bool done = action == msg::ARM_ACTION_SET_MODE ? s.mode() == mode && s.last_refusal().size() == 0
-                                                         : s.armed() == (action == msg::ARM_ACTION_ARM);
+    // The answer to this request, not the state now: another requester may have changed it since.
+    const msg::RequestAnswer* answer = answer_in(s);
+    const bool done = answer != nullptr                       ? answer->accepted()
+                      : action == msg::ARM_ACTION_SET_MODE ? s.mode() == mode && s.last_refusal().size() == 0
+                                                           : s.armed() == (action == msg::ARM_ACTION_ARM);
     if (done) {
         std::string what = action == msg::ARM_ACTION_ARM      ? "armed"
                            : action == msg::ARM_ACTION_DISARM ? "disarmed"
                                                               : "mode " + msg::enum_short_name(mode);
         return {Outcome::Accepted, what};
     }
-    const std::string reason = s.last_refusal().to_string();
+    const std::string reason = answer != nullptr ? answer->refusal().to_string() : s.last_refusal().to_string();
     return {Outcome::Refused, "refused: " + (reason.empty() ? std::string("propulsion gave no reason") : reason)};
 }
 

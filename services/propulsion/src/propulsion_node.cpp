@@ -2,6 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <optional>
+#include <string>
+
 #include "tritonz/common/enum_mirror.hpp"
 #include "tritonz/runtime/message_fields.hpp"
 
@@ -10,6 +13,7 @@ namespace tritonz::propulsion {
 namespace {
 
 constexpr Duration kStatusPeriod = std::chrono::milliseconds(100);  // status at least at 10 Hz
+constexpr std::size_t kRecentAnswers = 4;  // the IDL bound of PropulsionStatus.recent_answers
 // A propulsion that yields to an older one stays, disarmed and in error, long enough for the other
 // and for `tritonz status` to see it (health is 1 Hz), then exits.
 constexpr Duration kYieldLinger = std::chrono::seconds(2);
@@ -122,9 +126,10 @@ void PropulsionNode::on_arm(const msg::ArmRequest& req) {
     const TimePoint now = clock_.now();
     status_msg_.last_request_id(req.request_id());
     const std::string who = req.requester().to_string();
+    std::optional<std::string> refusal;
     switch (req.action()) {
         case msg::ARM_ACTION_ARM:
-            if (auto refusal = controller_.arm(now)) {
+            if ((refusal = controller_.arm(now))) {
                 spdlog::warn("arm request from '{}' refused: {}", who, *refusal);
             } else {
                 spdlog::info("armed by '{}'", who);
@@ -135,13 +140,22 @@ void PropulsionNode::on_arm(const msg::ArmRequest& req) {
             spdlog::info("disarmed by '{}'", who);
             break;
         case msg::ARM_ACTION_SET_MODE:
-            if (auto refusal = controller_.request_mode(mirror<Mode>(req.mode()))) {
+            if ((refusal = controller_.request_mode(mirror<Mode>(req.mode())))) {
                 spdlog::warn("mode request from '{}' refused: {}", who, *refusal);
             } else {
                 spdlog::info("mode {} by '{}'", msg::enum_short_name(req.mode()), who);
             }
             break;
     }
+    msg::RequestAnswer answer;
+    answer.request_id(req.request_id());
+    answer.accepted(!refusal);
+    answer.refusal(refusal.value_or(""));  // the IDL bound truncates
+    auto& answers = status_msg_.recent_answers();
+    if (answers.size() >= kRecentAnswers) {
+        answers.erase(answers.begin());
+    }
+    answers.push_back(answer);
     cycle_locked(now);
     publish_status_locked(now, true);
 }

@@ -140,6 +140,13 @@ template <class V> void visit_fields(V& v, PropulsionStatus& m) {
     v("rejected_commands", m.rejected_commands());
     v("backend", m.backend());
     v("last_event", m.last_event());
+    v("recent_answers", m.recent_answers(), Range{0, 4});
+}
+
+template <class V> void visit_fields(V& v, RequestAnswer& m) {
+    v("request_id", m.request_id());
+    v("accepted", m.accepted());
+    v("refusal", m.refusal());
 }
 
 template <class V> void visit_fields(V& v, SafetyEvent& m) {
