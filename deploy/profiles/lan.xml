@@ -118,6 +118,18 @@
         <heartbeatPeriod><sec>0</sec><nanosec>200000000</nanosec></heartbeatPeriod>
       </times>
     </data_writer>
+    <!-- The log line "RTPS_WRITER Error ... Error when restarting liveliness timer" (seen in
+         propulsion's log around arming) comes from this reader's finite lease, the only lease on
+         a reliable reader here. Reading Fast DDS 2.9.1 (src/cpp/rtps/writer/LivelinessManager.cpp):
+         a reliable reader asserts a remote writer's liveliness as each sample arrives
+         (StatefulReader::assert_writer_liveliness); if that writer's lease timer fires at the same
+         moment, timer_expired() marks it not alive without looking at the time just renewed, and
+         the assertion then finds no live writer and logs the error. A writer whose liveliness
+         messages arrive late by a lease (a process just started or stalling under load, a short-lived
+         CLI) makes the two coincide. The cost is one spurious not-alive / alive pair on
+         system/health for that writer; nothing in the control path uses liveliness (pilot input
+         is judged by its arrival), and the next sample or liveliness message revives it. Not
+         reproduced on purpose (a dozen arm/disarm cycles with a pilot stream: no such line). -->
     <data_reader profile_name="health_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>

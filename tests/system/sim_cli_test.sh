@@ -118,6 +118,13 @@ check "unknown verb: exit 2, named, with the verbs there are" \
 check "global options work after the verb, and a leading / on the topic" \
     "$CLI" topic echo /sim/ground_truth --once --timeout 5 --vehicle "$TRITONZ_VEHICLE"
 check "--version" bash -c "'$CLI' --version | grep -q '^tritonz [0-9]'"
+# Not a terminal: plain text. The status screen without a tty prints its lines, no clear-screen
+# codes, and a service's log written to a file carries no colour codes (issue 12, item 11).
+timeout -s INT 3 "$CLI" status > "$TMP/status-notty.txt" 2>&1
+check "status without a terminal: lines, no escape codes" \
+    bash -c "grep -q '^TritonZ vehicle' '$TMP/status-notty.txt' && ! grep -q \$'\\e' '$TMP/status-notty.txt'"
+check "a service's log in a file: no colour codes" \
+    bash -c "grep -q 'tritonz-sim' '$TMP/sim.log' && ! grep -q \$'\\e' '$TMP/sim.log'"
 
 # 7. Ctrl-C ends the simulator cleanly.
 kill -INT "${pids[0]}"
