@@ -7,8 +7,8 @@
 set -uo pipefail
 BUILD=$(cd "$1" && pwd)
 source "$(dirname "$0")/lib.sh"
-# Without fresh `tritonz arm` processes: they are measured by the sweep, and their requests can
-# hide this tool's answers (propulsion reports only the last request id; README, "The tether").
+# Without fresh `tritonz arm` processes: they are measured by the sweep (their endpoint discovery
+# over the lossy link takes seconds; README, "The tether"), and a bounded CI run need not repeat it.
 out=$(bash "$(dirname "$0")/tether.sh" "$BUILD" --loss 20 --seconds 45 --profile tether --no-fresh 2>&1)
 echo "$out" | grep '^tether:'
 row=$(grep 'tether: profile=' <<< "$out" | tail -1)
