@@ -10,14 +10,18 @@
 # `tritonz-bench tether-pilot` (a pilot that stays up: 20 Hz stream, timed arm/disarm) and fresh
 # `tritonz arm` / `tritonz disarm` processes one after another.
 #
-# usage: tether.sh BUILD --loss PCT --seconds S [--profile tether|lan] [--video] [--no-fresh]
+# usage: tether.sh BUILD --loss PCT --seconds S [--profile tether|lan] [--video] [--no-fresh] [--two-addresses]
+# --two-addresses: each side has a second address on the link and announces both for discovery
+# (metatraffic unicast locators, inserted into a copy of the profile); Fast DDS sends to every
+# unicast locator of a peer, and the default unicast locators cover both addresses, so every
+# datagram crosses twice and is lost only when both copies are (twice the packets on the link).
 # --no-fresh: no fresh `tritonz arm` processes (each must discover the vehicle over the lossy link:
 # the slow part, and the part a bounded CI run need not repeat).
 # TETHER_KEEP_LOGS=DIR: the run's logs and tables are copied to DIR.
 # Prints "tether: key=value ..." lines; the last is the summary row. Exit 0 when it ran.
 set -uo pipefail
 BUILD=$(cd "$1" && pwd); shift
-loss=20 seconds=60 profile=tether video=0 fresh=1
+loss=20 seconds=60 profile=tether video=0 fresh=1 two=0
 while [ $# -gt 0 ]; do
     case $1 in
         --loss) loss=$2; shift 2 ;;
@@ -25,6 +29,7 @@ while [ $# -gt 0 ]; do
         --profile) profile=$2; shift 2 ;;
         --video) video=1; shift ;;
         --no-fresh) fresh=0; shift ;;
+        --two-addresses) two=1; shift ;;
         *) echo "tether.sh: unknown option $1" >&2; exit 2 ;;
     esac
 done
@@ -40,6 +45,7 @@ id=$$
 rov=tzrov$id top=tztop$id
 vr=tzr$id vt=tzt$id  # interface names stay under 16 characters
 rov_ip=10.77.0.1 top_ip=10.77.0.2
+rov_ip2=10.77.0.11 top_ip2=10.77.0.12
 # `ip netns exec` runs its command as a child, so the pids this script holds are not the
 # services': stop everything inside each namespace before deleting it.
 cleanup_ns() {
@@ -56,10 +62,11 @@ cleanup_ns() {
 trap 'cleanup_ns; cleanup' EXIT
 ip netns add "$rov" && ip netns add "$top" || { echo "tether.sh: cannot create network namespaces (root?)" >&2; exit 1; }
 ip link add "$vr" netns "$rov" type veth peer name "$vt" netns "$top"
-for side in "$rov $vr $rov_ip" "$top $vt $top_ip"; do
+for side in "$rov $vr $rov_ip $rov_ip2" "$top $vt $top_ip $top_ip2"; do
     set -- $side
     ip -n "$1" link set lo up
     ip -n "$1" addr add "$3/24" dev "$2"
+    [ "$two" = 1 ] && ip -n "$1" addr add "$4/24" dev "$2"
     ip -n "$1" link set "$2" up
     ip -n "$1" route add 224.0.0.0/4 dev "$2"  # so multicast is sent (and then dropped below)
     ip netns exec "$1" tc qdisc add dev "$2" root tbf rate 10mbit burst 32kbit latency 100ms
@@ -83,9 +90,23 @@ on() {
     ip netns exec "$ns" env "${envs[@]}" unshare --mount --propagation private \
         bash -c 'mount -t tmpfs tmpfs /dev/shm && exec "$@"' _ "$@"
 }
-common=(TRITONZ_DOMAIN=7 TRITONZ_VEHICLE=tether TRITONZ_PROFILE=$profile)
-rov_env=("${common[@]}" TRITONZ_PEERS=$top_ip --)
-top_env=("${common[@]}" TRITONZ_PEERS=$rov_ip --)
+common=(TRITONZ_DOMAIN=7 TRITONZ_VEHICLE=tether)
+if [ "$two" = 1 ]; then
+    # side_profile ADDRESS ADDRESS: the profile with both addresses as metatraffic unicast locators.
+    side_profile() {
+        local file=$profile
+        [ -f "$file" ] || file=$(dirname "$0")/../../deploy/profiles/$profile.xml
+        sed "s#^\( *\)<initialPeersList>#\1<metatrafficUnicastLocatorList>\n\1  <locator><udpv4><address>$1</address></udpv4></locator>\n\1  <locator><udpv4><address>$2</address></udpv4></locator>\n\1</metatrafficUnicastLocatorList>\n\1<initialPeersList>#" "$file"
+    }
+    side_profile "$rov_ip" "$rov_ip2" > "$TMP/rov-profile.xml"
+    side_profile "$top_ip" "$top_ip2" > "$TMP/top-profile.xml"
+    grep -q "<address>$rov_ip2</address>" "$TMP/rov-profile.xml" || { echo "tether.sh: no <initialPeersList> in $profile to extend" >&2; exit 1; }
+    rov_env=("${common[@]}" TRITONZ_PROFILE="$TMP/rov-profile.xml" TRITONZ_PEERS=$top_ip,$top_ip2 --)
+    top_env=("${common[@]}" TRITONZ_PROFILE="$TMP/top-profile.xml" TRITONZ_PEERS=$rov_ip,$rov_ip2 --)
+else
+    rov_env=("${common[@]}" TRITONZ_PROFILE=$profile TRITONZ_PEERS=$top_ip --)
+    top_env=("${common[@]}" TRITONZ_PROFILE=$profile TRITONZ_PEERS=$rov_ip --)
+fi
 
 on "$rov" "${rov_env[@]}" "$SIM" > "$TMP/sim.log" 2>&1 &
 pids+=($!)
@@ -159,7 +180,7 @@ if [ "$video" = 1 ]; then
 fi
 grep "not done" "$TMP/pilot.out" | head -5 | sed 's/^/tether: /'
 echo "tether: packets rov dropped=$rov_dropped sent=$rov_sent topside dropped=$top_dropped sent=$top_sent"
-echo "tether: profile=$profile loss=$loss seconds=$seconds applied=$applied offered=$offered gap_p99_ms=$gap_p99 gap_max_ms=$gap_max trips=$trips" \
+echo "tether: profile=$profile two_addresses=$two loss=$loss seconds=$seconds applied=$applied offered=$offered gap_p99_ms=$gap_p99 gap_max_ms=$gap_max trips=$trips" \
      "tool_arm=${ta_ok:-0}/${ta_n:-0} tool_arm_p50_ms=$(num p50 "$arm_line") tool_arm_p99_ms=$(num p99 "$arm_line")" \
      "tool_disarm=${td_ok:-0}/${td_n:-0} tool_disarm_p99_ms=$(num p99 "$disarm_line")" \
      "fresh_arm=$fa_ok/$fa_n fresh_arm_p50_ms=$fa_p50 fresh_arm_p99_ms=$fa_p99 fresh_disarm=$fd_ok/$fd_n fresh_disarm_p99_ms=$fd_p99" \
