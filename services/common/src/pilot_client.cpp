@@ -174,16 +174,18 @@ RequestResult PilotClient::request(msg::ArmAction action, msg::VehicleMode mode,
     // is a fault that no request may paper over.
     const int propulsions = std::max(1, arm_writer_.matched_readers());
     arm_writer_.publish(req);
-    const auto answer_in = [id](const msg::PropulsionStatus& s) -> const msg::RequestAnswer* {
+    // Our answer, from propulsion's recent answers: another requester's request may follow ours
+    // before our status reader sees the one that answered it.
+    std::optional<msg::RequestAnswer> answer;
+    const auto answered = [&](const msg::PropulsionStatus& s) {
         for (const auto& a : s.recent_answers()) {
             if (a.request_id() == id) {
-                return &a;
+                answer = a;
+                return true;
             }
         }
-        return nullptr;
+        return false;
     };
-    // A propulsion of an older build has no recent_answers: its last_request_id is the answer.
-    const auto answered = [&](const msg::PropulsionStatus& s) { return s.last_request_id() == id || answer_in(s); };
     if (!view_.wait_every_status(answered, propulsions, left(), shutdown)) {
         if (shutdown != nullptr && shutdown->requested()) {
             return {Outcome::Cancelled, "cancelled"};
@@ -201,19 +203,14 @@ RequestResult PilotClient::request(msg::ArmAction action, msg::VehicleMode mode,
         return {Outcome::Conflict, std::to_string(all.size()) + " propulsion services answer for this vehicle (" +
                                        std::to_string(armed) + " armed); there must be one: stop the extra one"};
     }
-    const auto s = all.empty() ? *view_.status() : all.front();
-    // The answer to this request, not the state now: another requester may have changed it since.
-    const msg::RequestAnswer* answer = answer_in(s);
-    const bool done = answer != nullptr                       ? answer->accepted()
-                      : action == msg::ARM_ACTION_SET_MODE ? s.mode() == mode && s.last_refusal().size() == 0
-                                                           : s.armed() == (action == msg::ARM_ACTION_ARM);
+    const bool done = answer->accepted();  // set: every live status answered
     if (done) {
         std::string what = action == msg::ARM_ACTION_ARM      ? "armed"
                            : action == msg::ARM_ACTION_DISARM ? "disarmed"
                                                               : "mode " + msg::enum_short_name(mode);
         return {Outcome::Accepted, what};
     }
-    const std::string reason = answer != nullptr ? answer->refusal().to_string() : s.last_refusal().to_string();
+    const std::string reason = answer->refusal().to_string();
     return {Outcome::Refused, "refused: " + (reason.empty() ? std::string("propulsion gave no reason") : reason)};
 }
 
