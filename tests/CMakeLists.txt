@@ -46,6 +46,9 @@ tritonz_test(unit_teleop 14 LABELS unit
 tritonz_test(unit_codec 12 LABELS unit
   SOURCES unit/message_codec_test.cpp unit/idl_contract_test.cpp
   LIBS tritonz_runtime)
+tritonz_test(unit_systemd 22 LABELS unit
+  SOURCES unit/systemd_notify_test.cpp
+  LIBS tritonz_runtime)
 tritonz_test(functional_dds 20 LABELS functional
   SOURCES functional/roundtrip_test.cpp functional/qos_profiles_test.cpp functional/ownership_failover_test.cpp
           functional/pilot_request_test.cpp

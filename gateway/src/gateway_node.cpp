@@ -197,7 +197,7 @@ void GatewayNode::publish_link() {
     link_writer_.publish(m);
 }
 
-void GatewayNode::run(const ShutdownSignal& shutdown) {
+void GatewayNode::run(const ShutdownSignal& shutdown, Heartbeat& heartbeat) {
     spdlog::info("gateway: radio {} at {} baud, ownership strength {} (topside {}), silent after {:.2f} s",
                  config_.device, config_.baud, pilot_.strength(), ownership_strength(msg::PILOT_SOURCE_TOPSIDE),
                  to_seconds(config_.silence_timeout));
@@ -206,6 +206,7 @@ void GatewayNode::run(const ShutdownSignal& shutdown) {
     const auto handle_frame = [this](const serial::Frame& f) { on_frame(f); };
     const auto on_event = [this](hardware::FramedPort::Event e, const std::string& d) { on_port_event(e, d); };
     while (!shutdown.requested() && !health_.yield_reason()) {
+        heartbeat.beat();
         port_.poll(std::chrono::milliseconds(20), handle_frame, on_event);
         const TimePoint now = clock_.now();
         if (now >= next_lcd) {

@@ -8,6 +8,7 @@
 #include <future>
 #include <mutex>
 
+#include "tritonz/common/heartbeat.hpp"
 #include "tritonz/common/shutdown.hpp"
 #include "tritonz/common/serial_protocol.hpp"
 #include "tritonz/gateway/handheld_mapping.hpp"
@@ -35,7 +36,7 @@ class GatewayNode {
 public:
     GatewayNode(Participant& participant, const GatewayConfig& config, Clock& clock);
     ~GatewayNode();
-    void run(const ShutdownSignal& shutdown);
+    void run(const ShutdownSignal& shutdown, Heartbeat& heartbeat);
 
 private:
     void on_frame(const serial::Frame& frame);

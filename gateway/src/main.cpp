@@ -23,7 +23,7 @@ public:
         node_.emplace(env.participant(), config_, env.clock());
     }
 
-    void run(const ShutdownSignal& shutdown) { node_->run(shutdown); }
+    void run(const ShutdownSignal& shutdown, Heartbeat& heartbeat) { node_->run(shutdown, heartbeat); }
 
 private:
     GatewayConfig config_;

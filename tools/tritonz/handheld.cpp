@@ -19,10 +19,8 @@
 #include "tritonz/common/clock.hpp"
 #include "tritonz/common/serial_protocol.hpp"
 #include "tritonz/hardware/serial_port.hpp"
+#include "tritonz/runtime/shipped_files.hpp"
 
-#ifndef TRITONZ_DEPLOY_DIR
-#define TRITONZ_DEPLOY_DIR "/usr/share/tritonz"
-#endif
 
 namespace tritonz::cli {
 
@@ -31,7 +29,7 @@ namespace {
 struct HandheldOptions {
     std::string device;
     std::string script;  // file, "-" for standard input, "" for keys (or stdin when not a terminal)
-    std::string config = std::string(TRITONZ_DEPLOY_DIR) + "/config/gateway.yaml";
+    std::string config = shipped_config("gateway.yaml");
     double rate_hz = 20;
     int rssi_dbm = -55;
 };

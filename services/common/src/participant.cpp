@@ -1,6 +1,7 @@
 #include "tritonz/runtime/participant.hpp"
 
 #include "tritonz/runtime/rtps_guard_transport.hpp"
+#include "tritonz/runtime/shipped_files.hpp"
 
 #include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -28,9 +29,6 @@
 #include <thread>
 #include <vector>
 
-#ifndef TRITONZ_DEPLOY_DIR
-#define TRITONZ_DEPLOY_DIR "/usr/share/tritonz"
-#endif
 
 namespace tritonz {
 
@@ -103,7 +101,7 @@ std::string resolve_profiles_file(const std::string& name_or_path) {
     if (name_or_path.find('/') != std::string::npos || name_or_path.ends_with(".xml")) {
         return name_or_path;
     }
-    const std::string shipped = std::string(TRITONZ_DEPLOY_DIR) + "/profiles/" + name_or_path + ".xml";
+    const std::string shipped = shipped_profile(name_or_path);
     if (!std::filesystem::exists(shipped)) {
         throw DdsError("unknown QoS profile '" + name_or_path + "': use lan, tether or the path of an XML file");
     }

@@ -11,10 +11,9 @@
 #include "tritonz/common/fatal.hpp"
 #include "tritonz/common/logging.hpp"
 #include "tritonz/runtime/cli_options.hpp"
+#include "tritonz/runtime/shipped_files.hpp"
+#include "tritonz/runtime/systemd_notifier.hpp"
 
-#ifndef TRITONZ_DEPLOY_DIR
-#define TRITONZ_DEPLOY_DIR "/usr/share/tritonz"
-#endif
 
 namespace tritonz {
 
@@ -22,6 +21,11 @@ ServiceEnv::ServiceEnv(std::string name, std::string config_path, DdsOptions dds
     : name_(std::move(name)), config_path_(std::move(config_path)), dds_(std::move(dds)) {}
 
 ServiceEnv::~ServiceEnv() = default;
+
+void ServiceEnv::ready() {
+    notifier_ = std::make_unique<SystemdNotifier>(heartbeat_);
+    notifier_->ready("tritonz-" + name_ + " in domain " + std::to_string(dds_.domain) + " as vehicle " + dds_.vehicle);
+}
 
 const ConfigSection& ServiceEnv::config() {
     if (!config_) {
@@ -75,7 +79,7 @@ int run_service(int argc, char** argv, const ServiceInfo& info, const std::funct
         std::fprintf(stderr, "%s: %s\n", program.c_str(), e.what());
         return kExitUsage;
     }
-    std::string config = std::string(TRITONZ_DEPLOY_DIR) + "/config/" + std::string(info.config_file);
+    std::string config = shipped_config(std::string(info.config_file));
     std::string log_level = "info";
     CLI::App app{program + ": " + std::string(info.summary)};
     add_dds_options(app, dds);

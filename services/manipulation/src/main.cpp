@@ -36,7 +36,7 @@ public:
                      to_seconds(params_.command_timeout));
     }
 
-    void run(const ShutdownSignal& shutdown) { node_->run(shutdown); }
+    void run(const ShutdownSignal& shutdown, Heartbeat& heartbeat) { node_->run(shutdown, heartbeat); }
 
 private:
     GripperParams params_;

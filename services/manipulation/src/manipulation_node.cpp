@@ -85,12 +85,13 @@ void ManipulationNode::cycle_locked(TimePoint now, bool publish) {
     state_writer_.publish(state_msg_);
 }
 
-void ManipulationNode::run(const ShutdownSignal& shutdown) {
+void ManipulationNode::run(const ShutdownSignal& shutdown, Heartbeat& heartbeat) {
     health_.set(msg::HEALTH_OK, "backend " + servo_.name());
     Ticker ticker(clock_, period_);
     TimePoint last_publish{0};
     bool was_stalled = false;
     while (!shutdown.requested()) {
+        heartbeat.beat();
         {
             std::lock_guard lock(mutex_);
             if (health_.yield_reason()) {

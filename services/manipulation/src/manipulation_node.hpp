@@ -5,6 +5,7 @@
 
 #include <mutex>
 
+#include "tritonz/common/heartbeat.hpp"
 #include "tritonz/common/shutdown.hpp"
 #include "tritonz/manipulation/gripper_controller.hpp"
 #include "tritonz/manipulation/servo_output.hpp"
@@ -17,7 +18,7 @@ class ManipulationNode {
 public:
     ManipulationNode(Participant& participant, GripperController& controller, ServoOutput& servo, Clock& clock,
                      double rate_hz);
-    void run(const ShutdownSignal& shutdown);
+    void run(const ShutdownSignal& shutdown, Heartbeat& heartbeat);
 
 private:
     void on_command(const msg::GripperCommand& cmd);

@@ -51,9 +51,9 @@ public:
         }
     }
 
-    void run(const ShutdownSignal& shutdown) {
+    void run(const ShutdownSignal& shutdown, Heartbeat& heartbeat) {
         if (node_) {
-            node_->run(shutdown);
+            node_->run(shutdown, heartbeat);
         }
     }
 

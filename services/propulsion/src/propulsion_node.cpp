@@ -230,11 +230,12 @@ void PropulsionNode::publish_status_locked(TimePoint now, bool force) {
     status_writer_.publish(status_msg_);
 }
 
-void PropulsionNode::run(const ShutdownSignal& shutdown) {
+void PropulsionNode::run(const ShutdownSignal& shutdown, Heartbeat& heartbeat) {
     health_.set(msg::HEALTH_OK, "backend " + output_.name() + ", disarmed");
     Ticker ticker(clock_, period_);
     bool last_armed = false;
     while (!shutdown.requested()) {
+        heartbeat.beat();
         {
             std::lock_guard lock(mutex_);
             if (!yield_reason_.empty() && clock_.now() - yield_at_ > kYieldLinger) {

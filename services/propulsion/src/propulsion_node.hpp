@@ -5,6 +5,7 @@
 
 #include <mutex>
 
+#include "tritonz/common/heartbeat.hpp"
 #include "tritonz/common/shutdown.hpp"
 #include "tritonz/propulsion/propulsion_controller.hpp"
 #include "tritonz/propulsion/pwm_output.hpp"
@@ -18,7 +19,7 @@ class PropulsionNode {
 public:
     PropulsionNode(Participant& participant, const Frame& frame, PropulsionController& controller, SafetyMonitor& safety,
                    PwmOutput& output, Clock& clock, double rate_hz);
-    void run(const ShutdownSignal& shutdown);
+    void run(const ShutdownSignal& shutdown, Heartbeat& heartbeat);
 
 private:
     void on_command(const msg::PilotCommand& cmd);

@@ -30,7 +30,7 @@ public:
         spdlog::info("backend {}", backend_->name());
     }
 
-    void run(const ShutdownSignal& shutdown) { node_->run(shutdown); }
+    void run(const ShutdownSignal& shutdown, Heartbeat& heartbeat) { node_->run(shutdown, heartbeat); }
 
 private:
     SensingMonitors monitors_;

@@ -49,7 +49,7 @@ void SensingNode::publish_leak(bool force) {
     leak_writer_.publish(leak_msg_);
 }
 
-void SensingNode::run(const ShutdownSignal& shutdown) {
+void SensingNode::run(const ShutdownSignal& shutdown, Heartbeat& heartbeat) {
     health_.set(msg::HEALTH_OK, "backend " + backend_.name());
     Ticker ticker(clock_, kTick);
     long tick = 0;
@@ -60,6 +60,7 @@ void SensingNode::run(const ShutdownSignal& shutdown) {
         }
     };
     while (!shutdown.requested()) {
+        heartbeat.beat();
         if (const auto reason = health_.yield_reason()) {
             shutdown.wait_for(std::chrono::seconds(2));  // visible in health a moment, then gone
             throw std::runtime_error(*reason);

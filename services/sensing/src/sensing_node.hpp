@@ -5,6 +5,7 @@
 
 #include <mutex>
 
+#include "tritonz/common/heartbeat.hpp"
 #include "tritonz/common/shutdown.hpp"
 #include "tritonz/runtime/health.hpp"
 #include "tritonz/runtime/participant.hpp"
@@ -24,7 +25,7 @@ class SensingNode {
 public:
     SensingNode(Participant& participant, SensingMonitors& monitors, SensorBackend& backend, SimSensorBackend* sim,
                 Clock& clock);
-    void run(const ShutdownSignal& shutdown);
+    void run(const ShutdownSignal& shutdown, Heartbeat& heartbeat);
 
 private:
     void publish_leak(bool force);

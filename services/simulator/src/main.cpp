@@ -24,8 +24,8 @@ public:
           node_(env.participant(), simulator_, env.clock()),
           duration_s_(o.duration_s) {}
 
-    void run(const ShutdownSignal& shutdown) {
-        node_.run(shutdown, duration_s_);
+    void run(const ShutdownSignal& shutdown, Heartbeat& heartbeat) {
+        node_.run(shutdown, heartbeat, duration_s_);
         spdlog::info("stopped after {:.1f} s of simulated time", simulator_.time_s());
     }
 

@@ -95,7 +95,7 @@ std::vector<double> SimulatorNode::current_efforts(TimePoint now) {
     return efforts_;
 }
 
-void SimulatorNode::run(const ShutdownSignal& shutdown, double duration_s) {
+void SimulatorNode::run(const ShutdownSignal& shutdown, Heartbeat& heartbeat, double duration_s) {
     const auto& cfg = sim_.config();
     const Duration tick = from_seconds(1.0 / cfg.publish_rate_hz);
     const auto steps_per_tick = std::max<long>(1, std::lround(1.0 / cfg.publish_rate_hz / cfg.step_s));
@@ -110,6 +110,7 @@ void SimulatorNode::run(const ShutdownSignal& shutdown, double duration_s) {
     const Duration sensors_period = std::chrono::milliseconds(50);  // 20 Hz
     TimePoint last_sensors{0};
     while (!shutdown.requested()) {
+        heartbeat.beat();
         if (const auto yielding = health_.yield_reason()) {
             // No more ground truth from this world; stay visible in health a moment, then go.
             shutdown.wait_for(std::chrono::seconds(2));

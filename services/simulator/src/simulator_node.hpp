@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "tritonz/common/clock.hpp"
+#include "tritonz/common/heartbeat.hpp"
 #include "tritonz/common/shutdown.hpp"
 #include "tritonz/runtime/health.hpp"
 #include "tritonz/runtime/participant.hpp"
@@ -16,7 +17,7 @@ class SimulatorNode {
 public:
     SimulatorNode(Participant& participant, Simulator& simulator, Clock& clock);
     // Runs until shutdown is requested or `duration_s` of real time has passed (0: no limit).
-    void run(const ShutdownSignal& shutdown, double duration_s);
+    void run(const ShutdownSignal& shutdown, Heartbeat& heartbeat, double duration_s);
 
 private:
     void on_outputs(const msg::ThrusterOutputs& outputs);

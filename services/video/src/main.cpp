@@ -56,7 +56,7 @@ public:
                      params.budget_bytes_per_s / 1e3);
     }
 
-    void run(const ShutdownSignal& shutdown) { node_->run(shutdown); }
+    void run(const ShutdownSignal& shutdown, Heartbeat& heartbeat) { node_->run(shutdown, heartbeat); }
 
 private:
     std::optional<ObjectDetector> detector_;

@@ -169,7 +169,7 @@ void VideoNode::detect_loop() {
     }
 }
 
-void VideoNode::run(const ShutdownSignal& shutdown) {
+void VideoNode::run(const ShutdownSignal& shutdown, Heartbeat& heartbeat) {
     TimePoint next_retry{0};
     TimePoint next_second = clock_.now() + std::chrono::seconds(1);
     TimePoint next_frame = clock_.now();
@@ -178,6 +178,7 @@ void VideoNode::run(const ShutdownSignal& shutdown) {
         publish_setting_locked();
     }
     while (!shutdown.requested()) {
+        heartbeat.beat();
         if (health_.yield_reason()) {
             break;
         }

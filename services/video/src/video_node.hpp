@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "tritonz/common/heartbeat.hpp"
 #include "tritonz/common/shutdown.hpp"
 #include "tritonz/runtime/health.hpp"
 #include "tritonz/runtime/participant.hpp"
@@ -28,7 +29,7 @@ public:
     VideoNode(Participant& participant, FrameSource& source, const ObjectDetector& detector, QualityAdapter& adapter,
               VideoNodeParams params, Clock& clock);
     ~VideoNode();
-    void run(const ShutdownSignal& shutdown);
+    void run(const ShutdownSignal& shutdown, Heartbeat& heartbeat);
 
 private:
     void capture_one();

@@ -10,11 +10,13 @@
 //     struct Options { ... };                                  // its own command-line options
 //     static void add_options(CLI::App& app, Options& o);      // declares them
 //     FooService(ServiceEnv& env, const Options& o);           // reads config, opens hardware, builds its node
-//     void run(const ShutdownSignal& shutdown);                // until shutdown; leaves hardware safe
+//     void run(const ShutdownSignal& shutdown, Heartbeat& heartbeat);
+//                                      // until shutdown, beating once a cycle; leaves hardware safe
 //
 // run_service owns what must not drift between services: the data-space options (--domain,
 // --vehicle, --profiles and their environment variables), --config and --log-level, signal
-// handling, logging, the order of start-up, and the exit codes:
+// handling, logging, the order of start-up, systemd's notify protocol (READY=1 between the
+// constructor and run, the watchdog fed while run's loop beats), and the exit codes:
 //     0  stopped on request
 //     1  could not run: bad config, missing device, DDS failure (one log line says which)
 //     2  usage: unknown option, bad value, bad environment variable
@@ -36,11 +38,14 @@
 
 #include "tritonz/common/clock.hpp"
 #include "tritonz/common/config.hpp"
+#include "tritonz/common/heartbeat.hpp"
 #include "tritonz/common/shutdown.hpp"
 #include "tritonz/runtime/cli_options.hpp"
 #include "tritonz/runtime/participant.hpp"
 
 namespace tritonz {
+
+class SystemdNotifier;
 
 struct ServiceInfo {
     std::string_view name;         // "propulsion": binary tritonz-propulsion, health key "propulsion"
@@ -64,6 +69,10 @@ public:
     Clock& clock() { return clock_; }
     // Before participant(): what the participant will be made with (e.g. the video budget).
     DdsOptions& dds() { return dds_; }
+    // What run's main loop beats; systemd's watchdog is fed only while it does.
+    Heartbeat& heartbeat() { return heartbeat_; }
+    // The service is up (tells systemd READY=1 and starts feeding its watchdog).
+    void ready();
 
 private:
     std::string name_;
@@ -71,7 +80,9 @@ private:
     DdsOptions dds_;
     std::optional<ConfigSection> config_;
     SteadyClock clock_;
+    Heartbeat heartbeat_{clock_};
     std::unique_ptr<Participant> participant_;
+    std::unique_ptr<SystemdNotifier> notifier_;  // after the participant: says STOPPING=1 first
 };
 
 namespace detail {
@@ -86,7 +97,8 @@ int run_service(int argc, char** argv) {
         argc, argv, Service::kInfo, [&](CLI::App& app) { Service::add_options(app, options); },
         [&](ServiceEnv& env, const ShutdownSignal& shutdown) {
             Service service(env, options);
-            service.run(shutdown);
+            env.ready();
+            service.run(shutdown, env.heartbeat());
         });
 }
 
