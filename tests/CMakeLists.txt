@@ -106,6 +106,12 @@ set_tests_properties(system_clock PROPERTIES LABELS system ENVIRONMENT "TRITONZ_
 add_test(NAME system_tether COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/tether_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(system_tether PROPERTIES LABELS system TIMEOUT 240 RUN_SERIAL TRUE)
 
+# Issue 10: the Debian package into a clean Debian 12 root (debootstrap), its units verified, then
+# booted under systemd in namespaces of its own: kill -9 and SIGSTOP of services while flying.
+# Serial: it downloads ~200 MB and runs the whole stack; its restart times are timings.
+add_test(NAME system_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/package_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(system_package PROPERTIES LABELS system TIMEOUT 600 RUN_SERIAL TRUE)
+
 # Throws mutated RTPS datagrams at running services (the guard's system test).
 add_executable(tritonz-rtps-flood system/rtps_flood.cpp)
 target_link_libraries(tritonz-rtps-flood PRIVATE CLI11::CLI11 tritonz_warnings)

@@ -16,6 +16,7 @@ PACKAGES=(
   libopencv-imgcodecs-dev libopencv-imgproc-dev libopencv-videoio-dev libopencv-highgui-dev libopencv-contrib-dev
   libcpp-httplib-dev chromium
   procps tmux faketime
+  debootstrap
 )
 
 SUDO=""

@@ -25,6 +25,7 @@ std::string short_failsafe(msg::FailsafeReason r) {
         case msg::FAILSAFE_OUTPUT_FAULT: return "OUT";
         case msg::FAILSAFE_DUPLICATE_SERVICE: return "DUP";
         case msg::FAILSAFE_SENSING_LOST: return "SENS";
+        case msg::FAILSAFE_CONTROL_STALL: return "STALL";
     }
     return "?";
 }

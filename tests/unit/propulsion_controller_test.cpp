@@ -35,6 +35,14 @@ protected:
         return c;
     }
 
+    // The 50 Hz loop running from `from` (its last update) to `to`; what the last cycle gave.
+    Outputs loop_until(PropulsionController& c, TimePoint from, TimePoint to) const {
+        for (TimePoint t = from + period_; t < to; t += period_) {
+            c.update(t);
+        }
+        return c.update(to);
+    }
+
     Frame frame_;
     ControllerParams params_;
     const Duration tick_ = 1ms;
@@ -82,11 +90,11 @@ TEST_F(ControllerTest, PilotLossNeutralAtTimeoutNotBefore) {
     c.on_pilot_input(forward(), last_cmd);
     const TimePoint timeout = last_cmd + params_.pilot_timeout;
 
-    auto o = c.update(timeout - tick_);
+    auto o = loop_until(c, TimePoint{0}, timeout - tick_);
     EXPECT_FALSE(all_neutral(o)) << "neutral before the timeout";
     EXPECT_FALSE(c.status().failsafe_active);
 
-    o = c.update(timeout + period_);
+    o = loop_until(c, timeout - tick_, timeout + period_);
     EXPECT_TRUE(all_neutral(o));
     EXPECT_TRUE(o.armed);
     EXPECT_TRUE(c.status().failsafe_active);
@@ -98,8 +106,8 @@ TEST_F(ControllerTest, DisarmsAfterTheLongerTimeoutAndStaysDisarmed) {
     auto c = armed_at(TimePoint{0});
     c.on_pilot_input(forward(), TimePoint{0});
     const TimePoint disarm_at = TimePoint{0} + params_.disarm_timeout;
-    EXPECT_TRUE(c.update(disarm_at - tick_).armed);
-    EXPECT_FALSE(c.update(disarm_at + period_).armed);
+    EXPECT_TRUE(loop_until(c, TimePoint{0}, disarm_at - tick_).armed);
+    EXPECT_FALSE(loop_until(c, disarm_at - tick_, disarm_at + period_).armed);
 
     // The link returns, stick forward: still disarmed and neutral.
     c.on_pilot_input(forward(3), disarm_at + 1s);
@@ -115,14 +123,14 @@ TEST_F(ControllerTest, PilotLossDisarmStaysVisibleAsTheLastEventUntilTheNextArm)
     auto c = armed_at(TimePoint{0});
     c.on_pilot_input(forward(), TimePoint{0});
     EXPECT_FALSE(c.status().last_event.has_value());
-    c.update(TimePoint{0} + params_.pilot_timeout + period_);
+    loop_until(c, TimePoint{0}, TimePoint{0} + params_.pilot_timeout + period_);
     ASSERT_TRUE(c.status().last_event.has_value());
     EXPECT_EQ(c.status().last_event->reason, FailsafeReason::PilotLoss);
     EXPECT_FALSE(c.status().last_event->disarmed);
     EXPECT_EQ(c.status().last_event->when, TimePoint{0} + params_.pilot_timeout);  // when it tripped, not when seen
 
     const TimePoint disarm_at = TimePoint{0} + params_.disarm_timeout;
-    c.update(disarm_at + period_);
+    loop_until(c, TimePoint{0} + params_.pilot_timeout + period_, disarm_at + period_);
     ASSERT_TRUE(c.status().last_event.has_value());
     EXPECT_TRUE(c.status().last_event->disarmed);
     EXPECT_EQ(c.status().last_event->when, disarm_at);
@@ -174,7 +182,7 @@ TEST_F(ControllerTest, UnknownSourceIsRejected) {
 
 TEST_F(ControllerTest, FreshInputBeforeDisarmResumesControl) {
     auto c = armed_at(TimePoint{0});
-    c.update(TimePoint{0} + params_.pilot_timeout + period_);
+    loop_until(c, TimePoint{0}, TimePoint{0} + params_.pilot_timeout + period_);
     ASSERT_TRUE(c.status().failsafe_active);
     EXPECT_EQ(c.arm(TimePoint{0} + params_.pilot_timeout + period_).value_or(""),
               "no live pilot input: start a pilot source (tritonz teleop) first");
@@ -183,6 +191,37 @@ TEST_F(ControllerTest, FreshInputBeforeDisarmResumesControl) {
     const auto o = c.update(back);
     EXPECT_FALSE(c.status().failsafe_active);
     EXPECT_FALSE(all_neutral(o));
+}
+
+// A frozen process (SIGSTOP outside systemd, a starved loop) thaws with the pilot's queued
+// commands delivered at once, each stamped with the thaw as its arrival: none may be flown.
+TEST_F(ControllerTest, ALoopThatStoodStillDisarmsInsteadOfFlyingWhatQueuedUp) {
+    auto c = armed_at(TimePoint{0});
+    c.on_pilot_input(forward(), TimePoint{0});
+    ASSERT_FALSE(all_neutral(loop_until(c, TimePoint{0}, TimePoint{100ms})));
+    const TimePoint thaw = TimePoint{100ms} + 2s;
+    c.on_pilot_input(forward(7), thaw);  // sent before the freeze, arrives "now"
+    const auto o = c.update(thaw);
+    EXPECT_FALSE(o.armed);
+    EXPECT_TRUE(all_neutral(o));
+    ASSERT_TRUE(c.status().last_event.has_value());
+    EXPECT_EQ(c.status().last_event->reason, FailsafeReason::ControlStall);
+    EXPECT_TRUE(c.status().last_event->disarmed);
+    EXPECT_EQ(c.status().last_event->detail, "control loop stood still for 2.0 s (frozen or starved): disarmed");
+    // Flying again is the pilot's decision, from a centred stick.
+    EXPECT_EQ(c.arm(thaw).value_or(""), "pilot input is not centred");
+}
+
+TEST_F(ControllerTest, ALateCycleWithinThePilotTimeoutIsNoStall) {
+    auto c = armed_at(TimePoint{0});
+    c.on_pilot_input(forward(), TimePoint{0});
+    loop_until(c, TimePoint{0}, TimePoint{100ms});
+    const TimePoint late = TimePoint{100ms} + params_.pilot_timeout - tick_;
+    c.on_pilot_input(forward(3), late);
+    const auto o = c.update(late);
+    EXPECT_TRUE(o.armed);
+    EXPECT_FALSE(all_neutral(o));
+    EXPECT_FALSE(c.status().last_event.has_value());
 }
 
 TEST_F(ControllerTest, InvalidCommandsAreCountedAndNeverApplied) {

@@ -42,6 +42,18 @@ std::string render_tether(const TetherMonitor::View& t) {
                        t.loss_pct ? fmt::format("{:.1f} %", *t.loss_pct) : std::string("-"), clock);
 }
 
+// How long a process has run: a restart (systemd's, after a kill or a stalled watchdog) shows as a
+// young process with a new pid. The start is stamped on the vehicle's clock, read through the
+// estimated offset so a wrong topside clock does not make it up.
+std::string uptime(const msg::Health& h, const TetherMonitor::View& t) {
+    const auto vehicle_now = static_cast<std::int64_t>(realtime_ns()) + t.clock_offset_ns.value_or(0);
+    const double s = static_cast<double>(vehicle_now - static_cast<std::int64_t>(h.started_ns())) / 1e9;
+    if (h.started_ns() == 0 || s < 0) return "-";
+    if (s < 60) return fmt::format("{:.1f} s", s);
+    if (s < 3600) return fmt::format("{:.0f} min", s / 60);
+    return fmt::format("{:.1f} h", s / 3600);
+}
+
 std::string render_vehicle(const Snapshot& snap) {
     std::string out;
     if (const auto& g = snap.gripper.value) {
@@ -147,8 +159,8 @@ std::string render_text(const Context& ctx, const Snapshot& snap) {
         const std::string detail = row.processes > 1 ? fmt::format("{} processes of this service on one vehicle!", row.processes)
                                    : row.lost        ? "silent: process gone or unreachable"
                                                      : h.detail().to_string();
-        out += fmt::format("  {:<12} {:<9} {:<40} cpu {:5.1f}%  rss {:5.1f} MB  pid {}", name, state, detail, h.cpu_pct(),
-                           static_cast<double>(h.rss_bytes()) / 1e6, h.pid());
+        out += fmt::format("  {:<12} {:<9} {:<40} cpu {:5.1f}%  rss {:5.1f} MB  pid {}  up {}", name, state, detail,
+                           h.cpu_pct(), static_cast<double>(h.rss_bytes()) / 1e6, h.pid(), uptime(h, snap.tether));
         out += h.rtps_dropped() == 0 ? "\n" : fmt::format("  MALFORMED DATAGRAMS DROPPED: {}\n", h.rtps_dropped());
     }
     return out;

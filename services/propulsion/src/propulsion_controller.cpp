@@ -193,6 +193,12 @@ void PropulsionController::record_event(TimePoint when, FailsafeReason reason, b
 
 Outputs PropulsionController::update(TimePoint now) {
     const double dt = last_update_ ? std::max(0.0, to_seconds(now - *last_update_)) : 0.0;
+    if (status_.armed && last_update_ && now - *last_update_ > params_.pilot_timeout) {
+        disarm();
+        status_.last_refusal.clear();
+        record_event(now, FailsafeReason::ControlStall, true,
+                     fmt::format("control loop stood still for {:.1f} s (frozen or starved): disarmed", dt));
+    }
     last_update_ = now;
 
     const Duration silence = last_input_ ? now - last_input_time_ : Duration::max();

@@ -31,7 +31,8 @@ constexpr std::array kReasons{pair{FailsafeReason::None, msg::FAILSAFE_NONE},
                               pair{FailsafeReason::OutputFault, msg::FAILSAFE_OUTPUT_FAULT},
                               pair{FailsafeReason::DuplicateService, msg::FAILSAFE_DUPLICATE_SERVICE},
                               pair{FailsafeReason::CriticalBattery, msg::FAILSAFE_CRITICAL_BATTERY},
-                              pair{FailsafeReason::SensingLost, msg::FAILSAFE_SENSING_LOST}};
+                              pair{FailsafeReason::SensingLost, msg::FAILSAFE_SENSING_LOST},
+                              pair{FailsafeReason::ControlStall, msg::FAILSAFE_CONTROL_STALL}};
 constexpr std::array kModes{pair{Mode::Manual, msg::VEHICLE_MODE_MANUAL}, pair{Mode::DepthHold, msg::VEHICLE_MODE_DEPTH_HOLD},
                             pair{Mode::HeadingHold, msg::VEHICLE_MODE_HEADING_HOLD}};
 constexpr std::array kDofs{pair{DofIndex::Surge, msg::DOF_SURGE}, pair{DofIndex::Sway, msg::DOF_SWAY},

@@ -22,7 +22,7 @@ namespace tritonz::propulsion {
 // checks that at compile time, so the logic needs no DDS types.
 enum class Source { None, Topside, Web, Handheld, Autopilot, Test };
 enum class FailsafeReason { None, PilotLoss, Leak, LowBattery, OverTemperature, OutputFault, DuplicateService,
-                            CriticalBattery, SensingLost };
+                            CriticalBattery, SensingLost, ControlStall };
 enum class Mode { Manual, DepthHold, HeadingHold };
 
 // What last made propulsion act for safety; kept until the next successful arm.
@@ -103,7 +103,10 @@ public:
     // drives again only after it has been centred once.
     void set_safety(const SafetyDemand& demand, double limit_gain, double surface_heave, TimePoint now);
 
-    // Advances timeouts and slew to `now` and returns what the thrusters get.
+    // Advances timeouts and slew to `now` and returns what the thrusters get. A call later than
+    // the pilot timeout after the last one means this loop itself stood still (the process was
+    // frozen or starved): it disarms, so the commands that queued up meanwhile, delivered all at
+    // once on the thaw with fresh arrival times, are never flown.
     Outputs update(TimePoint now);
 
     const Status& status() const { return status_; }

@@ -1,0 +1,226 @@
+#!/usr/bin/env bash
+# System tier (issue 10): deployment as the Pi gets it. The Debian package (CPack) is installed
+# with apt into a clean Debian 12 root made by debootstrap; its binaries run and its units pass
+# `systemd-analyze verify`. Then that root boots systemd as PID 1 of its own PID, mount and network
+# namespaces, `systemctl enable --now tritonz.target` (and the simulator) brings the vehicle up as
+# the unprivileged user with the units' hardening, and services are killed (-9) and frozen
+# (SIGSTOP) while it flies: systemd restarts them, propulsion comes back disarmed, the others
+# keep working, the topside sees the restart.
+# Needs root, debootstrap and a Debian mirror (the one apt uses here, or TRITONZ_DEBIAN_MIRROR);
+# downloads about 200 MB. TRITONZ_PACKAGE_ROOT=DIR reuses a root from an earlier run (by hand).
+set -uo pipefail
+BUILD=$(cd "$1" && pwd)
+source "$(dirname "$0")/lib.sh"
+if [ "$(id -u)" -ne 0 ]; then
+    echo "package test: needs root (debootstrap, chroot, namespaces)" >&2
+    exit 1
+fi
+run_with_private_shm "$@"  # a mount namespace of our own: the chroot's mounts go with it
+command -v debootstrap > /dev/null || { echo "package test: debootstrap missing (tools/install-deps.sh)" >&2; exit 1; }
+
+ROOT=$TMP/root
+SYSD=""  # systemd's pid, as this host sees it
+# Before lib.sh removes $TMP: no mount may be left under it (rm -rf would walk into /proc).
+stop_root() {
+    [ -n "$SYSD" ] && kill -9 "$SYSD" 2>/dev/null && while kill -0 "$SYSD" 2>/dev/null; do sleep 0.1; done
+    umount -R "$ROOT/proc" 2>/dev/null
+    SYSD=""
+}
+cleanup_hooks+=(stop_root)
+
+# --- the package and a clean root -----------------------------------------------------------
+deb=$(cd "$BUILD" && cpack -G DEB -B "$TMP/pkg" 2>&1 | sed -nE 's/.*package: (.*\.deb) generated.*/\1/p')
+check "cpack made a Debian package: $(basename "${deb:-none}") ($(du -h "${deb:-/dev/null}" | cut -f1))" test -f "${deb:-}"
+[ -f "${deb:-}" ] || { finish; exit 1; }
+
+mirror=${TRITONZ_DEBIAN_MIRROR:-$(sed -nE 's/^URIs: *([^ ]+).*/\1/p' /etc/apt/sources.list.d/debian.sources 2>/dev/null | head -1)}
+mirror=${mirror:-http://deb.debian.org/debian}
+if [ -n "${TRITONZ_PACKAGE_ROOT:-}" ] && [ -d "$TRITONZ_PACKAGE_ROOT/usr" ]; then
+    ROOT=$TRITONZ_PACKAGE_ROOT
+else
+    start=$(date +%s)
+    check "debootstrap: a minimal Debian 12 root from $mirror" \
+        debootstrap --variant=minbase bookworm "$ROOT" "$mirror" > "$TMP/debootstrap.log" 2>&1 ||
+        { tail -20 "$TMP/debootstrap.log"; finish; exit 1; }
+    echo "   ($(( $(date +%s) - start )) s)"
+fi
+cp /etc/resolv.conf "$ROOT/etc/resolv.conf"
+cp "$deb" "$ROOT/tmp/tritonz.deb"
+mount -t proc proc "$ROOT/proc"
+start=$(date +%s)
+check "apt installs the package and what it depends on into the clean root" \
+    chroot "$ROOT" sh -c 'apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --reinstall --no-install-recommends /tmp/tritonz.deb' \
+    > "$TMP/apt.log" 2>&1 || { tail -20 "$TMP/apt.log"; finish; exit 1; }
+echo "   ($(( $(date +%s) - start )) s; $(grep -oE 'Need to get [^ ]+ [kMG]?B' "$TMP/apt.log" | head -1))"
+
+# --- what got installed ---------------------------------------------------------------------
+check "tritonz --version runs" chroot "$ROOT" tritonz --version
+for s in propulsion manipulation sensing video gateway sim; do
+    check "tritonz-$s runs and takes its config from /etc/tritonz" \
+        bash -c "chroot '$ROOT' tritonz-$s --help | grep -qE -- '--config TEXT=/etc/tritonz/[a-z]+\.yaml'"
+done
+check "propulsion --write-neutral (systemd's ExecStopPost) runs with the installed config" \
+    chroot "$ROOT" tritonz-propulsion --write-neutral
+check "the configs and the environment file are conffiles (an upgrade keeps local edits)" bash -c \
+    "chroot '$ROOT' dpkg-query -W -f='\${Conffiles}' tritonz | grep -q '/etc/tritonz/propulsion.yaml' &&
+     chroot '$ROOT' dpkg-query -W -f='\${Conffiles}' tritonz | grep -q '/etc/tritonz/tritonz.env'"
+check "system user tritonz made on install, no login shell" \
+    bash -c "chroot '$ROOT' getent passwd tritonz | grep -qE ':/usr/sbin/nologin$|:/sbin/nologin$'"
+check "the device groups the units name exist (i2c, gpio, dialout, video)" \
+    bash -c "for g in i2c gpio dialout video; do chroot '$ROOT' getent group \$g > /dev/null || exit 1; done"
+units="tritonz.target nft-tritonz.service tritonz-propulsion.service tritonz-manipulation.service tritonz-sensing.service tritonz-video.service tritonz-gateway.service tritonz-sim.service"
+# verify exits 0 on some findings (an unknown key is only a warning): any output is a failure.
+chroot "$ROOT" sh -c "cd /usr/lib/systemd/system && systemd-analyze verify $units" > "$TMP/verify.log" 2>&1
+verify_rc=$?
+check "systemd-analyze verify: every unit, no finding" bash -c "[ $verify_rc -eq 0 ] && ! [ -s '$TMP/verify.log' ]" ||
+    cat "$TMP/verify.log"
+exposure=$(chroot "$ROOT" systemd-analyze security --offline=yes /usr/lib/systemd/system/tritonz-propulsion.service 2>/dev/null |
+    grep -oE 'Overall exposure level[^:]*: [0-9.]+ [A-Z]+' | sed 's/.*: //')
+check "systemd-analyze security rates propulsion's unit OK or better: $exposure" bash -c "[[ '$exposure' =~ (OK|SAFE)$ ]]"
+umount "$ROOT/proc"
+
+# --- boot it --------------------------------------------------------------------------------
+cat > "$TMP/boot.sh" <<EOF
+set -e
+mount --bind "$ROOT" "$ROOT"
+mount -t proc proc "$ROOT/proc"
+mount --rbind /dev "$ROOT/dev"
+mount -t tmpfs tmpfs "$ROOT/dev/shm"
+mount -t sysfs sysfs "$ROOT/sys"
+mount -t cgroup2 cgroup2 "$ROOT/sys/fs/cgroup"
+mount -t tmpfs tmpfs "$ROOT/run"
+exec chroot "$ROOT" /lib/systemd/systemd --system --log-target=journal
+EOF
+unshare --pid --fork --mount --uts --net bash "$TMP/boot.sh" > "$TMP/boot.log" 2>&1 &
+boot=$!
+pids+=($boot)
+for _ in $(seq 100); do
+    SYSD=$(pgrep -P "$boot" | head -1)
+    [ -n "$SYSD" ] && [ "$(cat /proc/$SYSD/comm 2>/dev/null)" = systemd ] && break
+    sleep 0.1
+done
+IN() { nsenter -t "$SYSD" -m -p -n -r -w "$@"; }
+nsenter -t "$SYSD" -n ip link set lo up
+# The topside's CLI on the vehicle itself, with the vehicle's environment file.
+VCLI() { IN sh -c 'set -a; . /etc/tritonz/tritonz.env; exec tritonz "$@"' tritonz "$@"; }
+booted() { [[ $(IN systemctl is-system-running 2>/dev/null) =~ ^(starting|running|degraded)$ ]]; }
+check "systemd boots the root as PID 1 of its namespaces" eventually 20 booted ||
+    { echo "   is-system-running: $(IN systemctl is-system-running 2>&1)"; cat "$TMP/boot.log"; }
+check "systemctl enable --now tritonz.target tritonz-sim.service" \
+    IN systemctl enable --now tritonz.target tritonz-sim.service > "$TMP/enable.log" 2>&1 || cat "$TMP/enable.log"
+services="propulsion manipulation sensing video gateway sim"
+all_active() { for s in $services; do IN systemctl is-active -q "tritonz-$s" || return 1; done; }
+check "all six services active (each said READY=1)" eventually 20 all_active
+check "the firewall unit loaded its table" bash -c "nsenter -t $SYSD -n nft list table inet tritonz > /dev/null"
+main_pid() { IN systemctl show -p MainPID --value "tritonz-$1"; }
+restarts() { IN systemctl show -p NRestarts --value "tritonz-$1"; }
+check "the services run as user tritonz" test "$(IN stat -c %U /proc/$(main_pid propulsion))" = tritonz
+VCLI status --once > "$TMP/status0.txt" 2>&1
+check "tritonz status on the vehicle: every service reports OK or DEGRADED (the gateway has no radio)" bash -c \
+    "for s in propulsion manipulation sensing video simulator; do grep -qE \"^  \$s +OK \" '$TMP/status0.txt' || exit 1; done;
+     grep -qE '^  gateway +(OK|DEGRADED) ' '$TMP/status0.txt'" || cat "$TMP/status0.txt"
+
+# --- flying ---------------------------------------------------------------------------------
+VCLI topic echo propulsion/thrusters --json > "$TMP/thrusters.json" 2>&1 &
+pids+=($!)
+# The topside's pilot writer (its pid is in systemd's namespace; procps is not in the root).
+# Started in a subshell: not a job of this shell, whose "Killed" notices would fill the log.
+pilot() { (VCLI topic pub pilot/command "{surge: $1, gain: 1, source: TOPSIDE}" --rate 20 --strength 40 --quiet > /dev/null 2>&1 &); }
+pilot_kill() {
+    IN sh -c 'for p in /proc/[0-9]*; do
+        [ "$(cat $p/comm 2>/dev/null)" = tritonz ] && tr "\0" " " < $p/cmdline | grep -q "topic pub pilot/command" && kill -9 ${p#/proc/}
+    done; true'
+}
+# Propulsion arms only with the stick centred: centred, armed, then surge 0.5.
+arm() {
+    local _ ok=1
+    pilot_kill
+    pilot 0
+    for _ in $(seq 10); do VCLI arm --timeout 2 > "$TMP/arm.txt" 2>&1 && { ok=0; break; }; sleep 0.3; done
+    pilot_kill
+    pilot 0.5
+    [ $ok -eq 0 ] || cat "$TMP/arm.txt"
+    return $ok
+}
+flying() { tail -n 5 "$TMP/thrusters.json" | grep -q '"name":"h_port","effort":0.5,'; }
+check "armed" arm && check "  flying: surge 0.5 on the thrusters" eventually 5 flying
+
+# stamp_ns of the thruster samples: the longest gap after $1 (ns, this host's clock), in ms.
+gap_after() {
+    grep -oE '"stamp_ns":[0-9]+' "$TMP/thrusters.json" | cut -d: -f2 |
+        awk -v t="$1" '$1 > t && p { d = ($1 - p) / 1e6; if (d > m) m = d } { p = $1 } END { printf "%.0f", m }'
+}
+# kill_and_wait SERVICE SIGNAL: sends it, waits for a new main pid that systemd calls running (it
+# said READY=1 again: in the data space with its hardware open); prints ms from the signal.
+kill_and_wait() {
+    local old new since _
+    old=$(main_pid "$1")
+    since=$(date +%s%N)
+    IN sh -c "kill -$2 $old"  # a pid of systemd's namespace
+    for _ in $(seq 150); do
+        new=$(main_pid "$1")
+        if [ "$new" != 0 ] && [ "$new" != "$old" ] && [ "$(IN systemctl show -p SubState --value "tritonz-$1")" = running ]; then
+            echo $(( ($(date +%s%N) - since) / 1000000 ))
+            return 0
+        fi
+        sleep 0.05
+    done
+    echo "never"
+    return 1
+}
+
+# kill -9 of propulsion while flying.
+before=$(date +%s%N)
+others_before=$(for s in manipulation sensing video gateway sim; do echo -n "$(main_pid $s) "; done)
+ready_ms=$(kill_and_wait propulsion 9)
+check "kill -9 propulsion: systemd restarts it, READY again after ${ready_ms} ms" test "$ready_ms" != never
+sleep 1.5
+outage=$(gap_after "$before")
+check "  its outputs back in the data space within 2 s: longest gap in propulsion/thrusters ${outage} ms" \
+    test "${outage:-99999}" -lt 2000
+check "  it came back disarmed: all thrusters neutral though the pilot still streams surge 0.5" \
+    bash -c "tail -n 3 '$TMP/thrusters.json' | grep -q '\"name\":\"h_port\",\"effort\":0,' && ! tail -n 3 '$TMP/thrusters.json' | grep -q '\"effort\":0.5,'"
+VCLI topic echo propulsion/status --json --once --timeout 5 > "$TMP/status_after.json" 2>&1
+check "  propulsion/status says disarmed" grep -q '"armed":false' "$TMP/status_after.json"
+check "  the other five services kept running (same pids, not restarted)" \
+    test "$others_before" = "$(for s in manipulation sensing video gateway sim; do echo -n "$(main_pid $s) "; done)"
+VCLI status --once > "$TMP/status1.txt" 2>&1
+new_pid=$(main_pid propulsion)
+check "  tritonz status shows the restart: propulsion pid $new_pid, up a few seconds" \
+    bash -c "grep -E '^  propulsion ' '$TMP/status1.txt' | grep -qE 'pid $new_pid  up [0-9.]+ s'" ||
+    grep -E '^  propulsion ' "$TMP/status1.txt"
+check "  systemd's ExecStopPost wrote neutral after the kill" \
+    bash -c "nsenter -t $SYSD -m -p -n -r -w journalctl -u tritonz-propulsion --no-pager | grep -q 'nothing to make neutral\|neutral (.* us) written'"
+check "  and the pilot re-arms it" arm &&
+    check "  flying again" eventually 5 flying
+
+# kill -9 of each other service: restarted, propulsion flies on untouched.
+for s in manipulation sensing video gateway sim; do
+    prop=$(main_pid propulsion)
+    ms=$(kill_and_wait "$s" 9)
+    sleep 0.3
+    check "kill -9 $s: restarted, READY after ${ms} ms; propulsion still flying, same pid" \
+        bash -c "[ '$ms' != never ] && [ '$(main_pid propulsion)' = '$prop' ]" && check "  flying" flying
+done
+
+# The pilot path breaks (the topside's writer killed): propulsion's failsafe, not systemd.
+pilot_kill
+neutral() { tail -n 2 "$TMP/thrusters.json" | grep -q '"name":"h_port","effort":0,'; }
+check "pilot killed: propulsion's failsafe makes the thrusters neutral within 1 s" eventually 1 neutral
+VCLI topic echo propulsion/status --json --once --timeout 5 > "$TMP/failsafe.json" 2>&1
+check "  failsafe PILOT_LOSS in propulsion/status" grep -q '"failsafe_reason":"FAILSAFE_PILOT_LOSS"' "$TMP/failsafe.json" ||
+    cat "$TMP/failsafe.json"
+
+# A frozen propulsion (SIGSTOP): the watchdog catches it, systemd aborts and restarts it.
+check "re-armed and flying" arm && check "  thrusters follow the pilot" eventually 5 flying
+before=$(date +%s%N)
+ms=$(kill_and_wait propulsion STOP)
+check "SIGSTOP propulsion: the watchdog fires, systemd restarts it, READY after ${ms} ms (WatchdogSec=2s)" \
+    bash -c "[ '$ms' != never ] && [ '$ms' -lt 4000 ]"
+check "  systemd says why: Result=watchdog" \
+    bash -c "nsenter -t $SYSD -m -p -n -r -w journalctl -u tritonz-propulsion --no-pager | grep -q 'Watchdog timeout'"
+sleep 1
+check "  the thawed-and-aborted process replayed nothing: back disarmed, neutral, pilot still streaming" \
+    bash -c "tail -n 3 '$TMP/thrusters.json' | grep -q '\"name\":\"h_port\",\"effort\":0,'"
+echo "   outage in propulsion/thrusters: $(gap_after "$before") ms"
+finish
