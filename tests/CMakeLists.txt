@@ -106,6 +106,10 @@ set_tests_properties(system_clock PROPERTIES LABELS system ENVIRONMENT "TRITONZ_
 add_test(NAME system_tether COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/tether_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(system_tether PROPERTIES LABELS system TIMEOUT 240 RUN_SERIAL TRUE)
 
+# Issue 10: restarts outside systemd (tools/supervise.sh, the demo's launcher) and a thaw after SIGSTOP.
+add_test(NAME system_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/restart_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(system_restart PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=46" TIMEOUT 180)
+
 # Issue 10: the Debian package into a clean Debian 12 root (debootstrap), its units verified, then
 # booted under systemd in namespaces of its own: kill -9 and SIGSTOP of services while flying.
 # Serial: it downloads ~200 MB and runs the whole stack; its restart times are timings.

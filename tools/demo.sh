@@ -22,26 +22,29 @@ LOGS=$(mktemp -d)
 
 pids=()
 stop_all() {
-  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
   for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
   pids=()
 }
 trap stop_all EXIT
 trap 'exit 130' INT TERM
 
+# Each service under tools/supervise.sh: one that dies (kill -9 it) is restarted, as systemd's
+# units do on the Pi; propulsion comes back disarmed.
+SUP=$ROOT/tools/supervise.sh
 echo "== starting tritonz-sim, -propulsion, -manipulation, -sensing, -gateway, -video and the web page (logs in $LOGS)"
-"$BIN/services/simulator/tritonz-sim" > "$LOGS/sim.log" 2>&1 &
+"$SUP" sim "$BIN/services/simulator/tritonz-sim" > "$LOGS/sim.log" 2>&1 &
 pids+=($!)
-"$BIN/services/propulsion/tritonz-propulsion" > "$LOGS/propulsion.log" 2>&1 &
+"$SUP" propulsion "$BIN/services/propulsion/tritonz-propulsion" > "$LOGS/propulsion.log" 2>&1 &
 pids+=($!)
-"$BIN/services/manipulation/tritonz-manipulation" > "$LOGS/manipulation.log" 2>&1 &
+"$SUP" manipulation "$BIN/services/manipulation/tritonz-manipulation" > "$LOGS/manipulation.log" 2>&1 &
 pids+=($!)
-"$BIN/services/sensing/tritonz-sensing" > "$LOGS/sensing.log" 2>&1 &
+"$SUP" sensing "$BIN/services/sensing/tritonz-sensing" > "$LOGS/sensing.log" 2>&1 &
 pids+=($!)
 # The radio gateway waits for its serial device; `tritonz handheld` below creates it (a pty).
-"$BIN/gateway/tritonz-gateway" --device "$LOGS/radio" > "$LOGS/gateway.log" 2>&1 &
+"$SUP" gateway "$BIN/gateway/tritonz-gateway" --device "$LOGS/radio" > "$LOGS/gateway.log" 2>&1 &
 pids+=($!)
-"$BIN/services/video/tritonz-video" > "$LOGS/video.log" 2>&1 &
+"$SUP" video "$BIN/services/video/tritonz-video" > "$LOGS/video.log" 2>&1 &
 pids+=($!)
 "$CLI" web --port 8080 > "$LOGS/web.log" 2>&1 &
 pids+=($!)

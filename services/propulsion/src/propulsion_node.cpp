@@ -178,7 +178,8 @@ void PropulsionNode::cycle_locked(TimePoint now) {
     const bool was_armed = controller_.status().armed;
     Outputs out = controller_.update(now);
     if (was_armed && !out.armed) {
-        spdlog::warn("disarmed: pilot input lost for longer than the disarm timeout");
+        const auto& e = controller_.status().last_event;
+        spdlog::warn("disarmed: {}", e ? e->detail : std::string("by the controller"));
     }
     if (!output_failed_) {
         try {

@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# System tier (issue 10, item 3), outside systemd: propulsion under tools/supervise.sh (the demo's
+# launcher). kill -9 while flying: restarted, back in the data space within 2 s, disarmed, the
+# restart visible in `tritonz status`. Frozen (SIGSTOP) for 2 s while the pilot streams, the pilot
+# gone before the thaw: the thawed process flies none of the commands that queued up, it disarms.
+# (Under systemd the watchdog ends such a freeze: tests/system/package_test.sh.)
+set -uo pipefail
+BUILD=$(cd "$1" && pwd)
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
+SIM=$BUILD/services/simulator/tritonz-sim
+PROP=$BUILD/services/propulsion/tritonz-propulsion
+CLI=$BUILD/tools/tritonz
+export TRITONZ_VEHICLE=restart$$
+source "$(dirname "$0")/lib.sh"
+run_with_private_shm "$@"
+
+"$SIM" > "$TMP/sim.log" 2>&1 &
+pids+=($!)
+"$ROOT/tools/supervise.sh" propulsion "$PROP" > "$TMP/propulsion.log" 2>&1 &
+supervisor=$!
+pids+=($supervisor)
+"$CLI" topic echo propulsion/thrusters --json > "$TMP/thrusters.json" 2>&1 &
+pids+=($!)
+prop_pid() { pgrep -P "$supervisor" -f tritonz-propulsion | head -1; }
+pilot_pid=""
+pilot() {
+    [ -n "$pilot_pid" ] && kill "$pilot_pid" 2>/dev/null
+    "$CLI" topic pub pilot/command "{surge: $1, gain: 1, source: TOPSIDE}" --rate 20 --strength 40 --quiet &
+    pilot_pid=$!
+    pids+=($pilot_pid)
+}
+fly() {  # centred, armed, then surge 0.5
+    pilot 0
+    arm_when_ready 10 > "$TMP/arm.txt" || { cat "$TMP/arm.txt"; return 1; }
+    pilot 0.5
+    eventually 5 flying
+}
+flying() { tail -n 5 "$TMP/thrusters.json" | grep -q '"name":"h_port","effort":0.5,'; }
+neutral() { tail -n 2 "$TMP/thrusters.json" | grep -q '"name":"h_port","effort":0,'; }
+gap_after() {  # the longest gap (ms) in propulsion/thrusters after $1 (ns)
+    grep -oE '"stamp_ns":[0-9]+' "$TMP/thrusters.json" | cut -d: -f2 |
+        awk -v t="$1" '$1 > t && p { d = ($1 - p) / 1e6; if (d > m) m = d } { p = $1 } END { printf "%.0f", m }'
+}
+status_json() { "$CLI" topic echo propulsion/status --json --once --timeout 5; }
+
+check "armed and flying under the supervisor" fly
+
+# kill -9 while flying.
+old=$(prop_pid)
+before=$(date +%s%N)
+kill -9 "$old"
+check "kill -9 propulsion: the supervisor starts a new one" eventually 3 bash -c "p=\$(pgrep -P $supervisor -f tritonz-propulsion); [ -n \"\$p\" ] && [ \"\$p\" != $old ]"
+sleep 2
+outage=$(gap_after "$before")
+# Not 2 s here: the lan profile's shared-memory transport waits out Fast DDS 2.9's 1 s health
+# check on the ports the killed process listened on (measured: 2.4-2.5 s with lan, 0.8 s with the
+# UDP-only tether profile that the units use; package_test.sh holds that to 2 s).
+check "  its outputs back in the data space within 3 s (lan profile): longest gap ${outage} ms" test "${outage:-99999}" -lt 3000
+check "  back disarmed: neutral though the pilot still streams surge 0.5" neutral
+check "  propulsion/status says disarmed" bash -c "'$CLI' topic echo propulsion/status --json --once --timeout 5 | grep -q '\"armed\":false'"
+"$CLI" status --once > "$TMP/status.txt" 2>&1
+check "  tritonz status shows the new process: pid $(prop_pid), up a few seconds" \
+    bash -c "grep -E '^  propulsion ' '$TMP/status.txt' | grep -qE 'pid $(prop_pid)  up [0-9.]+ s'" ||
+    grep -E '^  propulsion ' "$TMP/status.txt"
+check "  the supervisor says it restarted it" grep -q "supervise: propulsion exited with status 137; restarting it" "$TMP/propulsion.log"
+
+# Frozen while the pilot streams; the pilot leaves during the freeze; thawed.
+check "re-armed and flying" fly
+p=$(prop_pid)
+kill -STOP "$p"
+sleep 0.8
+kill "$pilot_pid"  # its last commands sit in propulsion's socket until the thaw
+pilot_pid=""
+sleep 1.2
+thaw=$(date +%s%N)
+kill -CONT "$p"
+sleep 1.5
+after=$(grep -oE '"stamp_ns":[0-9]+,"seq":[0-9]+\},"armed":(true|false),"thrusters":\[\{"name":"h_port","effort":[-0-9.e]+' "$TMP/thrusters.json" |
+    awk -F'[:,]' -v t="$thaw" '$2 > t' | grep -c '"effort":0.5$')
+check "thawed after 2 s: none of the queued commands flown (samples at surge 0.5 after the thaw: $after)" test "$after" -eq 0
+check "  the same process (not restarted)" test "$(prop_pid)" = "$p"
+check "  neutral" neutral
+status_json > "$TMP/stall.json" 2>&1
+check "  disarmed, and the last event says why: CONTROL_STALL" \
+    bash -c "grep -q '\"armed\":false' '$TMP/stall.json' && grep -q '\"reason\":\"FAILSAFE_CONTROL_STALL\",\"disarmed\":true' '$TMP/stall.json'" ||
+    cat "$TMP/stall.json"
+
+check "  propulsion's log says why it disarmed" grep -q "disarmed: control loop stood still for 2.[0-9] s (frozen or starved): disarmed" "$TMP/propulsion.log"
+
+# Stopped on request: the supervisor does not restart it.
+p=$(prop_pid)
+kill -TERM "$supervisor"
+await_exit "$supervisor" 10
+check "SIGTERM to the supervisor stops propulsion for good (exit 0, no restart)" \
+    bash -c "[ '$rc' = 0 ] && ! kill -0 $p 2>/dev/null && ! pgrep -f 'tritonz-propulsion' -P $supervisor > /dev/null"
+finish
