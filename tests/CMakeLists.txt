@@ -110,6 +110,10 @@ set_tests_properties(system_tether PROPERTIES LABELS system TIMEOUT 240 RUN_SERI
 add_test(NAME system_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/restart_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(system_restart PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=46" TIMEOUT 180)
 
+# Issue 10: DDS Security from `tritonz keys`: outsiders and wrong permissions refused, bad dates fail at start.
+add_test(NAME system_security COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/security_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(system_security PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=47" TIMEOUT 180)
+
 # Issue 10: the Debian package into a clean Debian 12 root (debootstrap), its units verified, then
 # booted under systemd in namespaces of its own: kill -9 and SIGSTOP of services while flying.
 # Serial: it downloads ~200 MB and runs the whole stack; its restart times are timings.

@@ -8,7 +8,7 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev libtinyxml2-dev fastddsgen fastdds-tools
   default-jre-headless
   libeigen3-dev libspdlog-dev libyaml-cpp-dev libcli11-dev
-  libgpiod-dev libsystemd-dev
+  libgpiod-dev libsystemd-dev libssl-dev
   libgtest-dev libgmock-dev
   cyclonedds-tools
   clang libclang-rt-14-dev

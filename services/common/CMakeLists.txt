@@ -11,7 +11,7 @@ target_link_libraries(tritonz_common
 # tritonz_runtime: the DDS side every process links (participant, typed writers/readers, health).
 add_library(tritonz_runtime STATIC src/participant.cpp src/health.cpp src/topic_registry.cpp src/discovery.cpp
   src/service_main.cpp src/pilot_client.cpp src/rtps_guard_transport.cpp src/systemd_notifier.cpp
-  src/shipped_files.cpp)
+  src/shipped_files.cpp src/security.cpp)
 target_include_directories(tritonz_runtime PUBLIC include)
 target_compile_definitions(tritonz_runtime PRIVATE TRITONZ_DEPLOY_DIR="${TRITONZ_DEPLOY_DIR}")
 # tinyxml2 is the XML parser Fast DDS itself uses (libfastrtps-dev depends on it); we ask it why a
@@ -19,7 +19,9 @@ target_compile_definitions(tritonz_runtime PRIVATE TRITONZ_DEPLOY_DIR="${TRITONZ
 find_library(TINYXML2 tinyxml2 REQUIRED)
 # libsystemd for sd_notify: readiness and the watchdog under the units in deploy/systemd.
 find_package(PkgConfig REQUIRED)
+# OpenSSL (Debian's, as Fast DDS's security plugins use): the identity certificate's dates, checked at start.
+find_package(OpenSSL REQUIRED)
 pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 target_link_libraries(tritonz_runtime
   PUBLIC tritonz_common tritonz_msgs CLI11::CLI11
-  PRIVATE ${TINYXML2} PkgConfig::LIBSYSTEMD tritonz_warnings)
+  PRIVATE ${TINYXML2} PkgConfig::LIBSYSTEMD OpenSSL::Crypto tritonz_warnings)

@@ -244,6 +244,20 @@ TEST(RtpsGuard, RejectsMalformedParameterValuesFastDdsDecodes) {
     EXPECT_EQ(with(0x0032, Bytes(20, 0)), RtpsDefect::BadParameter);  // a locator is 24 bytes
     EXPECT_EQ(with(0x0032, Bytes(24, 0)), RtpsDefect::None);
     EXPECT_EQ(with(0x8123, Bytes(3, 0)), RtpsDefect::None);  // vendor-specific: length only
+
+    // DDS Security's discovery parameters (found when the secure profile's SPDP was dropped):
+    // 0x1005 is the participant's security info, two masks, not a token as 0x1001/0x1002/0x1006.
+    EXPECT_EQ(with(0x1005, Bytes(8, 0)), RtpsDefect::None);
+    EXPECT_EQ(with(0x1004, Bytes(8, 0)), RtpsDefect::None);
+    EXPECT_EQ(with(0x1005, Bytes(4, 0)), RtpsDefect::BadParameter);
+    Bytes token = cdr_string("DDS:Auth:PKI-DH:1.0");
+    put32(token, 1);  // one property
+    for (const auto& s : {cdr_string("dds.cert.sn"), cdr_string("CN=vehicle")}) token.insert(token.end(), s.begin(), s.end());
+    put32(token, 0);  // no binary properties
+    EXPECT_EQ(with(0x1001, token), RtpsDefect::None);
+    EXPECT_EQ(with(0x1006, token), RtpsDefect::None);
+    token.resize(token.size() - 4);
+    EXPECT_EQ(with(0x1002, token), RtpsDefect::BadParameter);  // the binary count cut off
 }
 
 // Found by the fuzzer: Fast DDS takes a discovery payload as a parameter list whenever the

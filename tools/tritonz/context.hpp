@@ -38,6 +38,7 @@ void add_topic_echo(CLI::App& topic, Context& ctx);
 void add_topic_hz(CLI::App& topic, Context& ctx);
 void add_topic_pub(CLI::App& topic, Context& ctx);
 void add_arm(CLI::App& app, Context& ctx);
+void add_keys(CLI::App& app, Context& ctx);
 void add_gripper(CLI::App& app, Context& ctx);
 void add_disarm(CLI::App& app, Context& ctx);
 void add_mode(CLI::App& app, Context& ctx);

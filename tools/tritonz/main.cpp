@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
     tritonz::cli::add_teleop(app, ctx);
     tritonz::cli::add_trial(app, ctx);
     tritonz::cli::add_handheld(app, ctx);
+    tritonz::cli::add_keys(app, ctx);
     tritonz::cli::add_mcu_emulator(app, ctx);
     tritonz::cli::add_web(app, ctx);
     auto* video = app.add_subcommand("video", "the camera's frames: save them, or view them in a window");

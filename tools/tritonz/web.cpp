@@ -60,6 +60,9 @@ void add_web(CLI::App& app, Context& ctx) {
         ->capture_default_str();
     cmd->add_option("--port", o->port, "TCP port")->check(CLI::Range(1, 65535))->capture_default_str();
     cmd->callback([&ctx, o] {
+        if (ctx.dds.node.empty()) {
+            ctx.dds.node = "web";  // its own identity under DDS Security
+        }
         Participant p(ctx.dds);
         PilotClient pilot(p, msg::PILOT_SOURCE_WEB, "tritonz-web");
         GripperClient gripper(p, msg::PILOT_SOURCE_WEB);

@@ -1,6 +1,7 @@
 #include "tritonz/runtime/participant.hpp"
 
 #include "tritonz/runtime/rtps_guard_transport.hpp"
+#include "tritonz/runtime/security.hpp"
 #include "tritonz/runtime/shipped_files.hpp"
 
 #include <fastdds/dds/core/status/StatusMask.hpp>
@@ -129,6 +130,12 @@ DdsOptions DdsOptions::from_environment() {
     if (const char* p = std::getenv("TRITONZ_PROFILE"); p != nullptr && *p != '\0') {
         o.profiles_file = p;
     }
+    if (const char* k = std::getenv("TRITONZ_KEYS"); k != nullptr && *k != '\0') {
+        o.keys_dir = k;
+    }
+    if (const char* n = std::getenv("TRITONZ_NODE"); n != nullptr && *n != '\0') {
+        o.node = n;
+    }
     if (const char* p = std::getenv("TRITONZ_PEERS"); p != nullptr) {
         std::string_view rest(p);
         while (!rest.empty()) {
@@ -243,6 +250,10 @@ ParticipantCore::ParticipantCore(DdsOptions opts, DomainParticipantListener* lis
         controller->period_ms = 100;
         pqos.flow_controllers().push_back(controller);
     }
+    if (!options.keys_dir.empty()) {
+        if (options.node.empty()) options.node = "topside";
+        apply_security(pqos, options.keys_dir, options.node);
+    }
     pqos.name(options.participant_name);
     participant = factory->create_participant(static_cast<DomainId_t>(options.domain), pqos, listener,
                                               StatusMask::none());
@@ -285,7 +296,10 @@ DataWriter* ParticipantCore::create_writer(std::string_view topic_name, TopicDat
     }
     DataWriter* writer = impl_->publisher->create_datawriter(topic, wqos);
     if (writer == nullptr) {
-        throw DdsError("cannot create writer on '" + std::string(topic_name) + "' with profile " + profile);
+        throw DdsError("cannot create writer on '" + std::string(topic_name) + "' with profile " + profile +
+                       (options.keys_dir.empty() ? std::string()
+                                                 : "; under DDS Security, node '" + options.node +
+                                                       "' may not publish it (its permissions.p7s)"));
     }
     return writer;
 }

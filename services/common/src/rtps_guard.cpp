@@ -153,8 +153,11 @@ bool parameter_value_ok(std::uint16_t pid, const View& v) {
             return read_properties(v, pos, true);
         case 0x1001:  // PID_IDENTITY_TOKEN
         case 0x1002:  // PID_PERMISSIONS_TOKEN
-        case 0x1005:  // PID_IDENTITY_STATUS_TOKEN
+        case 0x1006:  // PID_IDENTITY_STATUS_TOKEN
             return read_string(v, pos) && read_properties(v, pos, false);
+        case 0x1004:  // PID_ENDPOINT_SECURITY_INFO: two uint32 masks
+        case 0x1005:  // PID_PARTICIPANT_SECURITY_INFO
+            return v.n >= 8;
         case 0x0073: {  // PID_DATA_REPRESENTATION: sequence<int16>
             if (!v.has(0, 4)) return false;
             return v.u32(0) <= (v.n - 4) / 2;

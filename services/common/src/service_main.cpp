@@ -59,6 +59,10 @@ Participant& ServiceEnv::participant() {
             config_->reject_unknown_keys();
         }
         dds_.participant_name = "tritonz-" + name_;
+        if (dds_.node.empty()) {
+            // The radio gateway writes pilot commands; every other service is the vehicle.
+            dds_.node = name_ == "gateway" ? "gateway" : "vehicle";
+        }
         participant_ = std::make_unique<Participant>(dds_);
     }
     return *participant_;

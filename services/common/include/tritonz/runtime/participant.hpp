@@ -53,9 +53,14 @@ struct DdsOptions {
     // Bytes per second that all of this participant's video-class writers may send together,
     // through one Fast DDS flow controller (2.9 cannot declare one in XML). 0: no cap.
     std::uint32_t video_budget_bytes_per_s = 0;
+    // DDS Security (security.hpp): a keys directory made by `tritonz keys`, and this process's
+    // node in it. Empty keys_dir: no security. The node defaults by role: services "vehicle",
+    // the gateway "gateway", `tritonz web` "web", other CLI verbs "topside".
+    std::string keys_dir;
+    std::string node;
 
     // Defaults overridden by TRITONZ_DOMAIN, TRITONZ_VEHICLE, TRITONZ_PEERS (comma-separated),
-    // and TRITONZ_PROFILE, else FASTDDS_DEFAULT_PROFILES_FILE.
+    // TRITONZ_PROFILE, else FASTDDS_DEFAULT_PROFILES_FILE, TRITONZ_KEYS and TRITONZ_NODE.
     static DdsOptions from_environment();
     std::string partition() const { return "tritonz/" + vehicle; }
 };
