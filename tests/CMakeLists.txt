@@ -159,6 +159,10 @@ add_test(NAME bench_video_smoke COMMAND bash -c "\"$0\" video --seconds 2 --samp
 # Serial: two video services and a browser at once would load whatever ran beside it.
 set_tests_properties(bench_video_smoke PROPERTIES LABELS bench ENVIRONMENT "TRITONZ_DOMAIN=43" TIMEOUT 120 RUN_SERIAL TRUE)
 
+add_test(NAME bench_secure_smoke COMMAND bash -c "\"$0\" secure --samples 50; rc=$?; test $rc -eq 0 -o $rc -eq 3"
+  $<TARGET_FILE:tritonz-bench>)
+set_tests_properties(bench_secure_smoke PROPERTIES LABELS bench ENVIRONMENT "TRITONZ_DOMAIN=48" TIMEOUT 120)
+
 # A second, strict IDL 4 compiler (Cyclone DDS's idlc): what another vendor's toolchain would
 # reject, e.g. a member named like its struct in another case, fails here, not in the field.
 find_program(IDLC idlc REQUIRED)

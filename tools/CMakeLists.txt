@@ -28,11 +28,11 @@ target_include_directories(tritonz PRIVATE tritonz)
 target_link_libraries(tritonz PRIVATE tritonz_runtime tritonz_cli_logic tritonz_hardware tritonz_video tritonz::opencv_videoio tritonz::opencv_highgui ${CPP_HTTPLIB_LIBRARY}
   tritonz::opencv_imgcodecs tritonz::opencv_imgproc tritonz::opencv_core tritonz_warnings)
 
-add_executable(tritonz-bench bench/bench_command.cpp bench/bench_support.cpp bench/bench_gateway.cpp bench/bench_video.cpp bench/bench_tether.cpp
+add_executable(tritonz-bench bench/bench_command.cpp bench/bench_support.cpp bench/bench_gateway.cpp bench/bench_video.cpp bench/bench_tether.cpp bench/bench_secure.cpp
   tritonz/video_receiver.cpp)
 target_compile_definitions(tritonz-bench PRIVATE TRITONZ_PROPULSION_BIN="$<TARGET_FILE:tritonz-propulsion>"
   TRITONZ_GATEWAY_BIN="$<TARGET_FILE:tritonz-gateway>" TRITONZ_VIDEO_BIN="$<TARGET_FILE:tritonz-video>"
   TRITONZ_CLI_BIN="$<TARGET_FILE:tritonz>" TRITONZ_DEPLOY_DIR="${TRITONZ_DEPLOY_DIR}"
   TRITONZ_RTPS_CORPUS_DIR="${CMAKE_SOURCE_DIR}/tests/fuzz/corpus")
 target_include_directories(tritonz-bench PRIVATE tritonz)
-target_link_libraries(tritonz-bench PRIVATE tritonz_runtime tritonz_hardware tritonz_video tritonz_cdp tritonz_warnings)
+target_link_libraries(tritonz-bench PRIVATE tritonz_runtime tritonz_hardware tritonz_video tritonz_cdp tritonz_cli_logic tritonz_warnings)

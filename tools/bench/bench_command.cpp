@@ -33,6 +33,29 @@ extern char** environ;
 
 namespace tritonz::bench {
 
+// Alternates one round trip on each path, so both see the same machine noise.
+std::pair<Stats, Stats> measure_interleaved(RoundTrip& a, RoundTrip& b, int samples) {
+    std::vector<double> va;
+    std::vector<double> vb;
+    std::size_t lost_a = 0;
+    std::size_t lost_b = 0;
+    for (int i = 0; i < samples + 50; ++i) {
+        // Small efforts inside the pilot range; alternating keeps every output a real change.
+        const double surge = i % 2 ? 0.02 : 0.0;
+        const auto la = a.once(surge);
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        const auto lb = b.once(surge);
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        if (i < 50) {
+            continue;  // warm-up: discovery settling, caches
+        }
+        la ? va.push_back(*la) : void(++lost_a);
+        lb ? vb.push_back(*lb) : void(++lost_b);
+    }
+    return {summarise(va, lost_a), summarise(vb, lost_b)};
+}
+
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -61,28 +84,6 @@ int run_echo(const std::string& vehicle, Path path) {
     });
     shutdown.wait_for(std::chrono::hours(1));
     return 0;
-}
-
-// Alternates one round trip on each path, so both see the same machine noise.
-std::pair<Stats, Stats> measure_interleaved(RoundTrip& a, RoundTrip& b, int samples) {
-    std::vector<double> va;
-    std::vector<double> vb;
-    std::size_t lost_a = 0;
-    std::size_t lost_b = 0;
-    for (int i = 0; i < samples + 50; ++i) {
-        // Small efforts inside the pilot range; alternating keeps every output a real change.
-        const double surge = i % 2 ? 0.02 : 0.0;
-        const auto la = a.once(surge);
-        std::this_thread::sleep_for(1ms);
-        const auto lb = b.once(surge);
-        std::this_thread::sleep_for(1ms);
-        if (i < 50) {
-            continue;  // warm-up: discovery settling, caches
-        }
-        la ? va.push_back(*la) : void(++lost_a);
-        lb ? vb.push_back(*lb) : void(++lost_b);
-    }
-    return {summarise(va, lost_a), summarise(vb, lost_b)};
 }
 
 // Commands offered at `rate` per second for `window`, and the share answered: best effort, so
@@ -283,12 +284,19 @@ int main(int argc, char** argv) {
     gw->add_option("--samples", presses, "presses per path")->check(CLI::Range(10, 100000))->capture_default_str();
     gw->add_option("--gateway", gateway, "tritonz-gateway binary")->capture_default_str();
     gw->add_option("--propulsion", propulsion, "tritonz-propulsion binary")->capture_default_str();
+    auto* sec = app.add_subcommand("secure", "command latency through propulsion with DDS Security, against plain");
+    int secure_samples = 1000;
+    sec->add_option("--samples", secure_samples, "round trips per path")->check(CLI::Range(10, 1000000))->capture_default_str();
+    sec->add_option("--propulsion", propulsion, "tritonz-propulsion binary")->capture_default_str();
     auto* tether = app.add_subcommand("tether-pilot", "the topside half of tests/system/tether.sh: a steady pilot, timed arm/disarm, telemetry age");
     double tether_seconds = 60, tether_every = 3;
     tether->add_option("--seconds", tether_seconds, "how long")->check(CLI::Range(1.0, 7200.0))->capture_default_str();
     tether->add_option("--request-every", tether_every, "seconds between arm/disarm requests")->check(CLI::Range(0.5, 600.0))->capture_default_str();
     CLI11_PARSE(app, argc, argv);
     try {
+        if (sec->parsed()) {
+            return tritonz::bench::run_secure_bench(secure_samples, propulsion);
+        }
         if (tether->parsed()) {
             return tritonz::bench::run_tether_pilot(tether_seconds, tether_every);
         }

@@ -122,6 +122,11 @@ private:
 
 // Arms propulsion: it needs live, centred input, which `through`'s own writer provides meanwhile.
 RequestResult arm_through(Participant& p, RoundTrip& through);
+// One round trip on each path in turn, so both see the same machine noise (bench_command.cpp).
+std::pair<Stats, Stats> measure_interleaved(RoundTrip& a, RoundTrip& b, int samples);
+
+// tritonz-bench secure (bench_secure.cpp).
+int run_secure_bench(int samples, const std::string& propulsion);
 
 // tritonz-bench gateway (bench_gateway.cpp).
 int run_gateway_bench(int samples, const std::string& gateway, const std::string& propulsion, const std::string& deploy_dir);
