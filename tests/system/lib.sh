@@ -68,3 +68,9 @@ run_with_private_shm() {
         exec env TRITONZ_PRIVATE_SHM=1 unshare --mount bash -c 'mount -t tmpfs tmpfs /dev/shm && exec bash "$0" "$@"' "$0" "$@"
     fi
 }
+# longest_gap_after FILE NS: the longest gap (ms) between consecutive samples of a `topic echo
+# --json` stream in FILE whose source stamps are after NS (ns since the epoch, this host's clock).
+longest_gap_after() {
+    grep -oE '"stamp_ns":[0-9]+' "$1" | cut -d: -f2 |
+        awk -v t="$2" '$1 > t && p { d = ($1 - p) / 1e6; if (d > m) m = d } { p = $1 } END { printf "%.0f", m }'
+}

@@ -145,11 +145,6 @@ arm() {
 flying() { tail -n 5 "$TMP/thrusters.json" | grep -q '"name":"h_port","effort":0.5,'; }
 check "armed" arm && check "  flying: surge 0.5 on the thrusters" eventually 5 flying
 
-# stamp_ns of the thruster samples: the longest gap after $1 (ns, this host's clock), in ms.
-gap_after() {
-    grep -oE '"stamp_ns":[0-9]+' "$TMP/thrusters.json" | cut -d: -f2 |
-        awk -v t="$1" '$1 > t && p { d = ($1 - p) / 1e6; if (d > m) m = d } { p = $1 } END { printf "%.0f", m }'
-}
 # kill_and_wait SERVICE SIGNAL: sends it, waits for a new main pid that systemd calls running (it
 # said READY=1 again: in the data space with its hardware open); prints ms from the signal.
 kill_and_wait() {
@@ -175,7 +170,7 @@ others_before=$(for s in manipulation sensing video gateway sim; do echo -n "$(m
 ready_ms=$(kill_and_wait propulsion 9)
 check "kill -9 propulsion: systemd restarts it, READY again after ${ready_ms} ms" test "$ready_ms" != never
 sleep 1.5
-outage=$(gap_after "$before")
+outage=$(longest_gap_after "$TMP/thrusters.json" "$before")
 check "  its outputs back in the data space within 2 s: longest gap in propulsion/thrusters ${outage} ms" \
     test "${outage:-99999}" -lt 2000
 check "  it came back disarmed: all thrusters neutral though the pilot still streams surge 0.5" \
@@ -184,11 +179,11 @@ VCLI topic echo propulsion/status --json --once --timeout 5 > "$TMP/status_after
 check "  propulsion/status says disarmed" grep -q '"armed":false' "$TMP/status_after.json"
 check "  the other five services kept running (same pids, not restarted)" \
     test "$others_before" = "$(for s in manipulation sensing video gateway sim; do echo -n "$(main_pid $s) "; done)"
-VCLI status --once > "$TMP/status1.txt" 2>&1
 new_pid=$(main_pid propulsion)
-check "  tritonz status shows the restart: propulsion pid $new_pid, up a few seconds" \
-    bash -c "grep -E '^  propulsion ' '$TMP/status1.txt' | grep -qE 'pid $new_pid  up [0-9.]+ s'" ||
-    grep -E '^  propulsion ' "$TMP/status1.txt"
+# The new process's first health sample can trail its outputs by a second (discovery).
+shows_restart() { VCLI status --once > "$TMP/status1.txt" 2>&1; grep -qE "^  propulsion .*pid $new_pid  up [0-9.]+ s" "$TMP/status1.txt"; }
+check "  tritonz status shows the restart: propulsion pid $new_pid, up a few seconds" eventually 10 shows_restart ||
+    cat "$TMP/status1.txt"
 check "  systemd's ExecStopPost wrote neutral after the kill" \
     bash -c "nsenter -t $SYSD -m -p -n -r -w journalctl -u tritonz-propulsion --no-pager | grep -q 'nothing to make neutral\|neutral (.* us) written'"
 check "  and the pilot re-arms it" arm &&
@@ -222,5 +217,23 @@ check "  systemd says why: Result=watchdog" \
 sleep 1
 check "  the thawed-and-aborted process replayed nothing: back disarmed, neutral, pilot still streaming" \
     bash -c "tail -n 3 '$TMP/thrusters.json' | grep -q '\"name\":\"h_port\",\"effort\":0,'"
-echo "   outage in propulsion/thrusters: $(gap_after "$before") ms"
+echo "   outage in propulsion/thrusters: $(longest_gap_after "$TMP/thrusters.json" "$before") ms"
+
+# --- DDS Security, set up as README says for the Pi -------------------------------------------
+"$BUILD/tools/tritonz" keys --out "$TMP/keys" > /dev/null
+mkdir -p "$ROOT/etc/tritonz/keys"
+cp -r "$TMP/keys/ca.pem" "$TMP/keys/governance.p7s" "$TMP/keys/vehicle" "$TMP/keys/gateway" "$TMP/keys/topside" \
+    "$ROOT/etc/tritonz/keys/"
+IN sh -c 'chown -R root:tritonz /etc/tritonz/keys && chmod 640 /etc/tritonz/keys/*/key.pem &&
+          echo TRITONZ_KEYS=/etc/tritonz/keys >> /etc/tritonz/tritonz.env'
+pilot_kill
+IN systemctl restart tritonz.target tritonz-sim.service > "$TMP/restart.log" 2>&1
+check "TRITONZ_KEYS in the env file: all six services come back as user tritonz, READY" eventually 30 all_active ||
+    IN journalctl -u tritonz-propulsion --no-pager | tail -5
+VCLI status --once > "$TMP/status_secure.txt" 2>&1
+check "  tritonz status with the topside's keys: every service reports" bash -c \
+    "for s in propulsion manipulation sensing video simulator gateway; do grep -qE \"^  \$s +(OK|DEGRADED) \" '$TMP/status_secure.txt' || exit 1; done" ||
+    cat "$TMP/status_secure.txt"
+check "  a participant without keys reads nothing" bash -c "! nsenter -t $SYSD -m -p -n -r -w sh -c \
+    'set -a; . /etc/tritonz/tritonz.env; unset TRITONZ_KEYS; tritonz topic echo propulsion/thrusters --once --timeout 5' > /dev/null 2>&1"
 finish

@@ -11,6 +11,10 @@ SIM=$BUILD/services/simulator/tritonz-sim
 PROP=$BUILD/services/propulsion/tritonz-propulsion
 CLI=$BUILD/tools/tritonz
 export TRITONZ_VEHICLE=restart$$
+# The units' profile (UDP only, peers by unicast). On the lan profile Fast DDS 2.9's shared-memory
+# transport makes every process that opens a port the killed one listened on wait out a 1 s health
+# check: measured 1.3-3.2 s before the restarted propulsion's outputs reach a reader again.
+export TRITONZ_PROFILE=tether TRITONZ_PEERS=127.0.0.1
 source "$(dirname "$0")/lib.sh"
 run_with_private_shm "$@"
 
@@ -37,10 +41,6 @@ fly() {  # centred, armed, then surge 0.5
 }
 flying() { tail -n 5 "$TMP/thrusters.json" | grep -q '"name":"h_port","effort":0.5,'; }
 neutral() { tail -n 2 "$TMP/thrusters.json" | grep -q '"name":"h_port","effort":0,'; }
-gap_after() {  # the longest gap (ms) in propulsion/thrusters after $1 (ns)
-    grep -oE '"stamp_ns":[0-9]+' "$TMP/thrusters.json" | cut -d: -f2 |
-        awk -v t="$1" '$1 > t && p { d = ($1 - p) / 1e6; if (d > m) m = d } { p = $1 } END { printf "%.0f", m }'
-}
 status_json() { "$CLI" topic echo propulsion/status --json --once --timeout 5; }
 
 check "armed and flying under the supervisor" fly
@@ -50,18 +50,15 @@ old=$(prop_pid)
 before=$(date +%s%N)
 kill -9 "$old"
 check "kill -9 propulsion: the supervisor starts a new one" eventually 3 bash -c "p=\$(pgrep -P $supervisor -f tritonz-propulsion); [ -n \"\$p\" ] && [ \"\$p\" != $old ]"
-sleep 2
-outage=$(gap_after "$before")
-# Not 2 s here: the lan profile's shared-memory transport waits out Fast DDS 2.9's 1 s health
-# check on the ports the killed process listened on (measured: 2.4-2.5 s with lan, 0.8 s with the
-# UDP-only tether profile that the units use; package_test.sh holds that to 2 s).
-check "  its outputs back in the data space within 3 s (lan profile): longest gap ${outage} ms" test "${outage:-99999}" -lt 3000
-check "  back disarmed: neutral though the pilot still streams surge 0.5" neutral
+check "  back disarmed: neutral though the pilot still streams surge 0.5" eventually 5 neutral
+outage=$(longest_gap_after "$TMP/thrusters.json" "$before")
+check "  its outputs back in the data space within 2 s: longest gap ${outage} ms" test "${outage:-99999}" -lt 2000
 check "  propulsion/status says disarmed" bash -c "'$CLI' topic echo propulsion/status --json --once --timeout 5 | grep -q '\"armed\":false'"
-"$CLI" status --once > "$TMP/status.txt" 2>&1
-check "  tritonz status shows the new process: pid $(prop_pid), up a few seconds" \
-    bash -c "grep -E '^  propulsion ' '$TMP/status.txt' | grep -qE 'pid $(prop_pid)  up [0-9.]+ s'" ||
-    grep -E '^  propulsion ' "$TMP/status.txt"
+new_pid=$(prop_pid)
+# The new process's first health sample can trail its outputs by a second (discovery).
+shows_restart() { "$CLI" status --once > "$TMP/status.txt" 2>&1; grep -qE "^  propulsion .*pid $new_pid  up [0-9.]+ s" "$TMP/status.txt"; }
+check "  tritonz status shows the new process: pid $new_pid, up a few seconds" eventually 10 shows_restart ||
+    cat "$TMP/status.txt"
 check "  the supervisor says it restarted it" grep -q "supervise: propulsion exited with status 137; restarting it" "$TMP/propulsion.log"
 
 # Frozen while the pilot streams; the pilot leaves during the freeze; thawed.
