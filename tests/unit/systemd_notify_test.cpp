@@ -96,9 +96,12 @@ TEST_F(SystemdNotify, AStalledLoopIsNoLongerVouchedFor) {
     notifier.ready("up");
     socket_.receive_for(150ms);
     clock_.advance(150ms);  // no beat for longer than half the interval
+    // A ping sent just before the advance may still be in the socket: the first 60 ms are not
+    // counted for pings (the feeder looks every 50 ms), only for the stall status.
+    const auto first = socket_.receive_for(60ms);
     auto got = socket_.receive_for(300ms);
     EXPECT_EQ(count(got, "WATCHDOG=1"), 0);
-    EXPECT_EQ(count(got, "STATUS=main loop stalled"), 1);
+    EXPECT_EQ(count(first, "STATUS=main loop stalled") + count(got, "STATUS=main loop stalled"), 1);
     heartbeat_.beat();  // the loop turns again
     got = socket_.receive_for(200ms);
     EXPECT_GE(count(got, "WATCHDOG=1"), 2);
