@@ -8,6 +8,5 @@ function(tritonz_service name)
   target_link_libraries(${S_LOGIC} PUBLIC tritonz_common ${S_LOGIC_LIBS} PRIVATE tritonz_warnings)
 
   add_executable(tritonz-${name} ${S_NODE_SOURCES})
-  target_compile_definitions(tritonz-${name} PRIVATE TRITONZ_DEPLOY_DIR="${TRITONZ_DEPLOY_DIR}")
   target_link_libraries(tritonz-${name} PRIVATE ${S_LOGIC} tritonz_runtime tritonz_warnings)
 endfunction()

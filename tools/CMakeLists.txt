@@ -4,7 +4,7 @@ add_subdirectory(browser)
 add_library(tritonz_cli_logic STATIC tritonz/teleop_keys.cpp tritonz/handheld_script.cpp tritonz/mcu_board.cpp tritonz/keys_maker.cpp)
 target_include_directories(tritonz_cli_logic PUBLIC tritonz)
 find_package(OpenSSL REQUIRED)
-target_link_libraries(tritonz_cli_logic PUBLIC tritonz_common tritonz_gateway tritonz_msgs PRIVATE OpenSSL::Crypto tritonz_warnings)
+target_link_libraries(tritonz_cli_logic PUBLIC tritonz_common tritonz_gateway PRIVATE tritonz_runtime OpenSSL::Crypto tritonz_warnings)
 
 # The web page's files, built in: the binary serves them with nothing read from disk.
 set(WEB_FILES index.html app.js style.css)
@@ -23,7 +23,7 @@ add_executable(tritonz
   tritonz/request_verb.cpp tritonz/arm.cpp tritonz/disarm.cpp tritonz/gripper.cpp tritonz/mode.cpp tritonz/status.cpp tritonz/vehicle_snapshot.cpp tritonz/teleop.cpp
   tritonz/trial_surge.cpp tritonz/trial_plot.cpp tritonz/handheld.cpp tritonz/mcu_emulator.cpp
   tritonz/video_receiver.cpp tritonz/video_save.cpp tritonz/video_view.cpp tritonz/web.cpp tritonz/keys.cpp ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp)
-target_compile_definitions(tritonz PRIVATE TRITONZ_VERSION="${PROJECT_VERSION}" TRITONZ_DEPLOY_DIR="${TRITONZ_DEPLOY_DIR}")
+target_compile_definitions(tritonz PRIVATE TRITONZ_VERSION="${PROJECT_VERSION}")
 target_include_directories(tritonz PRIVATE tritonz)
 target_link_libraries(tritonz PRIVATE tritonz_runtime tritonz_cli_logic tritonz_hardware tritonz_video tritonz::opencv_videoio tritonz::opencv_highgui ${CPP_HTTPLIB_LIBRARY}
   tritonz::opencv_imgcodecs tritonz::opencv_imgproc tritonz::opencv_core tritonz_warnings)

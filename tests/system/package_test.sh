@@ -111,6 +111,8 @@ check "systemctl enable --now tritonz.target tritonz-sim.service" \
 services="propulsion manipulation sensing video gateway sim"
 all_active() { for s in $services; do IN systemctl is-active -q "tritonz-$s" || return 1; done; }
 check "all six services active (each said READY=1)" eventually 20 all_active
+# journal_has UNIT PATTERN (not a pipe: under pipefail, grep -q leaving early would fail it)
+journal_has() { grep -q "$2" <<< "$(IN journalctl -u "$1" --no-pager)"; }
 check "the firewall unit loaded its table" bash -c "nsenter -t $SYSD -n nft list table inet tritonz > /dev/null"
 main_pid() { IN systemctl show -p MainPID --value "tritonz-$1"; }
 restarts() { IN systemctl show -p NRestarts --value "tritonz-$1"; }
@@ -132,15 +134,17 @@ pilot_kill() {
     done; true'
 }
 # Propulsion arms only with the stick centred: centred, armed, then surge 0.5.
+CLI=VCLI  # for lib.sh's arm_when_ready
 arm() {
-    local _ ok=1
+    local rc
     pilot_kill
     pilot 0
-    for _ in $(seq 10); do VCLI arm --timeout 2 > "$TMP/arm.txt" 2>&1 && { ok=0; break; }; sleep 0.3; done
+    arm_when_ready 5 > "$TMP/arm.txt"
+    rc=$?
     pilot_kill
     pilot 0.5
-    [ $ok -eq 0 ] || cat "$TMP/arm.txt"
-    return $ok
+    [ $rc -eq 0 ] || cat "$TMP/arm.txt"
+    return $rc
 }
 flying() { tail -n 5 "$TMP/thrusters.json" | grep -q '"name":"h_port","effort":0.5,'; }
 check "armed" arm && check "  flying: surge 0.5 on the thrusters" eventually 5 flying
@@ -185,7 +189,7 @@ shows_restart() { VCLI status --once > "$TMP/status1.txt" 2>&1; grep -qE "^  pro
 check "  tritonz status shows the restart: propulsion pid $new_pid, up a few seconds" eventually 10 shows_restart ||
     cat "$TMP/status1.txt"
 check "  systemd's ExecStopPost wrote neutral after the kill" \
-    bash -c "nsenter -t $SYSD -m -p -n -r -w journalctl -u tritonz-propulsion --no-pager | grep -q 'nothing to make neutral\|neutral (.* us) written'"
+    journal_has tritonz-propulsion 'nothing to make neutral\|neutral (.* us) written'
 check "  and the pilot re-arms it" arm &&
     check "  flying again" eventually 5 flying
 
@@ -213,7 +217,7 @@ ms=$(kill_and_wait propulsion STOP)
 check "SIGSTOP propulsion: the watchdog fires, systemd restarts it, READY after ${ms} ms (WatchdogSec=2s)" \
     bash -c "[ '$ms' != never ] && [ '$ms' -lt 4000 ]"
 check "  systemd says why: Result=watchdog" \
-    bash -c "nsenter -t $SYSD -m -p -n -r -w journalctl -u tritonz-propulsion --no-pager | grep -q 'Watchdog timeout'"
+    journal_has tritonz-propulsion 'Watchdog timeout'
 sleep 1
 check "  the thawed-and-aborted process replayed nothing: back disarmed, neutral, pilot still streaming" \
     bash -c "tail -n 3 '$TMP/thrusters.json' | grep -q '\"name\":\"h_port\",\"effort\":0,'"

@@ -71,8 +71,9 @@ check "node topside may not write propulsion/status: refused" bash -c "[ '$rc' =
 await_exit $pw 10
 check "node web may not write thruster outputs: refused" bash -c "[ '$rc' = 1 ] && grep -q \"node 'web' may not publish it\" '$TMP/web_pub.txt'" ||
     cat "$TMP/web_pub.txt"
-check "  propulsion, untouched, still flies surge 0.5 and says it is armed" bash -c \
-    "$(declare -f flying); TMP=$TMP; flying && '$CLI' topic echo propulsion/status --json --once --timeout 5 | grep -q '\"armed\":true'"
+says_armed() { grep -q '"armed":true' <<< "$("$CLI" topic echo propulsion/status --json --once --timeout 5)"; }
+check "  propulsion, untouched, still flies surge 0.5" flying
+check "  and says it is armed" says_armed
 check "the gateway node may write pilot commands (the handheld's path)" bash -c \
     "TRITONZ_NODE=gateway timeout 2 '$CLI' topic pub pilot/command '{gain: 1, source: HANDHELD}' --rate 5 --strength 1 --quiet; [ \$? -eq 124 ]"
 

@@ -55,7 +55,6 @@ std::pair<Stats, Stats> measure_interleaved(RoundTrip& a, RoundTrip& b, int samp
     return {summarise(va, lost_a), summarise(vb, lost_b)};
 }
 
-
 namespace {
 
 using Clock = std::chrono::steady_clock;

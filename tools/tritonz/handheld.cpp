@@ -21,7 +21,6 @@
 #include "tritonz/hardware/serial_port.hpp"
 #include "tritonz/runtime/shipped_files.hpp"
 
-
 namespace tritonz::cli {
 
 namespace {

@@ -15,7 +15,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "tritonz/runtime/topics.hpp"
+#include "tritonz/runtime/topic_registry.hpp"
 
 namespace tritonz::cli {
 
@@ -93,20 +93,23 @@ void write_file(const fs::path& p, const std::string& data, fs::perms perms) {
     fs::permissions(p, perms);
 }
 
+// What was written to a memory BIO.
+std::string contents(BIO* b) {
+    char* data = nullptr;
+    const long n = BIO_get_mem_data(b, &data);
+    return std::string(data, static_cast<std::size_t>(n));
+}
+
 std::string pem(X509* c) {
     Bio b(BIO_new(BIO_s_mem()));
     PEM_write_bio_X509(b.get(), c);
-    char* data = nullptr;
-    const long n = BIO_get_mem_data(b.get(), &data);
-    return std::string(data, static_cast<std::size_t>(n));
+    return contents(b.get());
 }
 
 std::string pem(EVP_PKEY* k) {
     Bio b(BIO_new(BIO_s_mem()));
     PEM_write_bio_PrivateKey(b.get(), k, nullptr, nullptr, 0, nullptr, nullptr);
-    char* data = nullptr;
-    const long n = BIO_get_mem_data(b.get(), &data);
-    return std::string(data, static_cast<std::size_t>(n));
+    return contents(b.get());
 }
 
 // S/MIME, signed by the CA, as the Access-Permissions plugin reads governance and permissions.
@@ -118,9 +121,7 @@ std::string smime_sign(const std::string& text, X509* ca, EVP_PKEY* ca_key) {
     Bio again(BIO_new_mem_buf(text.data(), static_cast<int>(text.size())));
     Bio out(BIO_new(BIO_s_mem()));
     if (SMIME_write_PKCS7(out.get(), p7.get(), again.get(), flags) != 1) fail("cannot write S/MIME");
-    char* data = nullptr;
-    const long n = BIO_get_mem_data(out.get(), &data);
-    return std::string(data, static_cast<std::size_t>(n));
+    return contents(out.get());
 }
 
 Key read_key(const fs::path& p) {
@@ -144,12 +145,13 @@ Cert read_cert(const fs::path& p) {
 std::vector<std::string> publishable_topics(const std::string& node) {
     std::vector<std::string> out;
     const bool pilot = node == "topside" || node == "web" || node == "gateway";
-#define TRITONZ_PUBLISHABLE(id, topic_name, type, qos, writers)                                                  \
-    if ((Writers::writers == Writers::Vehicle && node == "vehicle") || (Writers::writers == Writers::Pilot && pilot) || \
-        (node == "gateway" && (std::string_view(topic_name) == "gateway/link" || std::string_view(topic_name) == "system/health"))) \
-        out.emplace_back(topic_name);
-    TRITONZ_TOPIC_LIST(TRITONZ_PUBLISHABLE)
-#undef TRITONZ_PUBLISHABLE
+    for (const auto& t : all_topics()) {
+        const bool gateway_own = node == "gateway" && (t->name() == "gateway/link" || t->name() == "system/health");
+        if ((t->writers() == Writers::Vehicle && node == "vehicle") || (t->writers() == Writers::Pilot && pilot) ||
+            gateway_own) {
+            out.emplace_back(t->name());
+        }
+    }
     return out;
 }
 

@@ -14,7 +14,6 @@
 #include "tritonz/runtime/shipped_files.hpp"
 #include "tritonz/runtime/systemd_notifier.hpp"
 
-
 namespace tritonz {
 
 ServiceEnv::ServiceEnv(std::string name, std::string config_path, DdsOptions dds)

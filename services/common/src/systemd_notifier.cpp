@@ -24,6 +24,8 @@ SystemdNotifier::~SystemdNotifier() {
     wake_.notify_all();
     if (feeder_.joinable()) {
         feeder_.join();
+    }
+    if (notified_) {
         sd_notify(0, "STOPPING=1");
     }
 }
@@ -33,19 +35,14 @@ void SystemdNotifier::ready(const std::string& status) {
     if (r < 0) {
         spdlog::warn("cannot tell systemd this service is ready: {}", std::strerror(-r));
     }
-    if (r <= 0) {
-        return;  // not under systemd: nobody to feed
-    }
-    if (interval_.count() > 0) {
+    notified_ = r > 0;  // 0: not under systemd
+    if (notified_ && interval_.count() > 0) {
         spdlog::info("systemd watchdog every {:.1f} s: fed while the main loop beats", to_seconds(interval_));
+        feeder_ = std::thread([this] { feed_loop(); });
     }
-    feeder_ = std::thread([this] { feed_loop(); });
 }
 
 void SystemdNotifier::feed_loop() {
-    if (interval_.count() == 0) {
-        return;
-    }
     // Four chances per interval; the loop counts as stalled after half of one, so a stall is
     // reported well before systemd's own deadline and no single late ping costs a restart.
     const Duration period = interval_ / 4;

@@ -30,10 +30,11 @@ private:
 
     const Heartbeat& heartbeat_;
     Duration interval_{0};
+    bool notified_ = false;  // systemd heard READY=1, so it is told STOPPING=1 too
     std::mutex mutex_;
     std::condition_variable wake_;
     bool stop_ = false;
-    std::thread feeder_;
+    std::thread feeder_;  // only under systemd with a watchdog
 };
 
 }  // namespace tritonz
