@@ -4,6 +4,13 @@
   Every process loads this file; each topic class of DESIGN.md section 2 is a pair of profiles
   "<class>_writer" / "<class>_reader". Vehicle partitions and ownership strengths are set in code,
   from the command line and config, because they differ per process.
+  - UDP only, even between processes of one host: no shared-memory transport, no data sharing.
+    With Fast DDS 2.9's shared memory, a process killed outright (kill -9, a crash) while its
+    listener was not waiting leaves its port looking healthy to every process that had sent to
+    it; the next process to take that participant id opens a new port, and the old processes
+    keep writing into the dead one, so they never reach it (found in CI after a kill -9 of a
+    pilot tool: every later `tritonz` command went unanswered; reproduced about once in 60 kills
+    under load). Over UDP the kernel owns the port and a new process simply receives.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <!-- Builtin (discovery, liveliness) traffic between participants of one process goes through the
@@ -13,8 +20,17 @@
     <intraprocess_delivery>USER_DATA_ONLY</intraprocess_delivery>
   </library_settings>
   <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>tritonz_lan_udp</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
+
     <participant profile_name="tritonz_participant">
       <rtps>
+        <userTransports><transport_id>tritonz_lan_udp</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
           <discovery_config>
             <!-- A vanished host is dropped after 3 s; services also carry their own 1 s liveliness. -->
@@ -33,6 +49,7 @@
     <data_writer profile_name="command_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <ownership><kind>EXCLUSIVE</kind></ownership>
@@ -48,6 +65,7 @@
     <data_reader profile_name="command_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <ownership><kind>EXCLUSIVE</kind></ownership>
@@ -64,6 +82,7 @@
     <data_writer profile_name="request_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
@@ -75,6 +94,7 @@
     <data_reader profile_name="request_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
@@ -84,6 +104,7 @@
     <data_writer profile_name="state_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
@@ -94,6 +115,7 @@
     <data_reader profile_name="state_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
@@ -105,6 +127,7 @@
     <data_writer profile_name="health_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <deadline><period><sec>1</sec><nanosec>200000000</nanosec></period></deadline>
@@ -133,6 +156,7 @@
     <data_reader profile_name="health_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <deadline><period><sec>1</sec><nanosec>500000000</nanosec></period></deadline>
@@ -147,6 +171,7 @@
     <data_writer profile_name="telemetry_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
@@ -154,6 +179,7 @@
     <data_reader profile_name="telemetry_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
@@ -169,6 +195,7 @@
     <data_writer profile_name="video_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
@@ -178,6 +205,7 @@
     <data_reader profile_name="video_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>

@@ -6,7 +6,7 @@
 # 2. The vehicle's clock stepped forward and back by 30 days while armed (one libfaketime
 #    timestamp file shared by the simulator and propulsion): nothing dies, nothing trips, the
 #    vehicle keeps following the pilot.
-# One host, so the tether profile (UDP only): shared memory between processes whose clocks
+# The tether profile (UDP only, as lan is now too): shared memory between processes whose clocks
 # disagree is what Fast DDS cannot survive (boost interprocess mutexes time out on the wall clock).
 set -uo pipefail
 BUILD=$(cd "$1" && pwd)

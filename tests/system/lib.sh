@@ -59,8 +59,9 @@ finish() {
     test "$failures" -eq 0
 }
 # Re-runs the calling script (with its arguments) in its own mount namespace with a private
-# /dev/shm, when this is root: Fast DDS processes that abort or are killed leave shared-memory
-# files there that can break later tests on the same domain. Call it before starting anything.
+# /dev/shm, when this is root: with a profile that uses shared memory (neither of ours does now),
+# Fast DDS processes that abort or are killed leave files there that can break later tests on the
+# same domain. Call it before starting anything.
 run_with_private_shm() {
     if [ -z "${TRITONZ_PRIVATE_SHM:-}" ] && [ "$(id -u)" -eq 0 ] && unshare --mount true 2>/dev/null; then
         rm -rf "$TMP"

@@ -234,9 +234,20 @@ pilot_kill
 IN systemctl restart tritonz.target tritonz-sim.service > "$TMP/restart.log" 2>&1
 check "TRITONZ_KEYS in the env file: all six services come back as user tritonz, READY" eventually 30 all_active ||
     IN journalctl -u tritonz-propulsion --no-pager | tail -5
-VCLI status --once > "$TMP/status_secure.txt" 2>&1
-check "  tritonz status with the topside's keys: every service reports" bash -c \
-    "for s in propulsion manipulation sensing video simulator gateway; do grep -qE \"^  \$s +(OK|DEGRADED) \" '$TMP/status_secure.txt' || exit 1; done" ||
+# A secure participant is only listed once its handshake with each service is done: asked up to
+# five times (one run saw the simulator missing 2 s after the restart).
+all_report_secure() {
+    local s _
+    for _ in 1 2 3 4 5; do
+        VCLI status --once > "$TMP/status_secure.txt" 2>&1
+        for s in propulsion manipulation sensing video simulator gateway; do
+            grep -qE "^  $s +(OK|DEGRADED) " "$TMP/status_secure.txt" || continue 2
+        done
+        return 0
+    done
+    return 1
+}
+check "  tritonz status with the topside's keys: every service reports" all_report_secure ||
     cat "$TMP/status_secure.txt"
 check "  a participant without keys reads nothing" bash -c "! nsenter -t $SYSD -m -p -n -r -w sh -c \
     'set -a; . /etc/tritonz/tritonz.env; unset TRITONZ_KEYS; tritonz topic echo propulsion/thrusters --once --timeout 5' > /dev/null 2>&1"

@@ -10,6 +10,7 @@ PROP=$BUILD/services/propulsion/tritonz-propulsion
 CLI=$BUILD/tools/tritonz
 export TRITONZ_VEHICLE=proptest$$
 source "$(dirname "$0")/lib.sh"
+run_with_private_shm "$@"
 
 outputs() { "$CLI" topic echo propulsion/thrusters --json --once --timeout 3; }
 status() { "$CLI" topic echo propulsion/status --json --once --timeout 3; }

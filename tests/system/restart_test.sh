@@ -11,10 +11,8 @@ SIM=$BUILD/services/simulator/tritonz-sim
 PROP=$BUILD/services/propulsion/tritonz-propulsion
 CLI=$BUILD/tools/tritonz
 export TRITONZ_VEHICLE=restart$$
-# The units' profile (UDP only, peers by unicast). On the lan profile Fast DDS 2.9's shared-memory
-# transport makes every process that opens a port the killed one listened on wait out a 1 s health
-# check: measured 1.3-3.2 s before the restarted propulsion's outputs reach a reader again.
-export TRITONZ_PROFILE=tether TRITONZ_PEERS=127.0.0.1
+# The demo's profile (lan); the units' (tether) is restarted under systemd in system_package.
+export TRITONZ_PROFILE=lan
 source "$(dirname "$0")/lib.sh"
 run_with_private_shm "$@"
 
@@ -59,6 +57,10 @@ new_pid=$(prop_pid)
 shows_restart() { "$CLI" status --once > "$TMP/status.txt" 2>&1; grep -qE "^  propulsion .*pid $new_pid  up [0-9.]+ s" "$TMP/status.txt"; }
 check "  tritonz status shows the new process: pid $new_pid, up a few seconds" eventually 10 shows_restart ||
     cat "$TMP/status.txt"
+# lan is UDP only: a killed process leaves no shared-memory port for its successor to inherit.
+if [ -n "${TRITONZ_PRIVATE_SHM:-}" ]; then
+    check "  nothing in this test's /dev/shm: no shared-memory transport, no data sharing" test -z "$(ls /dev/shm)"
+fi
 check "  the supervisor says it restarted it" grep -q "supervise: propulsion exited with status 137; restarting it" "$TMP/propulsion.log"
 
 # Frozen while the pilot streams; the pilot leaves during the freeze; thawed.

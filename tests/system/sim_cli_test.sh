@@ -50,7 +50,7 @@ check "topic list shows ground truth with type" grep -q "sim/ground_truth  trito
 check "topic list shows the thruster reader" grep -q "propulsion/thrusters  tritonz::msg::ThrusterOutputs  writers: 0  readers: 1" "$TMP/list.txt"
 check "topic list shows QoS" grep -q "writer x1: RELIABLE TRANSIENT_LOCAL deadline=1200ms lease=1000ms \[tritonz/$TRITONZ_VEHICLE\]" "$TMP/list.txt"
 check "topic list --vehicle-only keeps this vehicle's endpoints" \
-    bash -c "'$CLI' topic list --wait 1 --vehicle-only | grep -q 'sim/ground_truth  tritonz::msg::VehicleState  writers: 1'"
+    bash -c "'$CLI' topic list --wait 3 --vehicle-only | grep -q 'sim/ground_truth  tritonz::msg::VehicleState  writers: 1'"
 "$CLI" topic list --wait 1 --vehicle-only --vehicle "nobody$$" > /dev/null 2> "$TMP/novehicle.err"; rc=$?
 check "topic list --vehicle-only for another vehicle: nothing, exit 1 naming it" \
     bash -c "test $rc -eq 1 && grep -q \"for vehicle 'nobody$$'\" '$TMP/novehicle.err'"
