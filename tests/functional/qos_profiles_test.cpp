@@ -7,6 +7,8 @@
 
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 
 #include <filesystem>
 #include <fstream>
@@ -154,6 +156,48 @@ TEST(QosProfiles, PeersComeFromTheEnvironmentAndBadOnesAreRefused) {
     } catch (const DdsError& e) {
         EXPECT_THAT(e.what(), ::testing::HasSubstr("TRITONZ_PEERS: 'rov.local' is not an IPv4 address"));
     }
+}
+
+TEST(QosProfiles, OwnAddressesComeFromTheEnvironmentAndAreWhereDiscoveryReachesUs) {
+    setenv("TRITONZ_ADDRESSES", "127.0.0.1,,127.0.0.2", 1);
+    DdsOptions o = options("addresses");
+    unsetenv("TRITONZ_ADDRESSES");
+    EXPECT_EQ(o.addresses, (std::vector<std::string>{"127.0.0.1", "127.0.0.2"}));
+    Participant announced(o);
+    auto writer = announced.make_writer(topics::sim_ground_truth);
+    const auto& list = announced.raw()->get_qos().wire_protocol().builtin.metatrafficUnicastLocatorList;
+    std::vector<std::string> got;
+    for (const auto& l : list) got.push_back(eprosima::fastrtps::rtps::IPLocator::toIPv4string(l));
+    EXPECT_EQ(got, (std::vector<std::string>{"127.0.0.1", "127.0.0.2"}));
+    o.addresses.clear();
+    Participant other(o);  // finds it and hears it at those addresses
+    auto reader = other.make_reader(topics::sim_ground_truth);
+    EXPECT_TRUE(reader.wait_matched(5s));
+
+    DdsOptions bad = options("addresses");
+    bad.addresses = {"10.0.0.300"};
+    try {
+        Participant p(bad);
+        FAIL() << "a malformed address was accepted";
+    } catch (const DdsError& e) {
+        EXPECT_THAT(e.what(), ::testing::HasSubstr("TRITONZ_ADDRESSES: '10.0.0.300' is not an IPv4 address"));
+    }
+}
+
+// Fast DDS 2.9's shared memory lets a process killed outright leave its port looking healthy to
+// its peers, and its successor unheard (README, "Why neither profile uses shared memory").
+TEST(QosProfiles, TheLanProfileIsUdpOnlyWithoutDataSharing) {
+    Participant p(options("udp"));
+    auto writer = p.make_writer(topics::propulsion_status);
+    auto reader = p.make_reader(topics::propulsion_status);
+    const auto transport = p.raw()->get_qos().transport();
+    EXPECT_FALSE(transport.use_builtin_transports);
+    ASSERT_FALSE(transport.user_transports.empty());
+    for (const auto& d : transport.user_transports) {
+        EXPECT_EQ(std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(d), nullptr);
+    }
+    EXPECT_EQ(writer.raw()->get_qos().data_sharing().kind(), OFF);
+    EXPECT_EQ(reader.raw()->get_qos().data_sharing().kind(), OFF);
 }
 
 TEST(QosProfiles, BadVehicleNameIsRefused) {

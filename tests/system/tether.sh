@@ -12,9 +12,9 @@
 #
 # usage: tether.sh BUILD --loss PCT --seconds S [--profile tether|lan] [--video] [--no-fresh] [--two-addresses]
 # --two-addresses: each side has a second address on the link and announces both for discovery
-# (metatraffic unicast locators, inserted into a copy of the profile); Fast DDS sends to every
-# unicast locator of a peer, and the default unicast locators cover both addresses, so every
-# datagram crosses twice and is lost only when both copies are (twice the packets on the link).
+# (TRITONZ_ADDRESSES, as a deployment sets it); Fast DDS sends to every unicast locator of a peer,
+# and the default unicast locators cover both addresses, so every datagram crosses twice and is
+# lost only when both copies are (twice the packets on the link).
 # --no-fresh: no fresh `tritonz arm` processes (each must discover the vehicle over the lossy link:
 # the slow part, and the part a bounded CI run need not repeat).
 # TETHER_KEEP_LOGS=DIR: the run's logs and tables are copied to DIR.
@@ -62,7 +62,7 @@ cleanup_ns() {
 trap 'cleanup_ns; cleanup' EXIT
 ip netns add "$rov" && ip netns add "$top" || { echo "tether.sh: cannot create network namespaces (root?)" >&2; exit 1; }
 ip link add "$vr" netns "$rov" type veth peer name "$vt" netns "$top"
-for side in "$rov $vr $rov_ip $rov_ip2" "$top $vt $top_ip $top_ip2"; do
+for side in "$rov $vr $rov_ip $rov_ip2 $top_ip2" "$top $vt $top_ip $top_ip2 $rov_ip2"; do
     set -- $side
     ip -n "$1" link set lo up
     ip -n "$1" addr add "$3/24" dev "$2"
@@ -76,6 +76,7 @@ table inet tether {
         type filter hook output priority 0; policy accept;
         oifname "$2" ip daddr 224.0.0.0/4 counter drop comment "multicast"
         oifname "$2" meta l4proto udp numgen random mod 100 < $loss counter drop comment "random loss"
+        oifname "$2" ip daddr $5 meta l4proto udp counter comment "to the second address"
         oifname "$2" meta l4proto udp counter comment "sent"
     }
 }
@@ -92,17 +93,8 @@ on() {
 }
 common=(TRITONZ_DOMAIN=7 TRITONZ_VEHICLE=tether)
 if [ "$two" = 1 ]; then
-    # side_profile ADDRESS ADDRESS: the profile with both addresses as metatraffic unicast locators.
-    side_profile() {
-        local file=$profile
-        [ -f "$file" ] || file=$(dirname "$0")/../../deploy/profiles/$profile.xml
-        sed "s#^\( *\)<initialPeersList>#\1<metatrafficUnicastLocatorList>\n\1  <locator><udpv4><address>$1</address></udpv4></locator>\n\1  <locator><udpv4><address>$2</address></udpv4></locator>\n\1</metatrafficUnicastLocatorList>\n\1<initialPeersList>#" "$file"
-    }
-    side_profile "$rov_ip" "$rov_ip2" > "$TMP/rov-profile.xml"
-    side_profile "$top_ip" "$top_ip2" > "$TMP/top-profile.xml"
-    grep -q "<address>$rov_ip2</address>" "$TMP/rov-profile.xml" || { echo "tether.sh: no <initialPeersList> in $profile to extend" >&2; exit 1; }
-    rov_env=("${common[@]}" TRITONZ_PROFILE="$TMP/rov-profile.xml" TRITONZ_PEERS=$top_ip,$top_ip2 --)
-    top_env=("${common[@]}" TRITONZ_PROFILE="$TMP/top-profile.xml" TRITONZ_PEERS=$rov_ip,$rov_ip2 --)
+    rov_env=("${common[@]}" TRITONZ_PROFILE=$profile TRITONZ_ADDRESSES=$rov_ip,$rov_ip2 TRITONZ_PEERS=$top_ip,$top_ip2 --)
+    top_env=("${common[@]}" TRITONZ_PROFILE=$profile TRITONZ_ADDRESSES=$top_ip,$top_ip2 TRITONZ_PEERS=$rov_ip,$rov_ip2 --)
 else
     rov_env=("${common[@]}" TRITONZ_PROFILE=$profile TRITONZ_PEERS=$top_ip --)
     top_env=("${common[@]}" TRITONZ_PROFILE=$profile TRITONZ_PEERS=$rov_ip --)
@@ -156,12 +148,14 @@ first_seq=$(head -1 "$TMP/applied.txt" | cut -d' ' -f1); last_seq=$(sort -n "$TM
 gap_p99=$(pct "$TMP/gaps.txt" 0.99); gap_max=$(pct "$TMP/gaps.txt" 1)
 trips=$(awk '$1 > 500' "$TMP/gaps.txt" | wc -l)
 offered=$(( ${last_seq:-0} - ${first_seq:-0} + 1 ))
-counters() {  # counters NS: "dropped sent" UDP packets on its veth
-    ip netns exec "$1" nft list table inet tether | awk '/random loss/ { for (i = 1; i <= NF; i++) if ($i == "packets") d = $(i+1) }
-        /comment "sent"/ { for (i = 1; i <= NF; i++) if ($i == "packets") s = $(i+1) } END { print d + 0, s + 0 }'
+counters() {  # counters NS: "dropped sent second" UDP packets on its veth (second: sent to the peer's second address)
+    ip netns exec "$1" nft list table inet tether | awk '
+        function packets() { for (i = 1; i <= NF; i++) if ($i == "packets") return $(i+1) }
+        /random loss/ { d = packets() } /comment "sent"/ { s = packets() } /second address/ { t = packets() }
+        END { print d + 0, s + 0, t + 0 }'
 }
-read -r rov_dropped rov_sent < <(counters "$rov")
-read -r top_dropped top_sent < <(counters "$top")
+read -r rov_dropped rov_sent rov_second < <(counters "$rov")
+read -r top_dropped top_sent top_second < <(counters "$top")
 fresh_stats() {  # fresh_stats VERB: "ok asked p50 p99"
     grep "^$1 ok " "$TMP/fresh.txt" | cut -d' ' -f3 | sort -n > "$TMP/fresh_$1.txt"
     echo "$(wc -l < "$TMP/fresh_$1.txt") $(grep -c "^$1 " "$TMP/fresh.txt") $(pct "$TMP/fresh_$1.txt" 0.5) $(pct "$TMP/fresh_$1.txt" 0.99)"
@@ -179,7 +173,7 @@ if [ "$video" = 1 ]; then
     fps=$(awk -v f="$frames" -v s="$seconds" 'BEGIN { printf "%.1f", f / (s + 3) }')
 fi
 grep "not done" "$TMP/pilot.out" | head -5 | sed 's/^/tether: /'
-echo "tether: packets rov dropped=$rov_dropped sent=$rov_sent topside dropped=$top_dropped sent=$top_sent"
+echo "tether: packets rov dropped=$rov_dropped sent=$rov_sent second=$rov_second topside dropped=$top_dropped sent=$top_sent second=$top_second"
 echo "tether: profile=$profile two_addresses=$two loss=$loss seconds=$seconds applied=$applied offered=$offered gap_p99_ms=$gap_p99 gap_max_ms=$gap_max trips=$trips" \
      "tool_arm=${ta_ok:-0}/${ta_n:-0} tool_arm_p50_ms=$(num p50 "$arm_line") tool_arm_p99_ms=$(num p99 "$arm_line")" \
      "tool_disarm=${td_ok:-0}/${td_n:-0} tool_disarm_p99_ms=$(num p99 "$disarm_line")" \

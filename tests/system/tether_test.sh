@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # System tier (issue 13): the stack over a simulated tether at 20 % random loss each way, 10 Mbit/s,
-# multicast dropped (tests/system/tether.sh does the run). Bounded to about a minute; the sweep
+# multicast dropped (tests/system/tether.sh does the run), then again with two addresses per side.
+# Bounded to under two minutes; the sweep
 # over 0-30 % is tools/bench/tether_sweep.sh. Asserts what must hold at 20 %: loss really
 # happened on the veth, propulsion never tripped its failsafe, a running pilot tool's arm and
 # disarm requests were all answered within 0.5 s, telemetry reached the topside fresh.
@@ -32,4 +33,19 @@ check "a running pilot tool's arm requests all answered ($arms, p99 $arm_p99 ms 
 check "and its disarm requests ($disarms)" test "${disarms%/*}" = "${disarms#*/}"
 check "telemetry age at the topside p99 $(get telemetry_age_p99_ms "$row") ms (< 200)" \
     awk -v p="$(get telemetry_age_p99_ms "$row")" 'BEGIN { exit !(p != "" && p < 200) }'
+
+# Two addresses per side, set as a deployment would (TRITONZ_ADDRESSES): a shorter run.
+out=$(bash "$(dirname "$0")/tether.sh" "$BUILD" --loss 20 --seconds 25 --profile tether --no-fresh --two-addresses 2>&1)
+echo "$out" | grep '^tether:'
+row=$(grep 'tether: profile=' <<< "$out" | tail -1)
+packets=$(grep 'tether: packets' <<< "$out" | tail -1)
+rov_second=$(get second "${packets#*rov }") rov_sent=$(get sent "${packets#*rov }")
+top_second=$(get second "${packets#*topside }") top_sent=$(get sent "${packets#*topside }")
+# A third or more of what crossed went to the peer's second address: both copies, not discovery alone.
+check "TRITONZ_ADDRESSES: each side sent to the other's second address too ($rov_second of $rov_sent, $top_second of $top_sent)" \
+    awk -v a="$rov_second" -v b="$rov_sent" -v c="$top_second" -v d="$top_sent" 'BEGIN { exit !(b > 0 && d > 0 && a >= b / 3 && c >= d / 3) }'
+check "  no failsafe trip: longest gap $(get gap_max_ms "$row") ms" test "$(get trips "$row")" = 0
+arms=$(get tool_arm "$row")
+check "  the running pilot tool's arm requests all answered ($arms, p99 $(get tool_arm_p99_ms "$row") ms)" \
+    awk -v ok="${arms%/*}" -v n="${arms#*/}" -v p="$(get tool_arm_p99_ms "$row")" 'BEGIN { exit !(n >= 3 && ok == n && p < 500) }'
 finish

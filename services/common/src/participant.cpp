@@ -69,26 +69,57 @@ private:
     std::vector<std::string>* out_;
 };
 
+// A UDPv4 locator with port 0 (Fast DDS fills in the domain's ports); `setting` names the
+// variable in the error.
+eprosima::fastrtps::rtps::Locator_t udpv4_locator(const std::string& address, const char* setting) {
+    in_addr parsed{};
+    if (::inet_pton(AF_INET, address.c_str(), &parsed) != 1) {
+        throw DdsError(std::string(setting) + ": '" + address + "' is not an IPv4 address (give addresses, comma-separated)");
+    }
+    eprosima::fastrtps::rtps::Locator_t locator;
+    eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, address);
+    return locator;
+}
+
 // Unicast discovery to `peers`, on top of what the profile announces to. A profile without its
 // own list keeps Fast DDS's default (multicast) and gains this host's loopback, since an explicit
 // list replaces the default one.
 void add_initial_peers(DomainParticipantQos& pqos, const std::vector<std::string>& peers) {
     if (peers.empty()) return;
     auto& list = pqos.wire_protocol().builtin.initialPeersList;
-    auto add = [&list](const std::string& address) {
-        in_addr parsed{};
-        if (::inet_pton(AF_INET, address.c_str(), &parsed) != 1) {
-            throw DdsError("TRITONZ_PEERS: '" + address + "' is not an IPv4 address (give addresses, comma-separated)");
-        }
-        eprosima::fastrtps::rtps::Locator_t locator;  // UDPv4, port 0: Fast DDS fills in the domain's ports
-        eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, address);
-        list.push_back(locator);
-    };
     if (list.empty()) {
-        add("239.255.0.1");
-        add("127.0.0.1");
+        list.push_back(udpv4_locator("239.255.0.1", "TRITONZ_PEERS"));
+        list.push_back(udpv4_locator("127.0.0.1", "TRITONZ_PEERS"));
     }
-    for (const auto& host : peers) add(host);
+    for (const auto& host : peers) list.push_back(udpv4_locator(host, "TRITONZ_PEERS"));
+}
+
+// Discovery reaches this participant by unicast at exactly these addresses. The processes of this
+// host still find it through 127.0.0.1: without an interface whitelist Fast DDS 2.9 binds its
+// ports on every interface. Given a unicast list, Fast DDS drops its default multicast one (and
+// with it, an empty initial peers list's announcements), so the default goes back in.
+void set_own_addresses(DomainParticipantQos& pqos, const std::vector<std::string>& addresses) {
+    if (addresses.empty()) return;
+    auto& builtin = pqos.wire_protocol().builtin;
+    builtin.metatrafficUnicastLocatorList.clear();
+    for (const auto& address : addresses) {
+        builtin.metatrafficUnicastLocatorList.push_back(udpv4_locator(address, "TRITONZ_ADDRESSES"));
+    }
+    if (builtin.metatrafficMulticastLocatorList.empty()) {
+        builtin.metatrafficMulticastLocatorList.push_back(udpv4_locator("239.255.0.1", "TRITONZ_ADDRESSES"));
+    }
+}
+
+// "a,,b" -> {"a", "b"}
+std::vector<std::string> comma_list(std::string_view rest) {
+    std::vector<std::string> out;
+    while (!rest.empty()) {
+        const auto comma = rest.find(',');
+        const std::string_view item = rest.substr(0, comma);
+        if (!item.empty()) out.emplace_back(item);
+        rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
+    }
+    return out;
 }
 
 std::mutex g_profiles_mutex;
@@ -136,15 +167,8 @@ DdsOptions DdsOptions::from_environment() {
     if (const char* n = std::getenv("TRITONZ_NODE"); n != nullptr && *n != '\0') {
         o.node = n;
     }
-    if (const char* p = std::getenv("TRITONZ_PEERS"); p != nullptr) {
-        std::string_view rest(p);
-        while (!rest.empty()) {
-            const auto comma = rest.find(',');
-            const std::string_view host = rest.substr(0, comma);
-            if (!host.empty()) o.peers.emplace_back(host);
-            rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
-        }
-    }
+    if (const char* p = std::getenv("TRITONZ_PEERS"); p != nullptr) o.peers = comma_list(p);
+    if (const char* a = std::getenv("TRITONZ_ADDRESSES"); a != nullptr) o.addresses = comma_list(a);
     return o;
 }
 
@@ -238,6 +262,7 @@ ParticipantCore::ParticipantCore(DdsOptions opts, DomainParticipantListener* lis
         udp_only(pqos);
     }
     add_initial_peers(pqos, options.peers);
+    set_own_addresses(pqos, options.addresses);
     if (options.rtps_guard) {
         guard_transports(pqos);
     }

@@ -44,10 +44,14 @@ struct DdsOptions {
     // IPv4 addresses of hosts that discovery announcements also go to by unicast, for
     // links that lose or block multicast: the vehicle lists the topside and the topside the vehicle.
     std::vector<std::string> peers;
+    // This host's own IPv4 addresses on the link, announced as where discovery reaches it. Two
+    // addresses on one tether interface: Fast DDS sends each discovery datagram to both, so it is
+    // lost only when both copies are (README, "Two addresses per side"). Empty: every interface's.
+    std::vector<std::string> addresses;
     std::string participant_name = "tritonz";
     // The RTPS guard (rtps_guard_transport.hpp) in front of the network transports, and shared
-    // memory between processes of one host. Only the command benchmark turns these off: to
-    // measure the guard on the UDP path a tether uses, on one machine.
+    // memory where a profile of one's own has it (neither shipped profile does). Only the command
+    // benchmark turns these off, to measure the guard on the UDP path.
     bool rtps_guard = true;
     bool shared_memory = true;
     // Bytes per second that all of this participant's video-class writers may send together,
@@ -59,8 +63,9 @@ struct DdsOptions {
     std::string keys_dir;
     std::string node;
 
-    // Defaults overridden by TRITONZ_DOMAIN, TRITONZ_VEHICLE, TRITONZ_PEERS (comma-separated),
-    // TRITONZ_PROFILE, else FASTDDS_DEFAULT_PROFILES_FILE, TRITONZ_KEYS and TRITONZ_NODE.
+    // Defaults overridden by TRITONZ_DOMAIN, TRITONZ_VEHICLE, TRITONZ_PEERS and TRITONZ_ADDRESSES
+    // (comma-separated), TRITONZ_PROFILE, else FASTDDS_DEFAULT_PROFILES_FILE, TRITONZ_KEYS and
+    // TRITONZ_NODE.
     static DdsOptions from_environment();
     std::string partition() const { return "tritonz/" + vehicle; }
 };
