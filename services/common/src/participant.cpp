@@ -69,6 +69,9 @@ private:
     std::vector<std::string>* out_;
 };
 
+// Fast DDS's default discovery multicast group, which an explicit locator list replaces.
+constexpr const char* kDiscoveryMulticast = "239.255.0.1";
+
 // A UDPv4 locator with port 0 (Fast DDS fills in the domain's ports); `setting` names the
 // variable in the error.
 eprosima::fastrtps::rtps::Locator_t udpv4_locator(const std::string& address, const char* setting) {
@@ -88,7 +91,7 @@ void add_initial_peers(DomainParticipantQos& pqos, const std::vector<std::string
     if (peers.empty()) return;
     auto& list = pqos.wire_protocol().builtin.initialPeersList;
     if (list.empty()) {
-        list.push_back(udpv4_locator("239.255.0.1", "TRITONZ_PEERS"));
+        list.push_back(udpv4_locator(kDiscoveryMulticast, "TRITONZ_PEERS"));
         list.push_back(udpv4_locator("127.0.0.1", "TRITONZ_PEERS"));
     }
     for (const auto& host : peers) list.push_back(udpv4_locator(host, "TRITONZ_PEERS"));
@@ -106,7 +109,7 @@ void set_own_addresses(DomainParticipantQos& pqos, const std::vector<std::string
         builtin.metatrafficUnicastLocatorList.push_back(udpv4_locator(address, "TRITONZ_ADDRESSES"));
     }
     if (builtin.metatrafficMulticastLocatorList.empty()) {
-        builtin.metatrafficMulticastLocatorList.push_back(udpv4_locator("239.255.0.1", "TRITONZ_ADDRESSES"));
+        builtin.metatrafficMulticastLocatorList.push_back(udpv4_locator(kDiscoveryMulticast, "TRITONZ_ADDRESSES"));
     }
 }
 
