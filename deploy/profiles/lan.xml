@@ -13,11 +13,16 @@
     under load). Over UDP the kernel owns the port and a new process simply receives.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
-  <!-- Builtin (discovery, liveliness) traffic between participants of one process goes through the
-       transport: Fast DDS 2.9 can deadlock delivering liveliness messages intraprocess, seen in
-       our multi-participant tests. Services have one participant each, so nothing is lost. -->
+  <!-- Every sample, also between endpoints of one process, goes through the transport. Fast DDS
+       2.9 delivers a write to a reader of the same process inside the write, and that reader's
+       liveliness bookkeeping then locks every reader of the participant; a write made while a
+       listener thread holds its reader's lock and waits for the writer's thread deadlocks the
+       process (tritonz-propulsion froze this way, every thread waiting, after an arm while pilot
+       commands arrived: 5 times in 14 runs of the tether test). Our services write and read
+       their own health (the duplicate check), so this is on the common path; what it costs is a
+       loopback datagram for those few samples. -->
   <library_settings>
-    <intraprocess_delivery>USER_DATA_ONLY</intraprocess_delivery>
+    <intraprocess_delivery>OFF</intraprocess_delivery>
   </library_settings>
   <profiles>
     <transport_descriptors>

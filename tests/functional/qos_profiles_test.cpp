@@ -10,8 +10,10 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <thread>
 
 #include "tritonz/runtime/participant.hpp"
@@ -198,6 +200,29 @@ TEST(QosProfiles, TheLanProfileIsUdpOnlyWithoutDataSharing) {
     }
     EXPECT_EQ(writer.raw()->get_qos().data_sharing().kind(), OFF);
     EXPECT_EQ(reader.raw()->get_qos().data_sharing().kind(), OFF);
+}
+
+// Fast DDS 2.9's intraprocess delivery runs a reader of the same process inside write(), where its
+// liveliness bookkeeping locks every reader of the participant: a propulsion writing its health
+// while a pilot command's callback waited for the node froze for good (lan.xml). Through the
+// transport, a local reader's callback runs on a receive thread, never on the writer's.
+TEST(QosProfiles, AWriteNeverRunsALocalReadersCallbackOnTheWritersThread) {
+    Participant p(options("intra"));
+    std::promise<std::thread::id> callback_thread;
+    std::atomic<bool> first{true};
+    auto reader = p.make_reader(topics::propulsion_status, [&](const msg::PropulsionStatus&) {
+        if (first.exchange(false)) {
+            callback_thread.set_value(std::this_thread::get_id());
+        }
+    });
+    auto writer = p.make_writer(topics::propulsion_status);
+    ASSERT_TRUE(writer.wait_matched(5s));
+    ASSERT_TRUE(reader.wait_matched(5s));
+    msg::PropulsionStatus status;
+    ASSERT_TRUE(writer.publish(status));
+    auto seen = callback_thread.get_future();
+    ASSERT_EQ(seen.wait_for(5s), std::future_status::ready) << "our own sample never reached our reader";
+    EXPECT_NE(seen.get(), std::this_thread::get_id());
 }
 
 TEST(QosProfiles, BadVehicleNameIsRefused) {

@@ -113,7 +113,7 @@ void PropulsionNode::on_duplicate(const DuplicateService& d) {
         yield_reason_ = d.describe() + "; this one started later and stopped";
         yield_at_ = now;
         controller_.block_arming("this propulsion is stopping: " + d.describe());
-        health_.set(msg::HEALTH_ERROR, "duplicate: " + d.describe() + "; stopping");
+        health_due_ = {msg::HEALTH_ERROR, "duplicate: " + d.describe() + "; stopping"};
     } else {
         spdlog::error("{}: disarmed; the newer one stops by itself", d.describe());
     }
@@ -189,7 +189,7 @@ void PropulsionNode::cycle_locked(TimePoint now) {
             controller_.on_output_fault(e.what(), now);
             out = controller_.update(now);
             spdlog::error("thruster output failed, disarmed: {}", e.what());
-            health_.set(msg::HEALTH_ERROR, std::string("thruster output failed: ") + e.what());
+            health_due_ = {msg::HEALTH_ERROR, std::string("thruster output failed: ") + e.what()};
         }
     }
     outputs_msg_.armed(out.armed);
@@ -238,6 +238,7 @@ void PropulsionNode::run(const ShutdownSignal& shutdown, Heartbeat& heartbeat) {
     bool last_armed = false;
     while (!shutdown.requested()) {
         heartbeat.beat();
+        std::optional<std::pair<msg::HealthState, std::string>> health;
         {
             std::lock_guard lock(mutex_);
             if (!yield_reason_.empty() && clock_.now() - yield_at_ > kYieldLinger) {
@@ -245,10 +246,15 @@ void PropulsionNode::run(const ShutdownSignal& shutdown, Heartbeat& heartbeat) {
             }
             cycle_locked(clock_.now());
             const bool armed = controller_.status().armed;
-            if (armed != last_armed && !output_failed_) {
-                health_.set(msg::HEALTH_OK, "backend " + output_.name() + (armed ? ", armed" : ", disarmed"));
+            // Not over an error: a failed output or a yield to an older propulsion says so until exit.
+            if (armed != last_armed && !output_failed_ && yield_reason_.empty()) {
+                health_due_ = {msg::HEALTH_OK, "backend " + output_.name() + (armed ? ", armed" : ", disarmed")};
                 last_armed = armed;
             }
+            health.swap(health_due_);
+        }
+        if (health) {
+            health_.set(health->first, health->second);
         }
         ticker.wait_next();
     }

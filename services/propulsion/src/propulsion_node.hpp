@@ -4,6 +4,9 @@
 // control period later); the control loop runs the timeouts and keeps outputs flowing.
 
 #include <mutex>
+#include <optional>
+#include <string>
+#include <utility>
 
 #include "tritonz/common/heartbeat.hpp"
 #include "tritonz/common/shutdown.hpp"
@@ -44,6 +47,10 @@ private:
     bool output_failed_ = false;  // stop writing to hardware that threw
     std::string yield_reason_;    // set when a second propulsion older than this one is found
     TimePoint yield_at_{0};
+    // A health change found under mutex_, written by run() after releasing it: a health write
+    // reaches our own duplicate check's reader, and DDS must never be entered from a thread
+    // holding what a listener callback waits for.
+    std::optional<std::pair<msg::HealthState, std::string>> health_due_;
     // Writers next.
     HealthReporter health_;
     Writer<msg::ThrusterOutputs> outputs_writer_;

@@ -65,8 +65,8 @@ private:
     std::mutex mutex_;
     std::condition_variable cv_;
     bool stop_ = false;
-    // Own samples reach our own reader synchronously inside publish (intraprocess delivery), so
-    // the peer check must not take mutex_, which publish_locked holds.
+    // The peer check must not take mutex_, which publish_locked holds: with intraprocess delivery
+    // (a profile may turn it on) our own samples reach our reader inside publish.
     mutable std::mutex peers_mutex_;
     std::set<std::pair<std::string, std::uint32_t>> duplicates_told_;  // (host, pid) already reported
     std::optional<std::string> yield_reason_;                           // guarded by peers_mutex_
