@@ -18,21 +18,29 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp
 # Debian builds cpp-httplib as a library: the header declares, libcpp-httplib defines.
 find_library(CPP_HTTPLIB_LIBRARY cpp-httplib REQUIRED)
 
-add_executable(tritonz
-  tritonz/main.cpp tritonz/topic_list.cpp tritonz/topic_info.cpp tritonz/topic_type.cpp tritonz/topic_endpoints.cpp tritonz/topic_echo.cpp tritonz/topic_hz.cpp tritonz/topic_pub.cpp
-  tritonz/request_verb.cpp tritonz/arm.cpp tritonz/disarm.cpp tritonz/gripper.cpp tritonz/mode.cpp tritonz/status.cpp tritonz/vehicle_snapshot.cpp tritonz/teleop.cpp
-  tritonz/trial_surge.cpp tritonz/trial_plot.cpp tritonz/handheld.cpp tritonz/mcu_emulator.cpp
-  tritonz/video_receiver.cpp tritonz/video_save.cpp tritonz/video_view.cpp tritonz/web.cpp tritonz/keys.cpp ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp)
-target_compile_definitions(tritonz PRIVATE TRITONZ_VERSION="${PROJECT_VERSION}")
-target_include_directories(tritonz PRIVATE tritonz)
-target_link_libraries(tritonz PRIVATE tritonz_runtime tritonz_cli_logic tritonz_hardware tritonz_video tritonz::opencv_videoio tritonz::opencv_highgui ${CPP_HTTPLIB_LIBRARY}
-  tritonz::opencv_imgcodecs tritonz::opencv_imgproc tritonz::opencv_core tritonz_warnings)
+# The CLI is two executables (see tritonz/cli_main.hpp): `tritonz`, which links no OpenCV and so
+# starts in a few milliseconds, and `tritonz-imaging` with the verbs that draw or decode pictures.
+add_library(tritonz_cli_shell STATIC tritonz/cli_main.cpp tritonz/video_receiver.cpp)
+target_compile_definitions(tritonz_cli_shell PRIVATE TRITONZ_VERSION="${PROJECT_VERSION}")
+target_include_directories(tritonz_cli_shell PUBLIC tritonz)
+target_link_libraries(tritonz_cli_shell PUBLIC tritonz_runtime tritonz_video_feedback PRIVATE tritonz_warnings)
 
-add_executable(tritonz-bench bench/bench_command.cpp bench/bench_support.cpp bench/bench_gateway.cpp bench/bench_video.cpp bench/bench_tether.cpp bench/bench_secure.cpp
-  tritonz/video_receiver.cpp)
+add_executable(tritonz
+  tritonz/main.cpp tritonz/imaging_noun.cpp tritonz/topic_list.cpp tritonz/topic_info.cpp tritonz/topic_type.cpp tritonz/topic_endpoints.cpp tritonz/topic_echo.cpp tritonz/topic_hz.cpp tritonz/topic_pub.cpp
+  tritonz/request_verb.cpp tritonz/arm.cpp tritonz/disarm.cpp tritonz/gripper.cpp tritonz/mode.cpp tritonz/status.cpp tritonz/vehicle_snapshot.cpp tritonz/teleop.cpp
+  tritonz/handheld.cpp tritonz/mcu_emulator.cpp tritonz/web.cpp tritonz/keys.cpp ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp)
+target_link_libraries(tritonz PRIVATE tritonz_cli_shell tritonz_cli_logic tritonz_hardware ${CPP_HTTPLIB_LIBRARY} tritonz_warnings)
+
+add_executable(tritonz-imaging tritonz/imaging_main.cpp tritonz/trial_surge.cpp tritonz/trial_plot.cpp tritonz/video_save.cpp tritonz/video_view.cpp)
+target_link_libraries(tritonz-imaging PRIVATE tritonz_cli_shell tritonz::opencv_videoio tritonz::opencv_highgui
+  tritonz::opencv_imgcodecs tritonz::opencv_imgproc tritonz::opencv_core tritonz_warnings)
+# `tritonz trial` and `tritonz video` run it: building the CLI builds both.
+add_dependencies(tritonz tritonz-imaging)
+
+add_executable(tritonz-bench bench/bench_command.cpp bench/bench_support.cpp bench/bench_gateway.cpp bench/bench_video.cpp bench/bench_tether.cpp bench/bench_secure.cpp)
 target_compile_definitions(tritonz-bench PRIVATE TRITONZ_PROPULSION_BIN="$<TARGET_FILE:tritonz-propulsion>"
   TRITONZ_GATEWAY_BIN="$<TARGET_FILE:tritonz-gateway>" TRITONZ_VIDEO_BIN="$<TARGET_FILE:tritonz-video>"
   TRITONZ_CLI_BIN="$<TARGET_FILE:tritonz>" TRITONZ_DEPLOY_DIR="${TRITONZ_DEPLOY_DIR}"
   TRITONZ_RTPS_CORPUS_DIR="${CMAKE_SOURCE_DIR}/tests/fuzz/corpus")
 target_include_directories(tritonz-bench PRIVATE tritonz)
-target_link_libraries(tritonz-bench PRIVATE tritonz_runtime tritonz_hardware tritonz_video tritonz_cdp tritonz_cli_logic tritonz_warnings)
+target_link_libraries(tritonz-bench PRIVATE tritonz_cli_shell tritonz_hardware tritonz_video tritonz_cdp tritonz_cli_logic tritonz_warnings)

@@ -8,7 +8,7 @@
 #include <iostream>
 #include <mutex>
 
-#include "context.hpp"
+#include "cli_main.hpp"
 #include "tritonz/runtime/pilot_client.hpp"
 #include "trial_plot.hpp"
 #include "tritonz/common/surge_trial.hpp"
@@ -184,7 +184,7 @@ int run_trial(Context& ctx, TrialOptions o) {
 }  // namespace
 
 void add_trial(CLI::App& app, Context& ctx) {
-    auto* trial = app.add_subcommand("trial", "the paper's pool trials");
+    auto* trial = app.add_subcommand("trial", kTrialDescription);
     trial->require_subcommand(1);
     auto o = std::make_shared<TrialOptions>();
     auto* surge = trial->add_subcommand("surge", "full surge over 400 cm: the paper's Table II, with CSV and PNG");
