@@ -12,7 +12,8 @@ sim_seed: 1
 # What all video may send, per second, through one Fast DDS flow controller: commands never
 # queue behind a frame. The LAN default; a thin tether wants far less (issue 13's profile).
 budget_bytes_per_s: 3000000
-nice: 10                 # capture, encode and send below the control path (propulsion runs at -5); -20..19
+cpu_policy: idle         # normal, or idle: any other thread preempts capture, encode and send at once
+nice: 10                 # under cpu_policy normal (propulsion runs at -5); -20..19
 
 adaptation:              # from receivers' video/feedback
   step_down_pct: 10      # a receiver lost or got late this share of frames: one level down

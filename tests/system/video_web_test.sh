@@ -37,7 +37,12 @@ pids+=($!)
 # step the level itself (below) from a known start.
 sed 's|^  step_down_pct: .*|  step_down_pct: 60|' "$(dirname "$0")/../../deploy/config/video.yaml" > "$TMP/video.yaml"
 "$VIDEO" --config "$TMP/video.yaml" > "$TMP/video.log" 2>&1 &
-pids+=($!)
+video_pid=$!
+pids+=($video_pid)
+# The shipped config's cpu_policy idle: every thread of the service, started after it was set.
+check "tritonz-video runs every thread under SCHED_IDLE (cpu_policy: idle)" bash -c "
+    for _ in \$(seq 50); do [ \$(ls /proc/$video_pid/task | wc -l) -gt 3 ] && break; sleep 0.1; done
+    for t in /proc/$video_pid/task/*; do chrt -p \${t##*/} | grep -q SCHED_IDLE || exit 1; done"
 
 "$CLI" topic echo video/detections --json > "$TMP/detections.json" 2>&1 &
 det_pid=$!
