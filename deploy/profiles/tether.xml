@@ -22,7 +22,7 @@
        liveliness bookkeeping then locks every reader of the participant; a write made while a
        listener thread holds its reader's lock and waits for the writer's thread deadlocks the
        process (tritonz-propulsion froze this way, every thread waiting, after an arm while pilot
-       commands arrived: 5 times in 14 runs of the tether test). Our services write and read
+       commands arrived: in 5 of 13 tether-test runs of 1.5-5 min). Our services write and read
        their own health (the duplicate check), so this is on the common path; what it costs is a
        loopback datagram for those few samples. -->
   <library_settings>
