@@ -42,5 +42,4 @@ target_compile_definitions(tritonz-bench PRIVATE TRITONZ_PROPULSION_BIN="$<TARGE
   TRITONZ_GATEWAY_BIN="$<TARGET_FILE:tritonz-gateway>" TRITONZ_VIDEO_BIN="$<TARGET_FILE:tritonz-video>"
   TRITONZ_CLI_BIN="$<TARGET_FILE:tritonz>" TRITONZ_DEPLOY_DIR="${TRITONZ_DEPLOY_DIR}"
   TRITONZ_RTPS_CORPUS_DIR="${CMAKE_SOURCE_DIR}/tests/fuzz/corpus")
-target_include_directories(tritonz-bench PRIVATE tritonz)
 target_link_libraries(tritonz-bench PRIVATE tritonz_cli_shell tritonz_hardware tritonz_video tritonz_cdp tritonz_cli_logic tritonz_warnings)

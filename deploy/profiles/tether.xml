@@ -17,14 +17,8 @@
     and wmem_max).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
-  <!-- Every sample, also between endpoints of one process, goes through the transport. Fast DDS
-       2.9 delivers a write to a reader of the same process inside the write, and that reader's
-       liveliness bookkeeping then locks every reader of the participant; a write made while a
-       listener thread holds its reader's lock and waits for the writer's thread deadlocks the
-       process (tritonz-propulsion froze this way, every thread waiting, after an arm while pilot
-       commands arrived: in 5 of 13 tether-test runs of 1.5-5 min). Our services write and read
-       their own health (the duplicate check), so this is on the common path; what it costs is a
-       loopback datagram for those few samples. -->
+  <!-- Every sample, also between endpoints of one process, goes through the transport: lan.xml
+       says why (a Fast DDS 2.9 deadlock that froze tritonz-propulsion). -->
   <library_settings>
     <intraprocess_delivery>OFF</intraprocess_delivery>
   </library_settings>

@@ -52,13 +52,14 @@ std::vector<pid_t> own_threads() {
 }
 
 void apply_scheduling(const std::string& policy, int nice) {
+    const std::vector<pid_t> threads = own_threads();
     if (policy == "idle") {
         // SCHED_IDLE: any other runnable thread preempts this process at once, where a nice
         // value only shares the CPU out (at nice 10, command p99 with video was 1.8-2.3x its
         // value without; idle, 1.0-1.7x in four runs of five). Lowering a priority needs no privilege.
         const sched_param none{};
         bool all = true;
-        for (const pid_t tid : own_threads()) {
+        for (const pid_t tid : threads) {
             all = sched_setscheduler(tid, SCHED_IDLE, &none) == 0 && all;
         }
         if (all) {
@@ -69,7 +70,7 @@ void apply_scheduling(const std::string& policy, int nice) {
     if (nice == 0) {
         return;
     }
-    for (const pid_t tid : own_threads()) {
+    for (const pid_t tid : threads) {
         if (setpriority(PRIO_PROCESS, static_cast<id_t>(tid), nice) != 0) {
             const int err = errno;
             spdlog::warn("cannot run at nice {}: {}{}; running at nice 0", nice, std::strerror(err),
