@@ -31,11 +31,13 @@ pids+=($!)
 centred=$!
 pids+=($centred)
 check "secure: the topside arms propulsion (node topside)" arm_when_ready 20
-kill $centred
-"$CLI" topic pub pilot/command '{surge: 0.5, gain: 1, source: TOPSIDE}' --rate 20 --strength 40 --quiet &
+# The centred stick stays until the surge one has taken over (stronger): a new secure participant
+# can take seconds to authenticate on a loaded machine, and propulsion disarms after 3 s of silence.
+"$CLI" topic pub pilot/command '{surge: 0.5, gain: 1, source: TOPSIDE}' --rate 20 --strength 41 --quiet &
 pids+=($!)
 flying() { tail -n 5 "$TMP/thrusters.json" | grep -q '"name":"h_port","effort":0.5,'; }
-check "  and flies it: surge 0.5 on the thrusters" eventually 10 flying
+check "  and flies it: surge 0.5 on the thrusters" eventually 20 flying
+kill $centred
 check "  the simulator (node vehicle) follows" bash -c \
     "'$CLI' topic echo sim/ground_truth --json --once --timeout 5 | grep -qE '\"surge_mps\":([1-9]|0\.[0-9]*[1-9])'"
 
