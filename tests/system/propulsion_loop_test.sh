@@ -55,6 +55,17 @@ kill "$pilot_pid"; wait "$pilot_pid" 2>/dev/null
 pilot '{gain: 1, source: TOPSIDE}'
 sleep 1.5
 check "arm with a centred live pilot" arm_when_ready
+# One request id is applied once (a fresh `tritonz arm` may send its request through two
+# participants): a disarm under id 4242, an arm, then id 4242 again leaves it armed.
+dup() { "$CLI" topic pub propulsion/arm '{action: ARM_ACTION_DISARM, request_id: 4242, requester: dup-test}' --quiet; }
+says_armed() { grep -q "\"armed\":$1" <<< "$(status)"; }
+dup
+check "a disarm request under id 4242 disarms" eventually 3 says_armed false
+check "  armed again (a new id)" arm_when_ready
+dup
+sleep 0.5
+check "  the same id again is answered, not applied twice: still armed" says_armed true
+check "  and propulsion logs it" grep -q "request 4242 from 'dup-test' again: answered already, not applied twice" "$TMP/prop.log"
 kill "$pilot_pid"; wait "$pilot_pid" 2>/dev/null
 pilot '{surge: 1, gain: 1, source: TOPSIDE}'
 sleep 2
@@ -68,9 +79,10 @@ gt=$("$CLI" topic echo sim/ground_truth --json --once --timeout 3)
 check "the simulated vehicle moves" awk -v u="$(json_field surge_mps <<< "$gt")" 'BEGIN { exit !(u > 0.05) }'
 
 # A NaN command is rejected and counted; the outputs do not change.
-# Two samples, not one: a single best-effort sample sent as the writer matches can be lost by
-# design; two 50 ms apart keep the pilot (strength 40) shut out well under the 0.5 s timeout.
-"$CLI" topic pub pilot/command '{surge: .nan, gain: 1, source: TOPSIDE}' --unchecked --strength 50 --quiet --wait 1 --rate 20 --count 2
+# Three samples, not one: best-effort samples sent as the writer matches are lost until
+# propulsion's reader has matched it too (one run in three lost both of two); three 50 ms apart
+# keep the pilot (strength 40) shut out well under the 0.5 s timeout.
+"$CLI" topic pub pilot/command '{surge: .nan, gain: 1, source: TOPSIDE}' --unchecked --strength 50 --quiet --wait 1 --rate 20 --count 3
 s=$(status)
 check "NaN command counted as rejected" awk -v n="$(json_field rejected_commands <<< "$s")" 'BEGIN { exit !(n >= 1) }'
 o=$(outputs)

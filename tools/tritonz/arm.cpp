@@ -5,7 +5,7 @@ namespace tritonz::cli {
 
 void add_arm(CLI::App& app, Context& ctx) {
     add_request_verb(app, ctx, "arm", "arm the thrusters (needs live, centred pilot input)",
-                     [](PilotClient& pilot, Duration timeout, const ShutdownSignal* s) { return pilot.arm(timeout, s); });
+                     [] { return PilotRequest{msg::ARM_ACTION_ARM}; });
 }
 
 }  // namespace tritonz::cli

@@ -7,9 +7,7 @@ namespace tritonz::cli {
 void add_mode(CLI::App& app, Context& ctx) {
     auto mode = std::make_shared<msg::VehicleMode>(msg::VEHICLE_MODE_MANUAL);
     auto* cmd = add_request_verb(app, ctx, "mode", "request a control mode: manual, depth-hold or heading-hold",
-                                 [mode](PilotClient& pilot, Duration timeout, const ShutdownSignal* s) {
-                                     return pilot.set_mode(*mode, timeout, s);
-                                 });
+                                 [mode] { return PilotRequest{msg::ARM_ACTION_SET_MODE, *mode}; });
     const std::map<std::string, msg::VehicleMode> names{{"manual", msg::VEHICLE_MODE_MANUAL},
                                                         {"depth-hold", msg::VEHICLE_MODE_DEPTH_HOLD},
                                                         {"heading-hold", msg::VEHICLE_MODE_HEADING_HOLD}};

@@ -2,19 +2,44 @@
 
 #include <iostream>
 
+#include "tritonz/common/hedged_call.hpp"
+
 namespace tritonz::cli {
 
+namespace {
+// A fresh process must discover the vehicle first; over a lossy tether one lost endpoint
+// announcement costs a second (Fast DDS 2.9 repeats them once a second). When no answer has come
+// after this long, a second participant (discovering on its own) sends the same request, same id;
+// propulsion applies it once. Over a healthy link the first is answered well within it.
+constexpr auto kSecondParticipantAfter = std::chrono::milliseconds(450);
+
+bool settled(const RequestResult& r) {
+    using Outcome = RequestResult::Outcome;
+    return r.outcome != Outcome::NoPropulsion && r.outcome != Outcome::NoAnswer;
+}
+}  // namespace
+
 CLI::App* add_request_verb(CLI::App& app, Context& ctx, const std::string& name, const std::string& description,
-                           Request request) {
+                           std::function<PilotRequest()> request) {
     auto timeout_s = std::make_shared<double>(3.0);
     auto* cmd = app.add_subcommand(name, description);
     cmd->add_option("--timeout", *timeout_s, "seconds to wait for propulsion's answer")
         ->check(CLI::Range(0.1, 600.0))
         ->capture_default_str();
     cmd->callback([&ctx, timeout_s, name, request] {
-        Participant p(ctx.dds);
-        PilotClient pilot(p, msg::PILOT_SOURCE_TOPSIDE, "tritonz-cli");
-        const auto r = request(pilot, from_seconds(*timeout_s), ctx.shutdown);
+        PilotRequest req = request();
+        req.id = new_request_id();
+        const auto deadline = std::chrono::steady_clock::now() + from_seconds(*timeout_s);
+        const auto r = hedged_call<RequestResult>(
+            [&](int, const std::atomic<bool>& stop) {
+                Participant p(ctx.dds);
+                PilotClient pilot(p, msg::PILOT_SOURCE_TOPSIDE, "tritonz-cli");
+                const auto left = std::chrono::duration_cast<Duration>(deadline - std::chrono::steady_clock::now());
+                return pilot.request(req, std::max(Duration{0}, left), [&] {
+                    return stop.load() || (ctx.shutdown != nullptr && ctx.shutdown->requested());
+                });
+            },
+            settled, kSecondParticipantAfter);
         if (!r.ok()) {
             fail(ctx, name + " " + r.message);
             return;

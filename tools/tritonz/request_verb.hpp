@@ -9,10 +9,8 @@
 
 namespace tritonz::cli {
 
-using Request = std::function<RequestResult(PilotClient&, Duration timeout, const ShutdownSignal*)>;
-
-// Registers verb `name` (its options are added by `configure`, if given).
+// Registers verb `name`; `request` says what it asks (read when the verb runs, after parsing).
 CLI::App* add_request_verb(CLI::App& app, Context& ctx, const std::string& name, const std::string& description,
-                           Request request);
+                           std::function<PilotRequest()> request);
 
 }  // namespace tritonz::cli

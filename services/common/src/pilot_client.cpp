@@ -83,7 +83,7 @@ std::vector<msg::PropulsionStatus> PropulsionView::live_statuses() const {
 }
 
 bool PropulsionView::wait_every_status(const std::function<bool(const msg::PropulsionStatus&)>& pred, int writers,
-                                       Duration timeout, const ShutdownSignal* shutdown) const {
+                                       Duration timeout, const std::function<bool()>& stop) const {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     std::unique_lock lock(mutex_);
     for (;;) {
@@ -99,7 +99,7 @@ bool PropulsionView::wait_every_status(const std::function<bool(const msg::Propu
         if (live >= writers && all) {
             return true;
         }
-        if ((shutdown != nullptr && shutdown->requested()) || now >= deadline) {
+        if (stop() || now >= deadline) {
             return false;
         }
         cv_.wait_until(lock, std::min(deadline, now + std::chrono::milliseconds(50)));
@@ -136,39 +136,49 @@ bool PilotClient::send_neutral(float gain) {
     return send(c);
 }
 
+std::uint32_t new_request_id() {
+    static thread_local std::mt19937 rng{std::random_device{}()};
+    return static_cast<std::uint32_t>(rng() | 1u);
+}
+
+namespace {
+std::function<bool()> stop_on(const ShutdownSignal* shutdown) {
+    return [shutdown] { return shutdown != nullptr && shutdown->requested(); };
+}
+}  // namespace
+
 RequestResult PilotClient::arm(Duration timeout, const ShutdownSignal* shutdown) {
-    return request(msg::ARM_ACTION_ARM, msg::VEHICLE_MODE_MANUAL, timeout, shutdown);
+    return request({msg::ARM_ACTION_ARM, msg::VEHICLE_MODE_MANUAL, 0}, timeout, stop_on(shutdown));
 }
 
 RequestResult PilotClient::disarm(Duration timeout, const ShutdownSignal* shutdown) {
-    return request(msg::ARM_ACTION_DISARM, msg::VEHICLE_MODE_MANUAL, timeout, shutdown);
+    return request({msg::ARM_ACTION_DISARM, msg::VEHICLE_MODE_MANUAL, 0}, timeout, stop_on(shutdown));
 }
 
 RequestResult PilotClient::set_mode(msg::VehicleMode mode, Duration timeout, const ShutdownSignal* shutdown) {
-    return request(msg::ARM_ACTION_SET_MODE, mode, timeout, shutdown);
+    return request({msg::ARM_ACTION_SET_MODE, mode, 0}, timeout, stop_on(shutdown));
 }
 
-RequestResult PilotClient::request(msg::ArmAction action, msg::VehicleMode mode, Duration timeout,
-                                   const ShutdownSignal* shutdown) {
+RequestResult PilotClient::request(PilotRequest request, Duration timeout, const std::function<bool()>& stop) {
     using Outcome = RequestResult::Outcome;
     std::lock_guard lock(request_mutex_);
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     const auto left = [&] {
         return std::max(Duration{0}, std::chrono::duration_cast<Duration>(deadline - std::chrono::steady_clock::now()));
     };
-    if (!arm_writer_.wait_matched(timeout, shutdown)) {
-        if (shutdown != nullptr && shutdown->requested()) {
+    if (!detail::wait_until([&] { return arm_writer_.matched_readers() >= 1 || stop(); }, timeout, nullptr) ||
+        stop()) {
+        if (stop()) {
             return {Outcome::Cancelled, "cancelled"};
         }
         return {Outcome::NoPropulsion, "no propulsion service answers on propulsion/arm (is tritonz-propulsion running?)"};
     }
+    const std::uint32_t id = request.id != 0 ? request.id : new_request_id();
     msg::ArmRequest req;
-    req.action(action);
-    req.mode(mode);
+    req.action(request.action);
+    req.mode(request.mode);
     req.source(source_);
     req.requester(requester_);
-    static thread_local std::mt19937 rng{std::random_device{}()};
-    const auto id = static_cast<std::uint32_t>(rng() | 1u);  // never 0, the "no request yet" value
     req.request_id(id);
     // Every matched propulsion gets it (reliable) and must answer: a second one on the vehicle
     // is a fault that no request may paper over.
@@ -186,8 +196,8 @@ RequestResult PilotClient::request(msg::ArmAction action, msg::VehicleMode mode,
         }
         return false;
     };
-    if (!view_.wait_every_status(answered, propulsions, left(), shutdown)) {
-        if (shutdown != nullptr && shutdown->requested()) {
+    if (!view_.wait_every_status(answered, propulsions, left(), stop)) {
+        if (stop()) {
             return {Outcome::Cancelled, "cancelled"};
         }
         return {Outcome::NoAnswer, propulsions > 1 ? "not every one of the " + std::to_string(propulsions) +
@@ -205,9 +215,9 @@ RequestResult PilotClient::request(msg::ArmAction action, msg::VehicleMode mode,
     }
     const bool done = answer->accepted();  // set: every live status answered
     if (done) {
-        std::string what = action == msg::ARM_ACTION_ARM      ? "armed"
-                           : action == msg::ARM_ACTION_DISARM ? "disarmed"
-                                                              : "mode " + msg::enum_short_name(mode);
+        std::string what = request.action == msg::ARM_ACTION_ARM      ? "armed"
+                           : request.action == msg::ARM_ACTION_DISARM ? "disarmed"
+                                                                      : "mode " + msg::enum_short_name(request.mode);
         return {Outcome::Accepted, what};
     }
     const std::string reason = answer->refusal().to_string();

@@ -125,8 +125,18 @@ void PropulsionNode::on_duplicate(const DuplicateService& d) {
 void PropulsionNode::on_arm(const msg::ArmRequest& req) {
     std::lock_guard lock(mutex_);
     const TimePoint now = clock_.now();
-    status_msg_.last_request_id(req.request_id());
     const std::string who = req.requester().to_string();
+    // The same request through a second participant of one requester (see PilotRequest): answered
+    // already, so it is announced again, not applied again (a late copy of an arm must not re-arm
+    // after a disarm that came between). Id 0 names no request (a hand-written one): always applied.
+    for (const auto& a : status_msg_.recent_answers()) {
+        if (req.request_id() != 0 && a.request_id() == req.request_id()) {
+            spdlog::info("request {} from '{}' again: answered already, not applied twice", req.request_id(), who);
+            publish_status_locked(now, true);
+            return;
+        }
+    }
+    status_msg_.last_request_id(req.request_id());
     std::optional<std::string> refusal;
     switch (req.action()) {
         case msg::ARM_ACTION_ARM:

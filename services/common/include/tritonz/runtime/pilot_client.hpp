@@ -34,7 +34,7 @@ public:
     // Waits until at least `writers` propulsion processes are heard from (within the last
     // 0.5 s) and the latest status of every one of them satisfies `pred`.
     bool wait_every_status(const std::function<bool(const msg::PropulsionStatus&)>& pred, int writers, Duration timeout,
-                           const ShutdownSignal* shutdown = nullptr) const;
+                           const std::function<bool()>& stop) const;
     // The latest status of each propulsion heard from within the last 0.5 s.
     std::vector<msg::PropulsionStatus> live_statuses() const;
 
@@ -58,6 +58,16 @@ struct RequestResult {
     std::string message;  // "armed", or the refusal's reason, or what went missing
     bool ok() const { return outcome == Outcome::Accepted; }
 };
+
+// An arm, disarm or mode request. Its id names it on the wire: propulsion answers a request id it
+// has already answered again without applying it twice, so one request may be sent through more
+// than one client (a fresh `tritonz arm` tries a second participant when the first is slow).
+struct PilotRequest {
+    msg::ArmAction action = msg::ARM_ACTION_ARM;
+    msg::VehicleMode mode = msg::VEHICLE_MODE_MANUAL;
+    std::uint32_t id = 0;  // 0: a new id is drawn
+};
+std::uint32_t new_request_id();  // random, never 0 (the "no request yet" value)
 
 // A source's writer of manipulation/command, at the source's ownership strength: the same
 // ownership rules as pilot/command. Commands are press-and-hold: send them at 10-20 Hz for as
@@ -88,14 +98,14 @@ public:
     RequestResult arm(Duration timeout, const ShutdownSignal* shutdown = nullptr);
     RequestResult disarm(Duration timeout, const ShutdownSignal* shutdown = nullptr);
     RequestResult set_mode(msg::VehicleMode mode, Duration timeout, const ShutdownSignal* shutdown = nullptr);
+    // Any of the three; returns Cancelled as soon as `stop` turns true.
+    RequestResult request(PilotRequest request, Duration timeout, const std::function<bool()>& stop);
 
     const PropulsionView& propulsion() const { return view_; }
     std::uint32_t strength() const { return strength_; }
     msg::PilotSource source() const { return source_; }
 
 private:
-    RequestResult request(msg::ArmAction action, msg::VehicleMode mode, Duration timeout, const ShutdownSignal* shutdown);
-
     msg::PilotSource source_;
     std::string requester_;
     std::uint32_t strength_;
