@@ -4,12 +4,13 @@
 # Bounded to under two minutes; the sweep
 # over 0-30 % is tools/bench/tether_sweep.sh. Asserts what must hold at 20 %: loss really
 # happened on the veth, propulsion never tripped its failsafe, a running pilot tool's arm and
-# disarm requests were all answered within 0.5 s, telemetry reached the topside fresh.
+# disarm requests were all answered within 0.5 s, telemetry reached the topside fresh, and (two
+# addresses) no fresh `tritonz arm` went unanswered.
 set -uo pipefail
 BUILD=$(cd "$1" && pwd)
 source "$(dirname "$0")/lib.sh"
-# Without fresh `tritonz arm` processes: they are measured by the sweep (their endpoint discovery
-# over the lossy link takes seconds; README, "The tether"), and a bounded CI run need not repeat it.
+# Without fresh `tritonz arm` processes here (one address: their endpoint discovery over the lossy
+# link takes seconds; README, "The tether"); the two-address run below has them.
 out=$(bash "$(dirname "$0")/tether.sh" "$BUILD" --loss 20 --seconds 45 --profile tether --no-fresh 2>&1)
 echo "$out" | grep '^tether:'
 row=$(grep 'tether: profile=' <<< "$out" | tail -1)
@@ -34,8 +35,10 @@ check "and its disarm requests ($disarms)" test "${disarms%/*}" = "${disarms#*/}
 check "telemetry age at the topside p99 $(get telemetry_age_p99_ms "$row") ms (< 200)" \
     awk -v p="$(get telemetry_age_p99_ms "$row")" 'BEGIN { exit !(p != "" && p < 200) }'
 
-# Two addresses per side, set as a deployment would (TRITONZ_ADDRESSES): a shorter run.
-out=$(bash "$(dirname "$0")/tether.sh" "$BUILD" --loss 20 --seconds 25 --profile tether --no-fresh --two-addresses 2>&1)
+# Two addresses per side, set as a deployment would (TRITONZ_ADDRESSES): a shorter run, with
+# fresh `tritonz arm` / `disarm` processes one after another (a handful; their times are the
+# sweep's to measure, here only that none is lost).
+out=$(bash "$(dirname "$0")/tether.sh" "$BUILD" --loss 20 --seconds 25 --profile tether --two-addresses 2>&1)
 echo "$out" | grep '^tether:'
 row=$(grep 'tether: profile=' <<< "$out" | tail -1)
 packets=$(grep 'tether: packets' <<< "$out" | tail -1)
@@ -48,4 +51,8 @@ check "  no failsafe trip: longest gap $(get gap_max_ms "$row") ms" test "$(get 
 arms=$(get tool_arm "$row")
 check "  the running pilot tool's arm requests all answered ($arms, p99 $(get tool_arm_p99_ms "$row") ms)" \
     awk -v ok="${arms%/*}" -v n="${arms#*/}" -v p="$(get tool_arm_p99_ms "$row")" 'BEGIN { exit !(n >= 3 && ok == n && p < 500) }'
+fresh_arms=$(get fresh_arm "$row") fresh_disarms=$(get fresh_disarm "$row")
+check "  every fresh tritonz arm and disarm answered ($fresh_arms, $fresh_disarms; p99 $(get fresh_arm_p99_ms "$row") ms)" \
+    awk -v a="$fresh_arms" -v d="$fresh_disarms" 'BEGIN { split(a, x, "/"); split(d, y, "/")
+        exit !(x[2] >= 2 && x[1] == x[2] && y[1] == y[2]) }'
 finish
