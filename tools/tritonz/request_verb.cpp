@@ -8,10 +8,14 @@ namespace tritonz::cli {
 
 namespace {
 // A fresh process must discover the vehicle first; over a lossy tether one lost endpoint
-// announcement costs a second (Fast DDS 2.9 repeats them once a second). When no answer has come
-// after this long, a second participant (discovering on its own) sends the same request, same id;
-// propulsion applies it once. Over a healthy link the first is answered well within it.
-constexpr auto kSecondParticipantAfter = std::chrono::milliseconds(450);
+// announcement costs a second (Fast DDS 2.9 repeats them once a second). Each time this long
+// passes without an answer, another participant (discovering on its own) sends the same
+// request, same id, up to kParticipants; propulsion applies it once. Over a healthy link the
+// first is answered well within it. Not with DDS Security: Fast DDS 2.9's tritonz-propulsion
+// aborted on an assertion (SecurityManager::encode_rtps_message, `receiving_list.size() > 0`)
+// after 27 hedged secure requests on loopback, and never in 60 without.
+constexpr auto kNextParticipantAfter = std::chrono::milliseconds(450);
+constexpr int kParticipants = 3;
 
 bool settled(const RequestResult& r) {
     using Outcome = RequestResult::Outcome;
@@ -39,7 +43,7 @@ CLI::App* add_request_verb(CLI::App& app, Context& ctx, const std::string& name,
                     return stop.load() || (ctx.shutdown != nullptr && ctx.shutdown->requested());
                 });
             },
-            settled, kSecondParticipantAfter);
+            settled, kNextParticipantAfter, ctx.dds.keys_dir.empty() ? kParticipants : 1);
         if (!r.ok()) {
             fail(ctx, name + " " + r.message);
             return;
