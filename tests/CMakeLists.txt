@@ -157,7 +157,7 @@ set_tests_properties(bench_gateway_smoke PROPERTIES LABELS bench ENVIRONMENT "TR
 add_test(NAME bench_video_smoke COMMAND bash -c "\"$0\" video --seconds 2 --samples 50; rc=$?; test $rc -eq 0 -o $rc -eq 3"
   $<TARGET_FILE:tritonz-bench>)
 # Serial: two video services and a browser at once would load whatever ran beside it.
-set_tests_properties(bench_video_smoke PROPERTIES LABELS bench ENVIRONMENT "TRITONZ_DOMAIN=43" TIMEOUT 120 RUN_SERIAL TRUE)
+set_tests_properties(bench_video_smoke PROPERTIES LABELS bench ENVIRONMENT "TRITONZ_DOMAIN=43" TIMEOUT 180 RUN_SERIAL TRUE)
 
 add_test(NAME bench_secure_smoke COMMAND bash -c "\"$0\" secure --samples 50; rc=$?; test $rc -eq 0 -o $rc -eq 3"
   $<TARGET_FILE:tritonz-bench>)

@@ -245,9 +245,9 @@ int run_video_bench(double seconds, int samples, const VideoBenchBinaries& bins)
     };
     // The p99 of one block of a few seconds is set by one or two scheduler stalls on a shared
     // machine (one run here: 190 us, then 1.4 ms with video, then 214 us without again), so blocks
-    // with and without video alternate and the ratio is of the medians of their p99s. Five with
-    // video: with three, one bad block of the three was enough to move the median.
-    constexpr int kRounds = 5;
+    // with and without video alternate and the ratio is of the medians of their p99s. Seven with
+    // video: with three, one bad block moved the median; with five, two did (one run in seven).
+    constexpr int kRounds = 7;
     double video_bytes_per_s = 0, shared_bytes_per_s = 0;
     std::vector<Stats> without{before}, with;
     for (int round = 0; round < kRounds; ++round) {
