@@ -98,4 +98,8 @@ TRITONZ_KEYS="$TMP/nowhere" "$PROP" > "$TMP/missing.txt" 2>&1
 rc=$?
 check "no keys where TRITONZ_KEYS points: exit 1 naming the file" bash -c \
     "[ $rc = 1 ] && grep -q 'nowhere/ca.pem is missing' '$TMP/missing.txt'" || cat "$TMP/missing.txt"
+TRITONZ_KEYS="$TMP/nowhere" "$CLI" arm > "$TMP/missing_cli.txt" 2>&1
+rc=$?
+check "  the same for tritonz arm (its participants open on their own threads)" bash -c \
+    "[ $rc = 1 ] && grep -q 'nowhere/ca.pem is missing' '$TMP/missing_cli.txt'" || cat "$TMP/missing_cli.txt"
 finish

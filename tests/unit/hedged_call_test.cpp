@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
@@ -94,6 +95,32 @@ TEST(HedgedCall, NoMoreTriesThanAsked) {
         is_answer, 1ms, 3);
     EXPECT_EQ(r, "no answer");
     EXPECT_EQ(tries.load(), 3);
+}
+
+TEST(HedgedCall, TheFirstTrysExceptionIsRethrownWhenNoTrySettles) {
+    EXPECT_THROW(hedged_call<std::string>(
+                     [&](int i, const std::atomic<bool>&) -> std::string {
+                         if (i == 0) {
+                             std::this_thread::sleep_for(10ms);
+                             throw std::runtime_error("bad profile");
+                         }
+                         return "no answer";
+                     },
+                     is_answer, 1ms),
+                 std::runtime_error);
+}
+
+TEST(HedgedCall, ALaterTrysExceptionCountsAsUnsettled) {
+    const auto r = hedged_call<std::string>(
+        [&](int i, const std::atomic<bool>&) -> std::string {
+            if (i == 1) {
+                throw std::runtime_error("cannot open a second participant");
+            }
+            std::this_thread::sleep_for(20ms);
+            return "answer from 0";
+        },
+        is_answer, 1ms);
+    EXPECT_EQ(r, "answer from 0");
 }
 
 }  // namespace

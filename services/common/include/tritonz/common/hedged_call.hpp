@@ -4,12 +4,14 @@
 // is lost (Fast DDS 2.9 repeats them once a second), while a second participant, discovering the
 // vehicle on its own, is usually answered within a few hundred milliseconds. So: start the first
 // try; while no try has settled, start another every `hedge_after` (up to `tries`); the first
-// settled result wins. When every try ends unsettled, the first try's result is returned. Every
-// try is told to stop (`stop` turns true) and is joined before this returns.
+// settled result wins. When every try ends unsettled, the first try's result is returned (or
+// its exception rethrown: a try that throws has ended unsettled). Every try is told to stop
+// (`stop` turns true) and is joined before this returns.
 
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <optional>
@@ -25,15 +27,26 @@ Result hedged_call(const std::function<Result(int try_index, const std::atomic<b
     std::mutex mutex;
     std::condition_variable cv;
     std::vector<std::optional<Result>> results(static_cast<std::size_t>(std::max(1, tries)));
+    std::vector<std::exception_ptr> errors(results.size());
+    std::vector<bool> ended(results.size(), false);
     std::atomic<bool> stop{false};
     std::vector<std::thread> threads;
     const auto launch = [&] {
         const int i = static_cast<int>(threads.size());
         threads.emplace_back([&, i] {
-            Result r = attempt(i, stop);
+            const auto k = static_cast<std::size_t>(i);
+            std::optional<Result> r;
+            std::exception_ptr e;
+            try {
+                r = attempt(i, stop);
+            } catch (...) {
+                e = std::current_exception();
+            }
             {
                 std::lock_guard lock(mutex);
-                results[static_cast<std::size_t>(i)] = std::move(r);
+                results[k] = std::move(r);
+                errors[k] = e;
+                ended[k] = true;
             }
             cv.notify_all();
         });
@@ -41,13 +54,14 @@ Result hedged_call(const std::function<Result(int try_index, const std::atomic<b
     launch();
     auto next_try = std::chrono::steady_clock::now() + hedge_after;
     std::optional<Result> chosen;
+    std::exception_ptr error;
     std::unique_lock lock(mutex);
     for (;;) {
         bool all_ended = true;
         for (std::size_t i = 0; i < threads.size() && !chosen; ++i) {
-            if (!results[i]) {
+            if (!ended[i]) {
                 all_ended = false;
-            } else if (settled(*results[i])) {
+            } else if (results[i] && settled(*results[i])) {
                 chosen = results[i];
             }
         }
@@ -56,6 +70,7 @@ Result hedged_call(const std::function<Result(int try_index, const std::atomic<b
         }
         if (all_ended) {  // every try ran out unsettled (their deadline is shared): no point in another
             chosen = results[0];
+            error = errors[0];
             break;
         }
         if (threads.size() < results.size()) {
@@ -75,6 +90,9 @@ Result hedged_call(const std::function<Result(int try_index, const std::atomic<b
     stop = true;
     for (auto& t : threads) {
         t.join();
+    }
+    if (error) {
+        std::rethrow_exception(error);
     }
     return *chosen;
 }
