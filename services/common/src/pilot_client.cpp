@@ -148,15 +148,15 @@ std::function<bool()> stop_on(const ShutdownSignal* shutdown) {
 }  // namespace
 
 RequestResult PilotClient::arm(Duration timeout, const ShutdownSignal* shutdown) {
-    return request({msg::ARM_ACTION_ARM, msg::VEHICLE_MODE_MANUAL, 0}, timeout, stop_on(shutdown));
+    return request({msg::ARM_ACTION_ARM}, timeout, stop_on(shutdown));
 }
 
 RequestResult PilotClient::disarm(Duration timeout, const ShutdownSignal* shutdown) {
-    return request({msg::ARM_ACTION_DISARM, msg::VEHICLE_MODE_MANUAL, 0}, timeout, stop_on(shutdown));
+    return request({msg::ARM_ACTION_DISARM}, timeout, stop_on(shutdown));
 }
 
 RequestResult PilotClient::set_mode(msg::VehicleMode mode, Duration timeout, const ShutdownSignal* shutdown) {
-    return request({msg::ARM_ACTION_SET_MODE, mode, 0}, timeout, stop_on(shutdown));
+    return request({msg::ARM_ACTION_SET_MODE, mode}, timeout, stop_on(shutdown));
 }
 
 RequestResult PilotClient::request(PilotRequest request, Duration timeout, const std::function<bool()>& stop) {
@@ -166,11 +166,12 @@ RequestResult PilotClient::request(PilotRequest request, Duration timeout, const
     const auto left = [&] {
         return std::max(Duration{0}, std::chrono::duration_cast<Duration>(deadline - std::chrono::steady_clock::now()));
     };
-    if (!detail::wait_until([&] { return arm_writer_.matched_readers() >= 1 || stop(); }, timeout, nullptr) ||
-        stop()) {
-        if (stop()) {
-            return {Outcome::Cancelled, "cancelled"};
-        }
+    const bool matched =
+        detail::wait_until([&] { return arm_writer_.matched_readers() >= 1 || stop(); }, timeout, nullptr);
+    if (stop()) {
+        return {Outcome::Cancelled, "cancelled"};
+    }
+    if (!matched) {
         return {Outcome::NoPropulsion, "no propulsion service answers on propulsion/arm (is tritonz-propulsion running?)"};
     }
     const std::uint32_t id = request.id != 0 ? request.id : new_request_id();

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <optional>
 #include <string>
 
@@ -129,12 +130,13 @@ void PropulsionNode::on_arm(const msg::ArmRequest& req) {
     // The same request through a second participant of one requester (see PilotRequest): answered
     // already, so it is announced again, not applied again (a late copy of an arm must not re-arm
     // after a disarm that came between). Id 0 names no request (a hand-written one): always applied.
-    for (const auto& a : status_msg_.recent_answers()) {
-        if (req.request_id() != 0 && a.request_id() == req.request_id()) {
-            spdlog::info("request {} from '{}' again: answered already, not applied twice", req.request_id(), who);
-            publish_status_locked(now, true);
-            return;
-        }
+    const auto& recent = status_msg_.recent_answers();
+    if (req.request_id() != 0 && std::any_of(recent.begin(), recent.end(), [&](const msg::RequestAnswer& a) {
+            return a.request_id() == req.request_id();
+        })) {
+        spdlog::info("request {} from '{}' again: answered already, not applied twice", req.request_id(), who);
+        publish_status_locked(now, true);
+        return;
     }
     status_msg_.last_request_id(req.request_id());
     std::optional<std::string> refusal;

@@ -24,56 +24,51 @@ template <class Result>
 Result hedged_call(const std::function<Result(int try_index, const std::atomic<bool>& stop)>& attempt,
                    const std::function<bool(const Result&)>& settled, std::chrono::nanoseconds hedge_after,
                    int tries = 2) {
+    struct Ending {  // of one try: its result, or what it threw
+        std::optional<Result> result;
+        std::exception_ptr error;
+        bool ended() const { return result || error; }
+    };
     std::mutex mutex;
     std::condition_variable cv;
-    std::vector<std::optional<Result>> results(static_cast<std::size_t>(std::max(1, tries)));
-    std::vector<std::exception_ptr> errors(results.size());
-    std::vector<bool> ended(results.size(), false);
+    std::vector<Ending> endings(static_cast<std::size_t>(std::max(1, tries)));
     std::atomic<bool> stop{false};
     std::vector<std::thread> threads;
     const auto launch = [&] {
         const int i = static_cast<int>(threads.size());
         threads.emplace_back([&, i] {
-            const auto k = static_cast<std::size_t>(i);
-            std::optional<Result> r;
-            std::exception_ptr e;
+            Ending e;
             try {
-                r = attempt(i, stop);
+                e.result = attempt(i, stop);
             } catch (...) {
-                e = std::current_exception();
+                e.error = std::current_exception();
             }
             {
                 std::lock_guard lock(mutex);
-                results[k] = std::move(r);
-                errors[k] = e;
-                ended[k] = true;
+                endings[static_cast<std::size_t>(i)] = std::move(e);
             }
             cv.notify_all();
         });
     };
     launch();
     auto next_try = std::chrono::steady_clock::now() + hedge_after;
-    std::optional<Result> chosen;
-    std::exception_ptr error;
+    std::size_t chosen = 0;
     std::unique_lock lock(mutex);
     for (;;) {
         bool all_ended = true;
-        for (std::size_t i = 0; i < threads.size() && !chosen; ++i) {
-            if (!ended[i]) {
-                all_ended = false;
-            } else if (results[i] && settled(*results[i])) {
-                chosen = results[i];
+        bool settled_one = false;
+        for (std::size_t i = 0; i < threads.size() && !settled_one; ++i) {
+            all_ended = all_ended && endings[i].ended();
+            if (endings[i].result && settled(*endings[i].result)) {
+                chosen = i;
+                settled_one = true;
             }
         }
-        if (chosen) {
+        // Every try ran out unsettled (their deadline is shared): no point in another; the first's.
+        if (settled_one || all_ended) {
             break;
         }
-        if (all_ended) {  // every try ran out unsettled (their deadline is shared): no point in another
-            chosen = results[0];
-            error = errors[0];
-            break;
-        }
-        if (threads.size() < results.size()) {
+        if (threads.size() < endings.size()) {
             if (std::chrono::steady_clock::now() >= next_try) {
                 lock.unlock();
                 launch();
@@ -91,10 +86,10 @@ Result hedged_call(const std::function<Result(int try_index, const std::atomic<b
     for (auto& t : threads) {
         t.join();
     }
-    if (error) {
-        std::rethrow_exception(error);
+    if (endings[chosen].error) {
+        std::rethrow_exception(endings[chosen].error);
     }
-    return *chosen;
+    return std::move(*endings[chosen].result);
 }
 
 }  // namespace tritonz
