@@ -16,7 +16,9 @@ PACKAGES=(
   libopencv-imgcodecs-dev libopencv-imgproc-dev libopencv-videoio-dev libopencv-highgui-dev libopencv-contrib-dev
   libcpp-httplib-dev chromium
   procps tmux faketime
-  debootstrap
+  # The package test: debootstrap for its root, file for CPack's shlibdeps; openssl's command
+  # line for the security test. None of them is on a minimal Debian 12 (tools/fresh-check.sh).
+  debootstrap file openssl
 )
 
 SUDO=""
