@@ -11,7 +11,9 @@ function(tritonz_test name domain)
   target_compile_definitions(${name} PRIVATE TRITONZ_DEPLOY_DIR="${TRITONZ_DEPLOY_DIR}"
     TRITONZ_BIN_DIR="${CMAKE_BINARY_DIR}" TRITONZ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "TRITONZ_DOMAIN=${domain}" TIMEOUT 180)
+  # "gtest": what the sanitizer pass (tools/test.sh) builds and runs.
+  set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS};gtest" ENVIRONMENT "TRITONZ_DOMAIN=${domain}" TIMEOUT 180)
+  set_property(GLOBAL APPEND PROPERTY TRITONZ_GTEST_TARGETS ${name})
 endfunction()
 
 tritonz_test(unit_common 10 LABELS unit
@@ -57,6 +59,11 @@ tritonz_test(functional_dds 20 LABELS functional
 tritonz_test(functional_health 21 OWN_MAIN LABELS functional
   SOURCES functional/health_liveliness_test.cpp
   LIBS tritonz_runtime)
+
+# The test binaries alone, without the services and tools: `cmake --build DIR --target gtests`.
+get_property(_gtests GLOBAL PROPERTY TRITONZ_GTEST_TARGETS)
+add_custom_target(gtests)
+add_dependencies(gtests ${_gtests})
 
 add_test(NAME system_sim_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/sim_cli_test.sh
   ${CMAKE_BINARY_DIR} ${TRITONZ_DEPLOY_DIR})
