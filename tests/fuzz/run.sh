@@ -35,14 +35,6 @@ esac
 export ASAN_OPTIONS=new_delete_type_mismatch=0:detect_leaks=0
 export UBSAN_OPTIONS=print_stacktrace=1
 cd "$BUILD/fuzz/findings"
-# known_fastdds_finding LOG: the first stack trace is strlen frames, then get_persistence_guid, called by
-# WLP's or EDPSimple's assignRemoteEndpoints.
-known_fastdds_finding() {
-    awk '/^    #[0-9]+ / { f[n++] = $0; next } n > 0 { exit }
-         END { i = 0; while (i < n && f[i] ~ / in (__)?strlen/) i++
-               exit !(i > 0 && f[i] ~ /ParticipantProxyData::get_persistence_guid/ &&
-                      f[i + 1] ~ /(WLP|EDPSimple)::assignRemoteEndpoints/) }' "$1"
-}
 if "$BUILD/fuzz/$TARGET" -max_total_time="$SECONDS_TO_RUN" -timeout=10 -rss_limit_mb=2048 \
         -print_final_stats=1 "$work/corpus" > "$work/fuzz.log" 2>&1; then
     grep -E "^stat::(number_of_executed_units|average_exec_per_sec|new_units_added)" "$work/fuzz.log"
@@ -50,17 +42,6 @@ if "$BUILD/fuzz/$TARGET" -max_total_time="$SECONDS_TO_RUN" -timeout=10 -rss_limi
 else
     grep -v '^#' "$work/fuzz.log" | tail -40
     finding=$(ls -t "$BUILD/fuzz/findings" | head -1)
-    # One finding is known and open (README, "Security"): an out-of-bounds read inside Fast DDS 2.9, strlen in
-    # ParticipantProxyData::get_persistence_guid() while a new participant's endpoints are assigned (by WLP or
-    # by EDP: both callers have been seen), not yet reproduced on purpose. ASan reports it as a heap overflow
-    # (#0 the strlen interceptor) or, when the read leaves mapped memory, as a SEGV (#0 libc's strlen, #1 the
-    # interceptor). It is reported, not failed on; any other finding fails the test. (libFuzzer stops at its
-    # first finding, so such a run fuzzes for less than its time.)
-    if known_fastdds_finding "$work/fuzz.log"; then
-        grep -E "^stat::number_of_executed_units" "$work/fuzz.log" || true
-        echo "fuzz: $TARGET hit the known open Fast DDS finding (get_persistence_guid), see $finding; not failed on"
-        exit 0
-    fi
     echo "fuzz: $TARGET FINDING, see $finding in $BUILD/fuzz/findings" >&2
     exit 1
 fi

@@ -472,3 +472,257 @@ TEST(RtpsSequenceTracker, BoundsHowFarOneDatagramMovesAWritersSequenceNumbers) {
 
 }  // namespace
 }  // namespace tritonz
+
+// Issue 21: the ways around the guard found from outside, each closed.
+namespace tritonz {
+namespace {
+
+// An SPDP list whose last property is PID_PERSISTENCE_GUID with a value that has no NUL: Fast
+// DDS 2.9.1 stores it in an exactly sized buffer and get_persistence_guid runs strlen past it.
+Bytes unterminated_persistence_guid_list() {
+    Bytes props;
+    put32(props, 1);
+    auto name = cdr_string("PID_PERSISTENCE_GUID");
+    props.insert(props.end(), name.begin(), name.end());
+    put32(props, 8);
+    props.insert(props.end(), {'a', 'b', 'c', 'd', 'e', 'f', 'g', 'h'});
+    put32(props, 0);
+    Bytes pl;
+    param(pl, 0x0050, Bytes(16, 0xab));
+    param(pl, 0x0059, props);
+    auto s = sentinel();
+    pl.insert(pl.end(), s.begin(), s.end());
+    return pl;
+}
+
+// The serialized sample (encapsulation PL_CDR_LE, then the list) as SPDP's DATA_FRAGs carry it.
+Bytes serialized_list(const Bytes& pl) {
+    Bytes b{0x00, 0x03, 0x00, 0x00};
+    b.insert(b.end(), pl.begin(), pl.end());
+    return b;
+}
+
+Bytes discovery_frag(std::uint32_t writer, std::int64_t sn, std::uint32_t first, std::uint16_t count,
+                     std::uint16_t size, const Bytes& sample) {
+    Bytes b;
+    put16(b, 0);
+    put16(b, 28);
+    put_entity(b, (writer & 0xffffff00) | 0xc7);  // the matching builtin reader
+    put_entity(b, writer);
+    put_sn(b, sn);
+    put32(b, first);
+    put16(b, count);
+    put16(b, size);
+    put32(b, static_cast<std::uint32_t>(sample.size()));
+    const std::size_t start = (first - 1) * size;
+    const std::size_t end = std::min(sample.size(), start + std::size_t{count} * size);
+    b.insert(b.end(), sample.begin() + static_cast<std::ptrdiff_t>(start), sample.begin() + static_cast<std::ptrdiff_t>(end));
+    pad4(b);
+    Bytes d = header();
+    submessage(d, 0x16, 0, b);
+    return d;
+}
+
+TEST(RtpsGuard, ChecksADiscoverySampleInADataFragAsInAData) {
+    const Bytes bad = unterminated_persistence_guid_list();
+    Bytes d = header();
+    submessage(d, 0x15, 0x04, data_body(1, bad));
+    EXPECT_EQ(check(d).defect, RtpsDefect::BadParameter);
+
+    const Bytes sample = serialized_list(bad);
+    const auto size = static_cast<std::uint16_t>(sample.size());
+    // The walk-around of issue 21: the same payload as a DATA_FRAG of one fragment.
+    EXPECT_EQ(check(discovery_frag(0x000100c2, 1, 1, 1, size, sample)).defect, RtpsDefect::BadParameter);
+    // Every discovery writer, plain and secure.
+    for (std::uint32_t writer : {0x000003c2u, 0x000004c2u, 0xff0101c2u, 0xff0003c2u, 0xff0004c2u}) {
+        EXPECT_EQ(check(discovery_frag(writer, 1, 1, 1, size, sample)).defect, RtpsDefect::BadParameter) << writer;
+    }
+    // A well-formed one in one fragment passes.
+    const Bytes good = serialized_list(spdp_like_list());
+    EXPECT_TRUE(check(discovery_frag(0x000100c2, 1, 1, 1, static_cast<std::uint16_t>(good.size()), good)).ok());
+    // Split over several fragments, neither half is let in: the guard cannot check it whole.
+    EXPECT_EQ(check(discovery_frag(0x000100c2, 1, 1, 1, 32, sample)).defect, RtpsDefect::FragmentedDiscovery);
+    EXPECT_EQ(check(discovery_frag(0x000100c2, 1, 2, 1, 32, sample)).defect, RtpsDefect::FragmentedDiscovery);
+    EXPECT_EQ(check(discovery_frag(0x000100c2, 1, 1, 1, 32, good)).defect, RtpsDefect::FragmentedDiscovery);
+    // A user writer's fragments are not discovery data.
+    EXPECT_TRUE(check(discovery_frag(0x00000102, 1, 1, 1, 32, sample)).ok());
+}
+
+TEST(RtpsGuard, ADataFragCarriesEveryByteItClaims) {
+    auto frag = [](std::uint32_t first, std::uint16_t count, std::uint16_t size, std::uint32_t sample,
+                   std::size_t payload) {
+        Bytes d = header();
+        submessage(d, 0x16, 0, data_frag_body(first, count, size, sample, payload));
+        return check(d).defect;
+    };
+    EXPECT_EQ(frag(1, 2, 1000, 2500, 2000), RtpsDefect::None);
+    EXPECT_EQ(frag(1, 2, 1000, 2500, 1500), RtpsDefect::BadFragment);  // two fragments claimed, one and a half sent
+    EXPECT_EQ(frag(3, 1, 1000, 2500, 100), RtpsDefect::BadFragment);   // the last fragment is 500 bytes
+}
+
+TEST(RtpsGuard, AnSpdpLeaseShorterThanASecondIsRefused) {
+    auto spdp_with_lease = [](std::int32_t whole_seconds, std::uint32_t fraction, std::uint32_t writer) {
+        Bytes lease;
+        put32(lease, static_cast<std::uint32_t>(whole_seconds));
+        put32(lease, fraction);
+        Bytes pl;
+        param(pl, 0x0050, Bytes(16, 0xab));
+        param(pl, 0x0002, lease);
+        auto s = sentinel();
+        pl.insert(pl.end(), s.begin(), s.end());
+        Bytes body = data_body(1, pl);
+        for (int i = 0; i < 4; ++i) body[8 + i] = static_cast<std::uint8_t>(writer >> (24 - 8 * i));
+        Bytes d = header();
+        submessage(d, 0x15, 0x04, body);
+        return check(d).defect;
+    };
+    EXPECT_EQ(spdp_with_lease(3, 0, 0x000100c2), RtpsDefect::None);   // the lan profile's
+    EXPECT_EQ(spdp_with_lease(1, 0, 0x000100c2), RtpsDefect::None);
+    EXPECT_EQ(spdp_with_lease(0, 0x80000000u, 0x000100c2), RtpsDefect::ShortLease);  // 0.5 s
+    EXPECT_EQ(spdp_with_lease(0, 0, 0xff0101c2), RtpsDefect::ShortLease);
+    EXPECT_EQ(spdp_with_lease(-1, 0, 0x000100c2), RtpsDefect::ShortLease);
+    EXPECT_EQ(spdp_with_lease(0x7fffffff, 0xffffffffu, 0x000100c2), RtpsDefect::None);  // infinite
+    EXPECT_EQ(spdp_with_lease(0, 0, 0x000003c2), RtpsDefect::None);  // SEDP has no participant lease
+    EXPECT_TRUE(check(header()).ok());
+}
+
+TEST(RtpsGuard, TellsAParticipantAnnouncementFromOtherTraffic) {
+    Bytes d = header();
+    submessage(d, 0x15, 0x04, data_body(1, spdp_like_list()));
+    EXPECT_TRUE(announces_participant(d.data(), d.size()));
+    const Bytes good = serialized_list(spdp_like_list());
+    d = discovery_frag(0xff0101c2, 1, 1, 1, static_cast<std::uint16_t>(good.size()), good);
+    EXPECT_TRUE(announces_participant(d.data(), d.size()));
+    d = discovery_frag(0x000003c2, 1, 1, 1, static_cast<std::uint16_t>(good.size()), good);
+    EXPECT_FALSE(announces_participant(d.data(), d.size()));
+    d = data_datagram(0x102, 5);
+    EXPECT_FALSE(announces_participant(d.data(), d.size()));
+}
+
+// Issue 21, item 2: the tracker looked at the first 32 writer-bearing submessages only.
+TEST(RtpsSequenceTracker, ChecksEverySubmessageOfADatagram) {
+    RtpsSequenceTracker t;
+    const auto t0 = std::chrono::steady_clock::time_point{} + seconds(1000);
+    const Bytes alone = heartbeat_datagram(0x102, std::int64_t{1} << 40, std::int64_t{1} << 40);
+    EXPECT_EQ(t.check(alone.data(), alone.size(), t0).defect, RtpsDefect::SequenceJump);
+    for (int before : {32, 33, 200}) {
+        Bytes d = header();
+        for (int i = 0; i < before; ++i) {
+            const Bytes one = data_datagram(0x202, i + 1);
+            d.insert(d.end(), one.begin() + 20, one.end());
+        }
+        d.insert(d.end(), alone.begin() + 20, alone.end());
+        ASSERT_TRUE(check_rtps_datagram(d.data(), d.size()).ok());
+        const auto v = t.check(d.data(), d.size(), t0);
+        EXPECT_EQ(v.defect, RtpsDefect::SequenceJump) << before << " submessages before it";
+        EXPECT_EQ(v.offset, 20u + 32u * static_cast<std::uint32_t>(before)) << before;
+    }
+    // Nothing of a dropped datagram is recorded.
+    EXPECT_EQ(t.writers_known(), 0u);
+}
+
+Bytes fragment_of(std::int64_t sn, std::uint32_t first, std::uint16_t size, std::uint32_t sample) {
+    Bytes body = data_frag_body(first, 1, size, sample, std::min<std::size_t>(size, sample - (first - 1) * size));
+    for (int i = 0; i < 4; ++i) {  // writerSN's low word, little endian
+        body[static_cast<std::size_t>(16 + i)] = static_cast<std::uint8_t>(sn >> (8 * i));
+    }
+    pad4(body);
+    Bytes d = header();
+    submessage(d, 0x16, 0, body);
+    return d;
+}
+
+// Fast DDS reassembles by the first fragment's sizes and copies the last fragment by them: a
+// later fragment of the same sample with a smaller fragment size was read past the datagram.
+TEST(RtpsFragmentTracker, AFragmentMustKeepItsSamplesSizes) {
+    RtpsFragmentTracker t;
+    const auto t0 = std::chrono::steady_clock::time_point{} + seconds(1000);
+    auto check = [&](const Bytes& d, std::chrono::steady_clock::time_point now) {
+        EXPECT_TRUE(check_rtps_datagram(d.data(), d.size()).ok());
+        return t.check(d.data(), d.size(), now).defect;
+    };
+    EXPECT_EQ(check(fragment_of(7, 1, 1000, 2500), t0), RtpsDefect::None);
+    EXPECT_EQ(check(fragment_of(7, 2, 1000, 2500), t0), RtpsDefect::None);
+    EXPECT_EQ(check(fragment_of(7, 3, 100, 2500), t0), RtpsDefect::FragmentMismatch);   // another fragment size
+    EXPECT_EQ(check(fragment_of(7, 3, 1000, 3000), t0), RtpsDefect::FragmentMismatch);  // another sample size
+    EXPECT_EQ(check(fragment_of(7, 3, 1000, 2500), t0), RtpsDefect::None);
+    EXPECT_EQ(check(fragment_of(8, 1, 500, 800), t0), RtpsDefect::None);  // the next sample has its own
+    EXPECT_EQ(t.samples_known(), 2u);
+    // A sample left unfinished for 30 s is forgotten.
+    EXPECT_EQ(check(fragment_of(7, 1, 100, 2500), t0 + seconds(31)), RtpsDefect::None);
+    // Bounded: a flood of samples keeps the table at its size.
+    for (std::int64_t sn = 100; sn < 100 + 2 * static_cast<std::int64_t>(RtpsFragmentTracker::kMaxSamples); ++sn) {
+        const Bytes d = fragment_of(sn, 1, 1000, 2500);
+        t.check(d.data(), d.size(), t0 + seconds(40));
+    }
+    EXPECT_EQ(t.samples_known(), RtpsFragmentTracker::kMaxSamples);
+}
+
+}  // namespace
+}  // namespace tritonz
+
+namespace tritonz {
+namespace {
+
+// A handshake request as the participant stateless message writer sends it (DDS Security 7.4.3):
+// plain CDR, 96 bytes of identities and GUIDs, a class id, DataHolders.
+Bytes handshake_sample(std::uint32_t holders, std::uint32_t binary_name_length) {
+    Bytes b{0x00, 0x01, 0x00, 0x00};  // CDR_LE
+    b.resize(b.size() + 96, 0x11);
+    auto append = [&](const Bytes& x) { b.insert(b.end(), x.begin(), x.end()); };
+    append(cdr_string("dds.sec.auth"));
+    put32(b, holders);
+    append(cdr_string("DDS:Auth:PKI-DH:1.0+Req"));
+    put32(b, 1);
+    append(cdr_string("c.dsign_algo"));
+    append(cdr_string("ECDSA-SHA256"));
+    put32(b, 1);
+    put32(b, binary_name_length);
+    b.insert(b.end(), {'c', '.', 'i', 'd', 0});
+    pad4(b);
+    put32(b, 4);
+    b.insert(b.end(), {1, 2, 3, 4});
+    return b;
+}
+
+Bytes stateless_data(const Bytes& sample, std::uint32_t writer = 0x000201c3) {
+    Bytes body;
+    put16(body, 0);
+    put16(body, 16);
+    put_entity(body, 0x000201c4);
+    put_entity(body, writer);
+    put_sn(body, 1);
+    body.insert(body.end(), sample.begin(), sample.end());
+    Bytes d = header();
+    submessage(d, 0x15, 0x04, body);
+    return d;
+}
+
+// CVE-2025-62599/-62600/-62601 by the handshake's path: DataHolder counts and lengths that Fast
+// DDS 2.9.1 reads unchecked, reachable from any peer that announced an identity token.
+TEST(RtpsGuard, ChecksTheAuthenticationHandshakesCountsAndStrings) {
+    EXPECT_TRUE(check(stateless_data(handshake_sample(1, 5))).ok());
+    EXPECT_EQ(check(stateless_data(handshake_sample(0x10000000, 5))).defect, RtpsDefect::BadSecurityMessage);
+    EXPECT_EQ(check(stateless_data(handshake_sample(1, 0xfffffd94))).defect, RtpsDefect::BadSecurityMessage);
+    EXPECT_EQ(check(stateless_data(handshake_sample(1, 4))).defect, RtpsDefect::BadSecurityMessage);  // no NUL
+    Bytes cut = handshake_sample(1, 5);
+    cut.resize(60);  // inside the 96-byte fixed part
+    EXPECT_EQ(check(stateless_data(cut)).defect, RtpsDefect::BadSecurityMessage);
+    // The same in a DATA_FRAG: whole in one, it is checked; split, it is dropped.
+    const Bytes bad = handshake_sample(0x10000000, 5);
+    EXPECT_EQ(check(discovery_frag(0x000201c3, 1, 1, 1, static_cast<std::uint16_t>(bad.size()), bad)).defect,
+              RtpsDefect::BadSecurityMessage);
+    const Bytes good = handshake_sample(1, 5);
+    EXPECT_TRUE(check(discovery_frag(0x000201c3, 1, 1, 1, static_cast<std::uint16_t>(good.size()), good)).ok());
+    EXPECT_EQ(check(discovery_frag(0x000201c3, 1, 1, 1, 64, good)).defect, RtpsDefect::FragmentedDiscovery);
+}
+
+TEST(RtpsGuard, CryptoTokensOnlyComeProtected) {
+    EXPECT_EQ(check(stateless_data(handshake_sample(1, 5), 0xff0202c3)).defect, RtpsDefect::UnprotectedSecureMessage);
+    const Bytes good = handshake_sample(1, 5);
+    EXPECT_EQ(check(discovery_frag(0xff0202c3, 1, 1, 1, static_cast<std::uint16_t>(good.size()), good)).defect,
+              RtpsDefect::UnprotectedSecureMessage);
+}
+
+}  // namespace
+}  // namespace tritonz

@@ -244,9 +244,16 @@ Failure check_fragment_set(const View& v, std::size_t pos, std::size_t* end_out)
     return kOk;
 }
 
-// Writers whose samples are parameter lists that Fast DDS's discovery code decodes: SPDP and
-// SEDP, plain and secure (RTPS 9.3.1.3, DDS Security 7.4.5). Entity ids are byte arrays.
-bool is_discovery_writer(const std::uint8_t* id) {
+// What a builtin writer's samples are, for the ones whose payload Fast DDS decodes before any
+// peer is authenticated (RTPS 9.3.1.3, DDS Security 7.4.5). Entity ids are byte arrays.
+enum class Carried {
+    Other,
+    Discovery,         // SPDP and SEDP, plain and secure: parameter lists
+    StatelessMessage,  // the authentication handshake: ParticipantGenericMessage in plain CDR
+    SecureVolatile,    // crypto tokens: only ever sent protected
+};
+
+Carried carried_by(const std::uint8_t* id) {
     const std::uint32_t v = (std::uint32_t{id[0]} << 24) | (std::uint32_t{id[1]} << 16) | (std::uint32_t{id[2]} << 8) | id[3];
     switch (v) {
         case 0x000100c2:  // SPDP participant
@@ -255,25 +262,91 @@ bool is_discovery_writer(const std::uint8_t* id) {
         case 0xff0101c2:  // secure SPDP participant
         case 0xff0003c2:  // secure SEDP publications
         case 0xff0004c2:  // secure SEDP subscriptions
-            return true;
+            return Carried::Discovery;
+        case 0x000201c3:  // participant stateless message writer
+            return Carried::StatelessMessage;
+        case 0xff0202c3:  // participant volatile message secure writer
+            return Carried::SecureVolatile;
         default:
-            return false;
+            return Carried::Other;
     }
 }
 
-// The serialized payload of a DATA: a parameter list when it is discovery data. (Fast DDS also
-// labels its liveliness messages PL_CDR_LE though they are plain CDR: only discovery writers'
-// payloads are walked as lists.)
-Failure check_data_payload(const View& sub, std::size_t pos) {
-    if (!sub.has(pos, 4)) return {RtpsDefect::SubmessageTooShort, pos};
-    if (!is_discovery_writer(sub.p + 8)) return kOk;
+bool is_participant_writer(const std::uint8_t* id) {
+    return (id[0] == 0x00 && id[1] == 0x01 && id[2] == 0x00 && id[3] == 0xc2) ||
+           (id[0] == 0xff && id[1] == 0x01 && id[2] == 0x01 && id[3] == 0xc2);
+}
+
+// The lease an SPDP list announces (PID_PARTICIPANT_LEASE_DURATION: int32 seconds, uint32
+// fraction), in milliseconds; the list was checked. Absent means Fast DDS's default (20 s).
+std::int64_t announced_lease_ms(const View& pl) {
+    std::size_t pos = 0;
+    while (pl.has(pos, 4) && pl.u16(pos) != 0x0001) {
+        const std::uint16_t len = pl.u16(pos + 2);
+        if (pl.u16(pos) == 0x0002 && len >= 8) {
+            const auto seconds = static_cast<std::int32_t>(pl.u32(pos + 4));
+            return std::int64_t{seconds} * 1000 + (std::int64_t{pl.u32(pos + 8)} * 1000 >> 32);
+        }
+        pos = align4(pos + 4 + len);
+    }
+    return 20000;
+}
+
+// A serialized discovery sample of `n` bytes at `pos`: a parameter list when its encapsulation
+// says so. (Fast DDS also labels its liveliness messages PL_CDR_LE though they are plain CDR:
+// only discovery writers' payloads are walked as lists.)
+Failure check_discovery_sample(const View& sub, std::size_t pos, std::size_t n) {
+    if (n < 4 || !sub.has(pos, n)) return {RtpsDefect::SubmessageTooShort, pos};
     // Fast DDS reads only the second byte of the encapsulation id (ParameterList.hpp): so must we.
     const std::uint8_t encapsulation = sub.p[pos + 1];
     if (encapsulation != kEncapsulationPlCdrBe && encapsulation != kEncapsulationPlCdrLe) return kOk;
-    const View pl{sub.p + pos + 4, sub.n - pos - 4, encapsulation == kEncapsulationPlCdrLe};
+    const View pl{sub.p + pos + 4, n - 4, encapsulation == kEncapsulationPlCdrLe};
     Failure f = check_parameter_list(pl, 0, nullptr);
     f.offset += pos + 4;
+    if (f.defect == RtpsDefect::None && is_participant_writer(sub.p + 8) &&
+        announced_lease_ms(pl) < kMinParticipantLease.count()) {
+        return {RtpsDefect::ShortLease, pos + 4};
+    }
     return f;
+}
+
+// A handshake message (CDRMessage::readParticipantGenericMessage in 2.9.1): two message
+// identities and three GUIDs (96 bytes), a class id, then a sequence of DataHolders (a class id,
+// properties, binary properties). Fast DDS reads its counts and lengths unchecked (upstream's
+// 2025 fixes): every one must fit.
+Failure check_stateless_message(const View& sub, std::size_t pos, std::size_t n) {
+    if (n < 4 || !sub.has(pos, n)) return {RtpsDefect::SubmessageTooShort, pos};
+    const std::uint8_t encapsulation = sub.p[pos + 1];
+    if (encapsulation != 0x00 && encapsulation != 0x01) return kOk;  // Fast DDS ignores it: CDR_BE or CDR_LE only
+    const View m{sub.p + pos + 4, n - 4, encapsulation == 0x01};
+    constexpr std::size_t kFixedPart = 96;
+    std::size_t at = kFixedPart;
+    const Failure bad{RtpsDefect::BadSecurityMessage, pos + 4};
+    if (!m.has(0, kFixedPart) || !read_string(m, at)) return bad;
+    at = align4(at);
+    if (!m.has(at, 4)) return bad;
+    const std::uint32_t holders = m.u32(at);
+    at += 4;
+    // A DataHolder takes at least 16 bytes (a class id of one NUL and two counts): bounds the loop.
+    if (holders > (m.n - at) / 16) return bad;
+    for (std::uint32_t i = 0; i < holders; ++i) {
+        if (!read_string(m, at) || !read_properties(m, at, false)) return bad;
+    }
+    return kOk;
+}
+
+// `n` bytes of serialized sample at `pos`, from the writer named in the submessage.
+Failure check_builtin_sample(const View& sub, std::size_t pos, std::size_t n) {
+    switch (carried_by(sub.p + 8)) {
+        case Carried::Discovery: return check_discovery_sample(sub, pos, n);
+        case Carried::StatelessMessage: return check_stateless_message(sub, pos, n);
+        default: return kOk;
+    }
+}
+
+Failure check_data_payload(const View& sub, std::size_t pos) {
+    if (!sub.has(pos, 4)) return {RtpsDefect::SubmessageTooShort, pos};
+    return check_builtin_sample(sub, pos, sub.n - pos);
 }
 
 Failure check_data(const View& sub, std::uint8_t flags) {
@@ -315,10 +388,20 @@ Failure check_data_frag(const View& sub, std::uint8_t flags) {
     }
     // The payload may carry up to 3 bytes of padding that align the submessage. An empty one
     // makes Fast DDS 2.9 free the inline QoS it points into the datagram (a bad free, upstream's
-    // fix came after Debian's version; found by the fuzzer).
+    // fix came after Debian's version; found by the fuzzer). One shorter than the fragments it
+    // claims is read past its end: Fast DDS copies the last fragment by the sample's size.
     const std::uint64_t bytes = sub.n - pos;
-    if (bytes == 0 || bytes > fragments * fragment_size + 3 || bytes > sample_size - start + 3) {
+    const std::uint64_t claimed = std::min(fragments * fragment_size, sample_size - start);
+    if (bytes == 0 || bytes < claimed || bytes > fragments * fragment_size + 3 || bytes > sample_size - start + 3) {
         return {RtpsDefect::BadFragment, pos};
+    }
+    // Discovery and handshake samples are checked whole or not let in: one that comes in a
+    // single DATA_FRAG is checked as a DATA is; one split over several is dropped (README,
+    // "Security").
+    const Carried carried = carried_by(sub.p + 8);
+    if (carried == Carried::Discovery || carried == Carried::StatelessMessage) {
+        if (first_fragment != 1 || claimed < sample_size) return {RtpsDefect::FragmentedDiscovery, 20};
+        return check_builtin_sample(sub, pos, sample_size);
     }
     return kOk;
 }
@@ -344,6 +427,11 @@ Failure check_submessage(std::uint8_t id, std::uint8_t flags, const View& sub, b
     const bool writer_kind = id == kHeartbeat || id == kGap || id == kHeartbeatFrag;
     if ((data_kind && unknown_writer(sub, 8)) || (writer_kind && unknown_writer(sub, 4))) {
         return {RtpsDefect::UnknownWriter, data_kind ? 8u : 4u};
+    }
+    // Fast DDS 2.9.1 hands a clear submessage to a protected reader (fixed upstream in 2.10.3):
+    // crypto tokens from anyone at all. A conforming peer sends them only protected (SEC_* kinds).
+    if (data_kind && sub.has(8, 4) && carried_by(sub.p + 8) == Carried::SecureVolatile) {
+        return {RtpsDefect::UnprotectedSecureMessage, 8};
     }
     switch (id) {
         case kData:
@@ -487,6 +575,11 @@ std::string_view defect_name(RtpsDefect defect) {
         case RtpsDefect::BadLocatorList: return "locator list overruns the submessage";
         case RtpsDefect::SequenceJump: return "sequence numbers jump further than a writer can";
         case RtpsDefect::UnknownWriter: return "from writer ENTITYID_UNKNOWN";
+        case RtpsDefect::FragmentedDiscovery: return "discovery or handshake sample split over several fragments";
+        case RtpsDefect::ShortLease: return "participant lease shorter than 1 s";
+        case RtpsDefect::FragmentMismatch: return "fragment sizes differ from the sample's first fragment";
+        case RtpsDefect::BadSecurityMessage: return "malformed authentication handshake message";
+        case RtpsDefect::UnprotectedSecureMessage: return "crypto tokens sent unprotected";
     }
     return "unknown defect";
 }
@@ -516,93 +609,142 @@ std::string_view submessage_name(std::uint8_t id) {
     }
 }
 
-RtpsVerdict RtpsSequenceTracker::check(const std::uint8_t* data, std::size_t size,
-                                       std::chrono::steady_clock::time_point now) {
-    struct Use {
-        WriterGuid writer;
-        std::int64_t highest;
-        bool data_only;  // DATA or DATA_FRAG: cannot stall a reader on its own
-        std::uint32_t offset;
-        std::uint8_t id;
-    };
-    std::array<Use, 32> uses{};
-    std::size_t n_uses = 0;
-    WriterGuid prefix{};
-    std::copy(data + 8, data + 20, prefix.begin());
-    // The datagram passed check_rtps_datagram: the walk finds no defect here.
-    for_each_submessage(data, size, [&](const Submessage& m) -> RtpsVerdict {
-        const View& sub = m.body;
+namespace {
+
+using Guid = std::array<std::uint8_t, 16>;
+
+// Calls `visit(writer, m)` for each DATA, DATA_FRAG, HEARTBEAT, HEARTBEAT_FRAG and GAP of a
+// datagram check_rtps_datagram accepted, with the writer's GUID: the datagram's prefix, or the
+// last INFO_SRC's. Stops at the first verdict that is not ok.
+template <class Visit>
+RtpsVerdict for_each_writer_submessage(const std::uint8_t* data, std::size_t size, Visit visit) {
+    Guid writer{};
+    std::copy(data + 8, data + 20, writer.begin());
+    return for_each_submessage(data, size, [&](const Submessage& m) -> RtpsVerdict {
         std::size_t writer_at = 0;
-        std::int64_t highest = 0;
-        bool data_only = false;
         switch (m.id) {
             case kInfoSrc:
-                std::copy(sub.p + 8, sub.p + 20, prefix.begin());
-                break;
+                std::copy(m.body.p + 8, m.body.p + 20, writer.begin());
+                return {};
             case kData:
             case kDataFrag:
                 writer_at = 8;
-                highest = sub.seq(12);
-                data_only = true;
                 break;
             case kHeartbeat:
-                writer_at = 4;
-                highest = saturating_add(sub.seq(16), 1);  // firstSN may be lastSN + 1
-                break;
             case kHeartbeatFrag:
-                writer_at = 4;
-                highest = sub.seq(8);
-                break;
             case kGap:
                 writer_at = 4;
-                highest = std::max(sub.seq(8), saturating_add(sub.seq(16), sub.u32(24)));
                 break;
             default:
-                break;
+                return {};
         }
-        if (writer_at != 0 && n_uses < uses.size()) {
-            Use& u = uses[n_uses++];
-            std::copy(prefix.begin(), prefix.begin() + 12, u.writer.begin());
-            std::copy(sub.p + writer_at, sub.p + writer_at + 4, u.writer.begin() + 12);
-            u.highest = highest;
-            u.data_only = data_only;
-            u.offset = static_cast<std::uint32_t>(m.offset);
-            u.id = m.id;
+        std::copy(m.body.p + writer_at, m.body.p + writer_at + 4, writer.begin() + 12);
+        return visit(static_cast<const Guid&>(writer), m);
+    });
+}
+
+// The highest sequence number a writer-bearing submessage claims its writer has reached.
+std::int64_t claimed_reach(const Submessage& m) {
+    const View& sub = m.body;
+    switch (m.id) {
+        case kData:
+        case kDataFrag:
+            return sub.seq(12);
+        case kHeartbeat:
+            return saturating_add(sub.seq(16), 1);  // firstSN may be lastSN + 1
+        case kHeartbeatFrag:
+            return sub.seq(8);
+        default:  // kGap
+            return std::max(sub.seq(8), saturating_add(sub.seq(16), sub.u32(24)));
+    }
+}
+
+}  // namespace
+
+RtpsVerdict RtpsSequenceTracker::check(const std::uint8_t* data, std::size_t size,
+                                       std::chrono::steady_clock::time_point now) {
+    std::lock_guard lock(mutex_);
+    auto limit_of = [&](const WriterGuid& writer, bool& known) {
+        auto it = writers_.find(writer);
+        known = it != writers_.end() && now - it->second.at < kForgetAfter;
+        return known ? saturating_add(it->second.highest, kMaxJump) : kMaxFirstSequence;
+    };
+    // Every submessage is checked against what was known before the datagram; only then is
+    // anything recorded, so a datagram that is dropped moves no bound.
+    const RtpsVerdict verdict = for_each_writer_submessage(data, size, [&](const Guid& writer, const Submessage& m) -> RtpsVerdict {
+        bool known = false;
+        const bool data_only = m.id == kData || m.id == kDataFrag;  // cannot stall a reader on its own
+        if (claimed_reach(m) > limit_of(writer, known) && !(data_only && !known)) {
+            return {RtpsDefect::SequenceJump, static_cast<std::uint32_t>(m.offset), m.id};
         }
         return {};
     });
-    if (n_uses == 0) return {};
-
-    std::lock_guard lock(mutex_);
-    std::array<bool, 32> record{};
-    for (std::size_t i = 0; i < n_uses; ++i) {
-        const Use& u = uses[i];
-        auto it = writers_.find(u.writer);
-        const bool known = it != writers_.end() && now - it->second.at < kForgetAfter;
-        const std::int64_t limit = known ? saturating_add(it->second.highest, kMaxJump) : kMaxFirstSequence;
-        if (u.highest <= limit) {
-            record[i] = true;
-        } else if (!(u.data_only && !known)) {
-            return {RtpsDefect::SequenceJump, u.offset, u.id};
-        }
-    }
-    for (std::size_t i = 0; i < n_uses; ++i) {
-        if (!record[i]) continue;
-        const Use& u = uses[i];
-        auto it = writers_.find(u.writer);
+    if (!verdict.ok()) return verdict;
+    for_each_writer_submessage(data, size, [&](const Guid& writer, const Submessage& m) -> RtpsVerdict {
+        bool known = false;
+        const std::int64_t highest = claimed_reach(m);
+        if (highest > limit_of(writer, known)) return {};  // DATA past the first-sight bound: not a vouch
+        auto it = writers_.find(writer);
         if (it == writers_.end()) {
             if (writers_.size() >= kMaxWriters) {
                 std::erase_if(writers_, [&](const auto& w) { return now - w.second.at >= kForgetAfter; });
             }
-            if (writers_.size() >= kMaxWriters) continue;  // full of live writers: first-sight bound only
-            writers_.emplace(u.writer, Seen{u.highest, now});
+            if (writers_.size() >= kMaxWriters) return {};  // full of live writers: first-sight bound only
+            writers_.emplace(writer, Seen{highest, now});
         } else {
             const bool expired = now - it->second.at >= kForgetAfter;
-            it->second.highest = expired ? u.highest : std::max(it->second.highest, u.highest);
+            it->second.highest = expired ? highest : std::max(it->second.highest, highest);
             it->second.at = now;
         }
-    }
+        return {};
+    });
     return {};
+}
+
+RtpsVerdict RtpsFragmentTracker::check(const std::uint8_t* data, std::size_t size,
+                                       std::chrono::steady_clock::time_point now) {
+    std::lock_guard lock(mutex_);
+    return for_each_writer_submessage(data, size, [&](const Guid& writer, const Submessage& m) -> RtpsVerdict {
+        if (m.id != kDataFrag) return {};
+        const Sizes sizes{m.body.u16(26), m.body.u32(28), now};
+        const SampleKey key{writer, m.body.seq(12)};
+        auto it = samples_.find(key);
+        if (it != samples_.end() && now - it->second.at < kForgetAfter) {
+            if (it->second.fragment != sizes.fragment || it->second.sample != sizes.sample) {
+                return {RtpsDefect::FragmentMismatch, static_cast<std::uint32_t>(m.offset), m.id};
+            }
+            it->second.at = now;
+            return {};
+        }
+        if (it != samples_.end()) {
+            it->second = sizes;
+            return {};
+        }
+        if (samples_.size() >= kMaxSamples) {
+            std::erase_if(samples_, [&](const auto& e) { return now - e.second.at >= kForgetAfter; });
+        }
+        if (samples_.size() >= kMaxSamples) {
+            samples_.erase(std::min_element(samples_.begin(), samples_.end(), [](const auto& a, const auto& b) {
+                return a.second.at < b.second.at;
+            }));
+        }
+        samples_.emplace(key, sizes);
+        return {};
+    });
+}
+
+bool announces_participant(const std::uint8_t* data, std::size_t size) {
+    bool found = false;
+    for_each_writer_submessage(data, size, [&](const Guid&, const Submessage& m) -> RtpsVerdict {
+        found = found || ((m.id == kData || m.id == kDataFrag) && is_participant_writer(m.body.p + 8));
+        return {};
+    });
+    return found;
+}
+
+std::size_t RtpsFragmentTracker::samples_known() {
+    std::lock_guard lock(mutex_);
+    return samples_.size();
 }
 
 std::size_t RtpsSequenceTracker::writers_known() {

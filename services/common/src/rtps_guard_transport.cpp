@@ -7,6 +7,7 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <spdlog/spdlog.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 
@@ -21,12 +22,14 @@ using eprosima::fastrtps::rtps::octet;
 namespace {
 
 std::atomic<std::uint64_t> g_dropped{0};
+std::array<std::atomic<std::uint64_t>, kRtpsDefectCount> g_dropped_by{};
 std::atomic<std::uint64_t> g_dropped_at_last_log{0};
 std::atomic<std::int64_t> g_last_log_ns{0};
 // One line per interval at most, whatever the flood: a log is no place to count an attack.
 constexpr std::chrono::seconds kLogInterval{5};
 
 void report_drop(const RtpsVerdict& verdict, const Locator_t& remote, std::uint32_t size) {
+    g_dropped_by[static_cast<std::size_t>(verdict.defect)].fetch_add(1);
     const std::uint64_t total = g_dropped.fetch_add(1) + 1;
     const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
     std::int64_t last = g_last_log_ns.load();
@@ -55,6 +58,7 @@ std::shared_ptr<rtps::UDPv4TransportDescriptor> builtin_udp(const eprosima::fast
 }  // namespace
 
 std::uint64_t rtps_datagrams_dropped() { return g_dropped.load(); }
+std::uint64_t rtps_datagrams_dropped(RtpsDefect reason) { return g_dropped_by[static_cast<std::size_t>(reason)].load(); }
 
 RtpsGuardTransportDescriptor::RtpsGuardTransportDescriptor(
     std::shared_ptr<rtps::TransportDescriptorInterface> low_level)
@@ -80,11 +84,16 @@ void RtpsGuardTransport::receive(rtps::TransportReceiverInterface* next_receiver
                                  std::uint32_t receive_buffer_size, const Locator_t& local_locator,
                                  const Locator_t& remote_locator) {
     RtpsVerdict verdict = check_rtps_datagram(receive_buffer, receive_buffer_size);
-    if (verdict.ok()) {
-        verdict = sequences_.check(receive_buffer, receive_buffer_size, std::chrono::steady_clock::now());
-    }
+    const auto now = std::chrono::steady_clock::now();
+    if (verdict.ok()) verdict = sequences_.check(receive_buffer, receive_buffer_size, now);
+    if (verdict.ok()) verdict = fragments_.check(receive_buffer, receive_buffer_size, now);
     if (!verdict.ok()) {
         report_drop(verdict, remote_locator, receive_buffer_size);
+        return;
+    }
+    if (announces_participant(receive_buffer, receive_buffer_size)) {
+        std::lock_guard lock(announcements_);
+        next_receiver->OnDataReceived(receive_buffer, receive_buffer_size, local_locator, remote_locator);
         return;
     }
     next_receiver->OnDataReceived(receive_buffer, receive_buffer_size, local_locator, remote_locator);

@@ -19,6 +19,7 @@
 #include <mutex>
 #include <string>
 #include <string_view>
+#include <utility>
 
 namespace tritonz {
 
@@ -41,7 +42,18 @@ enum class RtpsDefect : std::uint8_t {
     BadLocatorList,        // INFO_REPLY locator counts that overrun
     SequenceJump,          // a writer's sequence numbers jump further than RtpsSequenceTracker allows
     UnknownWriter,         // DATA, DATA_FRAG, HEARTBEAT or GAP from writer ENTITYID_UNKNOWN
+    FragmentedDiscovery,   // an SPDP, SEDP or handshake sample in a DATA_FRAG that does not carry all of it
+    ShortLease,            // an SPDP announcement whose lease is shorter than kMinParticipantLease
+    FragmentMismatch,      // a DATA_FRAG whose sizes differ from its sample's first fragment
+    BadSecurityMessage,    // a handshake message (stateless writer) whose counts or strings do not fit
+    UnprotectedSecureMessage,  // DATA from the volatile message secure writer, not protected
 };
+inline constexpr std::size_t kRtpsDefectCount = static_cast<std::size_t>(RtpsDefect::UnprotectedSecureMessage) + 1;
+
+// A participant that announces a lease this short asks every peer to drop and rediscover it
+// several times a second: Fast DDS 2.9 then removes its proxy while discovery still walks it
+// (upstream PR #4220). Our profiles announce 3 s (lan) and 10 s (tether), Cyclone DDS 10 s.
+inline constexpr std::chrono::milliseconds kMinParticipantLease{1000};
 
 // Fast DDS allocates a fragmented sample's whole size on its first fragment; bigger than any
 // TritonZ sample (a JPEG frame is well under 1 MiB), so a forged size cannot exhaust memory.
@@ -66,6 +78,7 @@ RtpsVerdict check_rtps_datagram(const std::uint8_t* data, std::size_t size);
 // forgotten, so a reader that was cut off (a lossy tether) rejoins under the first-sight bound.
 class RtpsSequenceTracker {
 public:
+    // A datagram's writer-bearing submessages are all checked, however many it holds.
     static constexpr std::int64_t kMaxJump = 1 << 16;
     // First sight: 2^24 samples is 46 h of a 100 Hz writer. Past it, DATA from an unknown writer
     // still passes (DATA alone cannot stall a reader), HEARTBEAT and GAP do not.
@@ -86,6 +99,35 @@ private:
     std::mutex mutex_;
     std::map<WriterGuid, Seen> writers_;
 };
+
+// Fast DDS 2.9 reassembles a fragmented sample with the fragment and sample sizes of the first
+// fragment it got (CacheChange_t::add_fragments) and copies the last fragment's bytes by that
+// size, not by what the submessage holds: a later fragment of the same sample with another
+// fragment size reads past the datagram. So the sizes of each sample's first fragment are kept,
+// per writer and sequence number, and a fragment that disagrees is dropped. Bounded: the oldest
+// entry makes room; a sample unfinished after kForgetAfter is forgotten.
+class RtpsFragmentTracker {
+public:
+    static constexpr std::chrono::seconds kForgetAfter{30};
+    static constexpr std::size_t kMaxSamples = 1024;
+
+    // For a datagram check_rtps_datagram accepted; records the fragments it admits.
+    RtpsVerdict check(const std::uint8_t* data, std::size_t size, std::chrono::steady_clock::time_point now);
+    std::size_t samples_known();
+
+private:
+    using SampleKey = std::pair<std::array<std::uint8_t, 16>, std::int64_t>;  // writer GUID, sequence number
+    struct Sizes {
+        std::uint16_t fragment;
+        std::uint32_t sample;
+        std::chrono::steady_clock::time_point at;
+    };
+    std::mutex mutex_;
+    std::map<SampleKey, Sizes> samples_;
+};
+
+// Whether a datagram check_rtps_datagram accepted carries an SPDP announcement (DATA or DATA_FRAG).
+bool announces_participant(const std::uint8_t* data, std::size_t size);
 
 std::string_view defect_name(RtpsDefect defect);
 std::string_view submessage_name(std::uint8_t id);

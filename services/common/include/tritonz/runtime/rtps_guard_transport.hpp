@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 
 #include "tritonz/common/rtps_guard.hpp"
 
@@ -18,8 +19,10 @@ class DomainParticipantQos;
 
 namespace tritonz {
 
-// Datagrams the guard dropped since start, process-wide over every guarded transport.
+// Datagrams the guard dropped since start, process-wide over every guarded transport: in all,
+// and for one reason.
 std::uint64_t rtps_datagrams_dropped();
+std::uint64_t rtps_datagrams_dropped(RtpsDefect reason);
 
 class RtpsGuardTransportDescriptor : public eprosima::fastdds::rtps::ChainingTransportDescriptor {
 public:
@@ -50,6 +53,11 @@ public:
 
 private:
     RtpsSequenceTracker sequences_;
+    RtpsFragmentTracker fragments_;
+    // Fast DDS 2.9 walks a new participant's proxy after releasing the PDP mutex (upstream PR
+    // #4220): an announcement of the same participant on another receive thread (multicast and
+    // unicast each have one) rewrote it under that walk. Announcements are handed over one at a time.
+    std::mutex announcements_;
 };
 
 // Replaces Fast DDS's built-in transports by the same pair (UDPv4, shared memory) with the guard
