@@ -89,6 +89,10 @@ Bytes spdp_like_list() {
     Bytes pl;
     Bytes guid(16, 0xab);
     param(pl, 0x0050, guid);
+    Bytes lease;
+    put32(lease, 3);  // the lan profile's 3 s
+    put32(lease, 0);
+    param(pl, 0x0002, lease);
     param(pl, 0x0062, cdr_string("tritonz-propulsion"));
     Bytes props;
     put32(props, 1);
@@ -213,6 +217,10 @@ TEST(RtpsGuard, RejectsDataWithBadOffsetsSequenceNumbersOrPayloadLists) {
 TEST(RtpsGuard, RejectsMalformedParameterValuesFastDdsDecodes) {
     auto with = [](std::uint16_t pid, const Bytes& value) {
         Bytes pl;
+        Bytes lease;
+        put32(lease, 3);
+        put32(lease, 0);
+        param(pl, 0x0002, lease);  // without a lease an SPDP list is refused for that alone
         param(pl, pid, value);
         auto s = sentinel();
         pl.insert(pl.end(), s.begin(), s.end());
@@ -583,7 +591,35 @@ TEST(RtpsGuard, AnSpdpLeaseShorterThanASecondIsRefused) {
     EXPECT_EQ(spdp_with_lease(-1, 0, 0x000100c2), RtpsDefect::ShortLease);
     EXPECT_EQ(spdp_with_lease(0x7fffffff, 0xffffffffu, 0x000100c2), RtpsDefect::None);  // infinite
     EXPECT_EQ(spdp_with_lease(0, 0, 0x000003c2), RtpsDefect::None);  // SEDP has no participant lease
-    EXPECT_TRUE(check(header()).ok());
+
+    // Found by the fuzzer (the get_persistence_guid over-read it kept reporting): an SPDP list
+    // with no lease at all, which Fast DDS 2.9.1 takes as 0, so its event thread removed the new
+    // proxy while discovery walked it. And of two leases, Fast DDS keeps the last.
+    Bytes pl;
+    param(pl, 0x0050, Bytes(16, 0xab));
+    auto s = sentinel();
+    pl.insert(pl.end(), s.begin(), s.end());
+    Bytes d = header();
+    submessage(d, 0x15, 0x04, data_body(1, pl));
+    EXPECT_EQ(check(d).defect, RtpsDefect::ShortLease);
+    Bytes two;
+    for (std::uint32_t sec : {10u, 0u}) {
+        Bytes lease;
+        put32(lease, sec);
+        put32(lease, 0);
+        param(two, 0x0002, lease);
+    }
+    two.insert(two.end(), s.begin(), s.end());
+    d = header();
+    submessage(d, 0x15, 0x04, data_body(1, two));
+    EXPECT_EQ(check(d).defect, RtpsDefect::ShortLease);
+    // A serialized key (K flag, no D) is not an announcement: a departing participant's.
+    Bytes key_only;
+    param(key_only, 0x0050, Bytes(16, 0xab));
+    key_only.insert(key_only.end(), s.begin(), s.end());
+    d = header();
+    submessage(d, 0x15, 0x08, data_body(1, key_only));
+    EXPECT_TRUE(check(d).ok());
 }
 
 TEST(RtpsGuard, TellsAParticipantAnnouncementFromOtherTraffic) {

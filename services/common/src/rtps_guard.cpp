@@ -277,25 +277,30 @@ bool is_participant_writer(const std::uint8_t* id) {
            (id[0] == 0xff && id[1] == 0x01 && id[2] == 0x01 && id[3] == 0xc2);
 }
 
-// The lease an SPDP list announces (PID_PARTICIPANT_LEASE_DURATION: int32 seconds, uint32
-// fraction), in milliseconds; the list was checked. Absent means Fast DDS's default (20 s).
+// The lease Fast DDS 2.9.1 takes from an SPDP list (PID_PARTICIPANT_LEASE_DURATION: int32
+// seconds, uint32 fraction), in milliseconds; the list was checked. It keeps the last of several
+// (the shortest is taken here) and, when there is none, 0: a proxy that expires at once, removed
+// by the event thread while the receive thread still walks it.
 std::int64_t announced_lease_ms(const View& pl) {
+    std::int64_t shortest = INT64_MAX;
+    bool found = false;
     std::size_t pos = 0;
     while (pl.has(pos, 4) && pl.u16(pos) != 0x0001) {
         const std::uint16_t len = pl.u16(pos + 2);
         if (pl.u16(pos) == 0x0002 && len >= 8) {
             const auto seconds = static_cast<std::int32_t>(pl.u32(pos + 4));
-            return std::int64_t{seconds} * 1000 + (std::int64_t{pl.u32(pos + 8)} * 1000 >> 32);
+            shortest = std::min(shortest, std::int64_t{seconds} * 1000 + (std::int64_t{pl.u32(pos + 8)} * 1000 >> 32));
+            found = true;
         }
         pos = align4(pos + 4 + len);
     }
-    return 20000;
+    return found ? shortest : 0;
 }
 
 // A serialized discovery sample of `n` bytes at `pos`: a parameter list when its encapsulation
 // says so. (Fast DDS also labels its liveliness messages PL_CDR_LE though they are plain CDR:
 // only discovery writers' payloads are walked as lists.)
-Failure check_discovery_sample(const View& sub, std::size_t pos, std::size_t n) {
+Failure check_discovery_sample(const View& sub, std::size_t pos, std::size_t n, bool key_only) {
     if (n < 4 || !sub.has(pos, n)) return {RtpsDefect::SubmessageTooShort, pos};
     // Fast DDS reads only the second byte of the encapsulation id (ParameterList.hpp): so must we.
     const std::uint8_t encapsulation = sub.p[pos + 1];
@@ -303,7 +308,7 @@ Failure check_discovery_sample(const View& sub, std::size_t pos, std::size_t n) 
     const View pl{sub.p + pos + 4, n - 4, encapsulation == kEncapsulationPlCdrLe};
     Failure f = check_parameter_list(pl, 0, nullptr);
     f.offset += pos + 4;
-    if (f.defect == RtpsDefect::None && is_participant_writer(sub.p + 8) &&
+    if (f.defect == RtpsDefect::None && !key_only && is_participant_writer(sub.p + 8) &&
         announced_lease_ms(pl) < kMinParticipantLease.count()) {
         return {RtpsDefect::ShortLease, pos + 4};
     }
@@ -335,18 +340,18 @@ Failure check_stateless_message(const View& sub, std::size_t pos, std::size_t n)
     return kOk;
 }
 
-// `n` bytes of serialized sample at `pos`, from the writer named in the submessage.
-Failure check_builtin_sample(const View& sub, std::size_t pos, std::size_t n) {
+// `n` bytes of serialized sample (or only its key) at `pos`, from the writer named in the submessage.
+Failure check_builtin_sample(const View& sub, std::size_t pos, std::size_t n, bool key_only) {
     switch (carried_by(sub.p + 8)) {
-        case Carried::Discovery: return check_discovery_sample(sub, pos, n);
+        case Carried::Discovery: return check_discovery_sample(sub, pos, n, key_only);
         case Carried::StatelessMessage: return check_stateless_message(sub, pos, n);
         default: return kOk;
     }
 }
 
-Failure check_data_payload(const View& sub, std::size_t pos) {
+Failure check_data_payload(const View& sub, std::size_t pos, bool key_only) {
     if (!sub.has(pos, 4)) return {RtpsDefect::SubmessageTooShort, pos};
-    return check_builtin_sample(sub, pos, sub.n - pos);
+    return check_builtin_sample(sub, pos, sub.n - pos, key_only);
 }
 
 Failure check_data(const View& sub, std::uint8_t flags) {
@@ -361,7 +366,7 @@ Failure check_data(const View& sub, std::uint8_t flags) {
     if (inline_qos) {
         if (Failure f = check_parameter_list(sub, pos, &pos); f.defect != RtpsDefect::None) return f;
     }
-    if (payload) return check_data_payload(sub, pos);
+    if (payload) return check_data_payload(sub, pos, (flags & 0x04) == 0);  // K without D: a serialized key
     return kOk;
 }
 
@@ -401,7 +406,7 @@ Failure check_data_frag(const View& sub, std::uint8_t flags) {
     const Carried carried = carried_by(sub.p + 8);
     if (carried == Carried::Discovery || carried == Carried::StatelessMessage) {
         if (first_fragment != 1 || claimed < sample_size) return {RtpsDefect::FragmentedDiscovery, 20};
-        return check_builtin_sample(sub, pos, sample_size);
+        return check_builtin_sample(sub, pos, sample_size, (flags & 0x04) != 0);  // DATA_FRAG's K flag
     }
     return kOk;
 }
