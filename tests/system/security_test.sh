@@ -41,6 +41,12 @@ kill $centred
 check "  the simulator (node vehicle) follows" bash -c \
     "'$CLI' topic echo sim/ground_truth --json --once --timeout 5 | grep -qE '\"surge_mps\":([1-9]|0\.[0-9]*[1-9])'"
 
+# With keys the guards take only protected traffic and the handshake (check_protected_only):
+# everything the secure stack sends itself must still pass.
+dropped_now() { "$CLI" status --once --json | grep -oE "\"service\":\"$1\",[^]]*" | grep -oE '"rtps_dropped":[0-9]+' | head -1 | cut -d: -f2; }
+check "secure traffic of our own: nothing dropped by propulsion's guard ($(dropped_now propulsion))" test "$(dropped_now propulsion)" = 0
+check "  nor by the simulator's ($(dropped_now simulator))" test "$(dropped_now simulator)" = 0
+
 # Outsiders. Each echo below would print a sample within 5 s if it got one.
 nothing_read() { ! "$@" topic echo propulsion/thrusters --json --once --timeout 5 > "$TMP/outsider.txt" 2>&1; }
 check "no identity: receives nothing" nothing_read env -u TRITONZ_KEYS "$CLI"

@@ -762,3 +762,128 @@ TEST(RtpsGuard, CryptoTokensOnlyComeProtected) {
 
 }  // namespace
 }  // namespace tritonz
+
+namespace tritonz {
+namespace {
+
+// The shapes a secure vehicle receives (captured from tritonz-sim, -propulsion and a status with
+// keys), and what an outsider without keys could still send it.
+TEST(RtpsGuard, ASecureParticipantTakesOnlyProtectedTrafficAndTheHandshake) {
+    auto protected_only = [](const Bytes& d) {
+        EXPECT_TRUE(check(d).ok()) << check(d).describe();
+        return check_protected_only(d.data(), d.size()).defect;
+    };
+    Bytes ts;
+    put32(ts, 100);
+    put32(ts, 0);
+    Bytes dst(12, 0x22);
+    Bytes sec(24, 0x33);
+
+    Bytes spdp = header();  // TS DATA(SPDP) STAT
+    submessage(spdp, 0x09, 0, ts);
+    submessage(spdp, 0x15, 0x04, data_body(1, spdp_like_list()));
+    submessage(spdp, 0x80, 0, statistics_body());
+    EXPECT_EQ(protected_only(spdp), RtpsDefect::None);
+    Bytes handshake = header();  // DST TS DATA(stateless)
+    submessage(handshake, 0x0e, 0, dst);
+    submessage(handshake, 0x09, 0, ts);
+    const Bytes hs = stateless_data(handshake_sample(1, 5));
+    handshake.insert(handshake.end(), hs.begin() + 20, hs.end());
+    EXPECT_EQ(protected_only(handshake), RtpsDefect::None);
+    Bytes wrapped = header();  // SRTPS_PREFIX DST HEARTBEAT(SEDP) SRTPS_POSTFIX STAT
+    submessage(wrapped, 0x33, 0, sec);
+    submessage(wrapped, 0x0e, 0, dst);
+    const Bytes hb = heartbeat_datagram(0x000003c2, 1, 3);
+    wrapped.insert(wrapped.end(), hb.begin() + 20, hb.end());
+    submessage(wrapped, 0x34, 0, Bytes(20, 0x44));
+    submessage(wrapped, 0x80, 0, statistics_body());
+    EXPECT_EQ(protected_only(wrapped), RtpsDefect::None);
+    Bytes encrypted = header();  // DST SEC_PREFIX SEC_BODY SEC_POSTFIX
+    submessage(encrypted, 0x0e, 0, dst);
+    submessage(encrypted, 0x31, 0, sec);
+    submessage(encrypted, 0x30, 0, Bytes(64, 0x55));
+    submessage(encrypted, 0x32, 0, Bytes(20, 0x44));
+    EXPECT_EQ(protected_only(encrypted), RtpsDefect::None);
+
+    // In the clear, from a peer without keys: SEDP, a heartbeat, a user sample, a gap.
+    EXPECT_EQ(protected_only(hb), RtpsDefect::Unprotected);
+    EXPECT_EQ(protected_only(data_datagram(0x102, 5)), RtpsDefect::Unprotected);
+    Bytes sedp = header();
+    Bytes sedp_body = data_body(1, spdp_like_list());
+    sedp_body[11] = 0xc2;
+    sedp_body[10] = 0x03;
+    sedp_body[9] = 0x00;  // writer 0x000003c2
+    submessage(sedp, 0x15, 0x04, sedp_body);
+    EXPECT_EQ(protected_only(sedp), RtpsDefect::Unprotected);
+    // A clear submessage after the protected message has ended is not inside it.
+    Bytes after = wrapped;
+    after.insert(after.end(), hb.begin() + 20, hb.end());
+    const auto v = check_protected_only(after.data(), after.size());
+    EXPECT_EQ(v.defect, RtpsDefect::Unprotected);
+    EXPECT_EQ(v.submessage_id, 0x07);
+}
+
+}  // namespace
+}  // namespace tritonz
+
+namespace tritonz {
+namespace {
+
+// CVE-2025-62799: Fast DDS 2.9.1 writes a 4-byte index at each fragment's aligned start inside a
+// buffer of exactly the sample's size.
+TEST(RtpsGuard, RefusesFragmentLayoutsWhoseIndexWouldLandPastTheSample) {
+    auto frag = [](std::uint16_t size, std::uint32_t sample) {
+        Bytes d = header();
+        submessage(d, 0x16, 0, data_frag_body(1, 1, size, sample, size));
+        return check(d).defect;
+    };
+    EXPECT_EQ(frag(1000, 2004), RtpsDefect::None);         // last fragment 4 bytes at 2000
+    EXPECT_EQ(frag(1000, 2003), RtpsDefect::BadFragment);  // 3 bytes: the index would end at 2004
+    EXPECT_EQ(frag(999, 2001), RtpsDefect::BadFragment);   // last starts at 1998, aligned 2000
+    EXPECT_EQ(frag(3, 9), RtpsDefect::BadFragment);        // fragments under 4 bytes
+    EXPECT_EQ(frag(1000, 64000), RtpsDefect::None);
+}
+
+TEST(RtpsGuard, ChecksContentFilterAndDataSharingParameters) {
+    auto sedp_with = [](std::uint16_t pid, const Bytes& value) {
+        Bytes pl;
+        param(pl, pid, value);
+        auto s = sentinel();
+        pl.insert(pl.end(), s.begin(), s.end());
+        Bytes body = data_body(1, pl);
+        body[9] = 0x00;
+        body[10] = 0x04;  // writer 0x000004c2: SEDP subscriptions, where readers' filters travel
+        Bytes d = header();
+        submessage(d, 0x15, 0x04, body);
+        return check(d).defect;
+    };
+    Bytes filter;
+    for (const char* s : {"cft", "pilot/command", "DDSSQL", "surge > %0"}) {
+        auto b = cdr_string(s);
+        filter.insert(filter.end(), b.begin(), b.end());
+    }
+    put32(filter, 1);
+    auto p0 = cdr_string("0.5");
+    filter.insert(filter.end(), p0.begin(), p0.end());
+    EXPECT_EQ(sedp_with(0x0035, filter), RtpsDefect::None);
+    Bytes wrapped_length = filter;
+    const std::size_t expression = 4 + 4 + 4 + 16 + 4 + 8;  // the fourth string's length field
+    wrapped_length[expression] = 0xfc;
+    wrapped_length[expression + 1] = wrapped_length[expression + 2] = wrapped_length[expression + 3] = 0xff;
+    EXPECT_EQ(sedp_with(0x0035, wrapped_length), RtpsDefect::BadParameter);
+    Bytes many = filter;
+    many[many.size() - 12] = 0xff;  // the parameter count's low byte... of 0x000000ff parameters
+    EXPECT_EQ(sedp_with(0x0035, many), RtpsDefect::BadParameter);
+
+    Bytes sharing;
+    put32(sharing, 1);
+    put32(sharing, 7);
+    put32(sharing, 0);
+    EXPECT_EQ(sedp_with(0x8006, sharing), RtpsDefect::None);
+    Bytes flood;
+    put32(flood, 0x40000000);  // a billion domain ids in 4 bytes
+    EXPECT_EQ(sedp_with(0x8006, flood), RtpsDefect::BadParameter);
+}
+
+}  // namespace
+}  // namespace tritonz

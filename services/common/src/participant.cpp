@@ -267,7 +267,7 @@ ParticipantCore::ParticipantCore(DdsOptions opts, DomainParticipantListener* lis
     add_initial_peers(pqos, options.peers);
     set_own_addresses(pqos, options.addresses);
     if (options.rtps_guard) {
-        guard_transports(pqos);
+        guard_transports(pqos, !options.keys_dir.empty());
     }
     if (options.video_budget_bytes_per_s > 0) {
         // Ten slices a second: a frame waits at most 100 ms for its share, and the budget is

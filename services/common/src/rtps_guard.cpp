@@ -158,6 +158,22 @@ bool parameter_value_ok(std::uint16_t pid, const View& v) {
         case 0x1004:  // PID_ENDPOINT_SECURITY_INFO: two uint32 masks
         case 0x1005:  // PID_PARTICIPANT_SECURITY_INFO
             return v.n >= 8;
+        case 0x0035: {  // PID_CONTENT_FILTER_PROPERTY: four strings, then sequence<string> parameters
+            for (int i = 0; i < 4; ++i) {
+                if (!read_string(v, pos)) return false;
+            }
+            pos = align4(pos);
+            if (!v.has(pos, 4)) return false;
+            const std::uint32_t count = v.u32(pos);
+            pos += 4;
+            if (count > (v.n - pos) / 5) return false;
+            for (std::uint32_t i = 0; i < count; ++i) {
+                if (!read_string(v, pos)) return false;
+            }
+            return true;
+        }
+        case 0x8006:  // Fast DDS's PID_DATASHARING: uint32 count, then uint64 domain ids; read from any vendor
+            return v.has(0, 4) && v.u32(0) <= (v.n - 4) / 8;
         case 0x0073: {  // PID_DATA_REPRESENTATION: sequence<int16>
             if (!v.has(0, 4)) return false;
             return v.u32(0) <= (v.n - 4) / 2;
@@ -387,6 +403,12 @@ Failure check_data_frag(const View& sub, std::uint8_t flags) {
     }
     const std::uint64_t start = (first_fragment - 1) * fragment_size;
     if (start >= sample_size || fragment_size > sample_size) return {RtpsDefect::BadFragment, 20};
+    // Fast DDS 2.9.1 reserves exactly the sample's size and writes a 4-byte "next missing
+    // fragment" index at each fragment's 4-aligned start: past the buffer when the last fragment
+    // starts fewer than 4 bytes (after alignment) before the sample's end, or fragments are under
+    // 4 bytes (CVE-2025-62799; upstream reserves more since). Such a sample cannot be taken safely.
+    const std::uint64_t last_start = (sample_size + fragment_size - 1) / fragment_size * fragment_size - fragment_size;
+    if (fragment_size < 4 || align4(last_start) + 4 > sample_size) return {RtpsDefect::BadFragment, 26};
     std::size_t pos = 4u + to_qos;
     if (inline_qos) {
         if (Failure f = check_parameter_list(sub, pos, &pos); f.defect != RtpsDefect::None) return f;
@@ -585,6 +607,7 @@ std::string_view defect_name(RtpsDefect defect) {
         case RtpsDefect::FragmentMismatch: return "fragment sizes differ from the sample's first fragment";
         case RtpsDefect::BadSecurityMessage: return "malformed authentication handshake message";
         case RtpsDefect::UnprotectedSecureMessage: return "crypto tokens sent unprotected";
+        case RtpsDefect::Unprotected: return "unprotected, to a secure participant";
     }
     return "unknown defect";
 }
@@ -735,6 +758,36 @@ RtpsVerdict RtpsFragmentTracker::check(const std::uint8_t* data, std::size_t siz
         }
         samples_.emplace(key, sizes);
         return {};
+    });
+}
+
+RtpsVerdict check_protected_only(const std::uint8_t* data, std::size_t size) {
+    bool in_message = false;     // between SRTPS_PREFIX and SRTPS_POSTFIX
+    bool in_submessage = false;  // between SEC_PREFIX and SEC_POSTFIX
+    return for_each_submessage(data, size, [&](const Submessage& m) -> RtpsVerdict {
+        switch (m.id) {
+            case kSrtpsPrefix: in_message = true; return {};
+            case kSrtpsPostfix: in_message = false; return {};
+            case kSecPrefix: in_submessage = true; return {};
+            case kSecPostfix: in_submessage = false; return {};
+            case kSecBody:
+            case kPad:
+            case kInfoTs:
+            case kInfoSrc:
+            case kInfoDst:
+            case kInfoReply:
+            case kInfoReplyIp4:
+            case kFastddsStatistics:  // appended after SRTPS_POSTFIX; its shape is checked above
+                return {};
+            default:
+                break;
+        }
+        if (in_message || in_submessage) return {};
+        if ((m.id == kData || m.id == kDataFrag) && m.body.has(8, 4)) {
+            const std::uint8_t* writer = m.body.p + 8;
+            if (is_participant_writer(writer) || carried_by(writer) == Carried::StatelessMessage) return {};
+        }
+        return {RtpsDefect::Unprotected, static_cast<std::uint32_t>(m.offset), m.id};
     });
 }
 

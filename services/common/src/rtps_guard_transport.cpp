@@ -61,15 +61,15 @@ std::uint64_t rtps_datagrams_dropped() { return g_dropped.load(); }
 std::uint64_t rtps_datagrams_dropped(RtpsDefect reason) { return g_dropped_by[static_cast<std::size_t>(reason)].load(); }
 
 RtpsGuardTransportDescriptor::RtpsGuardTransportDescriptor(
-    std::shared_ptr<rtps::TransportDescriptorInterface> low_level)
-    : ChainingTransportDescriptor(std::move(low_level)) {}
+    std::shared_ptr<rtps::TransportDescriptorInterface> low_level, bool secure)
+    : ChainingTransportDescriptor(std::move(low_level)), protected_only(secure) {}
 
 rtps::TransportInterface* RtpsGuardTransportDescriptor::create_transport() const {
     return new RtpsGuardTransport(*this);
 }
 
 RtpsGuardTransport::RtpsGuardTransport(const RtpsGuardTransportDescriptor& descriptor)
-    : ChainingTransport(descriptor) {}
+    : ChainingTransport(descriptor), protected_only_(descriptor.protected_only) {}
 
 bool RtpsGuardTransport::send(eprosima::fastrtps::rtps::SenderResource* low_sender_resource, const octet* send_buffer,
                               std::uint32_t send_buffer_size,
@@ -85,6 +85,7 @@ void RtpsGuardTransport::receive(rtps::TransportReceiverInterface* next_receiver
                                  const Locator_t& remote_locator) {
     RtpsVerdict verdict = check_rtps_datagram(receive_buffer, receive_buffer_size);
     const auto now = std::chrono::steady_clock::now();
+    if (verdict.ok() && protected_only_) verdict = check_protected_only(receive_buffer, receive_buffer_size);
     if (verdict.ok()) verdict = sequences_.check(receive_buffer, receive_buffer_size, now);
     if (verdict.ok()) verdict = fragments_.check(receive_buffer, receive_buffer_size, now);
     if (!verdict.ok()) {
@@ -99,14 +100,14 @@ void RtpsGuardTransport::receive(rtps::TransportReceiverInterface* next_receiver
     next_receiver->OnDataReceived(receive_buffer, receive_buffer_size, local_locator, remote_locator);
 }
 
-void guard_transports(eprosima::fastdds::dds::DomainParticipantQos& qos) {
+void guard_transports(eprosima::fastdds::dds::DomainParticipantQos& qos, bool secure) {
     auto& transport = qos.transport();
     std::vector<std::shared_ptr<rtps::TransportDescriptorInterface>> guarded;
     for (auto& d : transport.user_transports) {
         if (is_shared_memory(d.get()) || dynamic_cast<RtpsGuardTransportDescriptor*>(d.get()) != nullptr) {
             guarded.push_back(d);
         } else {
-            guarded.push_back(std::make_shared<RtpsGuardTransportDescriptor>(d));
+            guarded.push_back(std::make_shared<RtpsGuardTransportDescriptor>(d, secure));
         }
     }
     if (transport.use_builtin_transports) {
@@ -117,7 +118,7 @@ void guard_transports(eprosima::fastdds::dds::DomainParticipantQos& qos) {
         shm->segment_size(2 * std::max(transport.send_socket_buffer_size, transport.listen_socket_buffer_size));
         shm->max_message_size(udp->max_message_size());
         guarded.insert(guarded.begin(), shm);
-        guarded.insert(guarded.begin(), std::make_shared<RtpsGuardTransportDescriptor>(udp));
+        guarded.insert(guarded.begin(), std::make_shared<RtpsGuardTransportDescriptor>(udp, secure));
         transport.use_builtin_transports = false;
     }
     transport.user_transports = std::move(guarded);

@@ -47,8 +47,9 @@ enum class RtpsDefect : std::uint8_t {
     FragmentMismatch,      // a DATA_FRAG whose sizes differ from its sample's first fragment
     BadSecurityMessage,    // a handshake message (stateless writer) whose counts or strings do not fit
     UnprotectedSecureMessage,  // DATA from the volatile message secure writer, not protected
+    Unprotected,           // to a secure participant: a submessage neither protected nor of the handshake
 };
-inline constexpr std::size_t kRtpsDefectCount = static_cast<std::size_t>(RtpsDefect::UnprotectedSecureMessage) + 1;
+inline constexpr std::size_t kRtpsDefectCount = static_cast<std::size_t>(RtpsDefect::Unprotected) + 1;
 
 // A participant that announces a lease this short asks every peer to drop and rediscover it
 // several times a second: Fast DDS 2.9 then removes its proxy while discovery still walks it
@@ -125,6 +126,16 @@ private:
     std::mutex mutex_;
     std::map<SampleKey, Sizes> samples_;
 };
+
+// For a participant with DDS Security on (our governance: RTPS protection SIGN, discovery and
+// liveliness protection, no unauthenticated participants): a conforming peer sends it nothing
+// in the clear but SPDP announcements and handshake messages (DATA and DATA_FRAG from the SPDP
+// and participant stateless message writers), INFO_* and PAD; everything else comes inside
+// SRTPS_PREFIX/SRTPS_POSTFIX or SEC_PREFIX/SEC_POSTFIX, which only key holders can make. Fast
+// DDS 2.9.1 takes clear submessages on protected endpoints too (fixed upstream in 2.10.3), so
+// this closes every other parser path to peers without our keys. For a datagram
+// check_rtps_datagram accepted.
+RtpsVerdict check_protected_only(const std::uint8_t* data, std::size_t size);
 
 // Whether a datagram check_rtps_datagram accepted carries an SPDP announcement (DATA or DATA_FRAG).
 bool announces_participant(const std::uint8_t* data, std::size_t size);

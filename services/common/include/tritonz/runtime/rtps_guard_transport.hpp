@@ -26,9 +26,11 @@ std::uint64_t rtps_datagrams_dropped(RtpsDefect reason);
 
 class RtpsGuardTransportDescriptor : public eprosima::fastdds::rtps::ChainingTransportDescriptor {
 public:
+    // secure: the participant runs DDS Security, so only protected traffic and the handshake pass (check_protected_only).
     explicit RtpsGuardTransportDescriptor(
-        std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> low_level);
+        std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> low_level, bool secure = false);
     eprosima::fastdds::rtps::TransportInterface* create_transport() const override;
+    bool protected_only;
 };
 
 class RtpsGuardTransport : public eprosima::fastdds::rtps::ChainingTransport {
@@ -52,6 +54,7 @@ public:
                  const eprosima::fastrtps::rtps::Locator_t& remote_locator) override;
 
 private:
+    const bool protected_only_;
     RtpsSequenceTracker sequences_;
     RtpsFragmentTracker fragments_;
     // Fast DDS 2.9 walks a new participant's proxy after releasing the PDP mutex (upstream PR
@@ -61,8 +64,9 @@ private:
 };
 
 // Replaces Fast DDS's built-in transports by the same pair (UDPv4, shared memory) with the guard
-// in front of UDP, and wraps every network transport a profile declares.
-void guard_transports(eprosima::fastdds::dds::DomainParticipantQos& qos);
+// in front of UDP, and wraps every network transport a profile declares. `secure`: the
+// participant runs DDS Security, so the guards take only protected traffic and the handshake.
+void guard_transports(eprosima::fastdds::dds::DomainParticipantQos& qos, bool secure = false);
 
 // Drops shared memory: only the profile's network transports, or UDPv4 where it uses the built-in ones.
 void udp_only(eprosima::fastdds::dds::DomainParticipantQos& qos);
