@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang (ASan + UBSan) and fuzzes one for a bounded time:
 #   rtps_guard_fuzz    the RTPS guard, Fast DDS behind it, from the recorded corpus (tests/fuzz/corpus)
+#                      and the CVE shapes of unit_common (RtpsGuardCves)
 #   serial_frame_fuzz  the serial frame decoder, from gateway/PROTOCOL.md's worked examples
 # Exit 0: no crash, abort, sanitizer report or hang (an input taking over 10 s). A finding is
 # written under BUILD/fuzz/findings and its path printed: add it to the unit tests once fixed.
@@ -19,7 +20,12 @@ flock -u 9
 work=$BUILD/fuzz/run-$TARGET
 rm -rf "$work" && mkdir -p "$work/corpus" "$BUILD/fuzz/findings"
 case $TARGET in
-    rtps_guard_fuzz) cp "$HERE"/corpus/* "$work/corpus/" ;;
+    rtps_guard_fuzz)
+        cp "$HERE"/corpus/* "$work/corpus/"
+        # And the shape of every published Fast DDS parser fix the guard stands in for (unit_common's
+        # RtpsGuardCves writes them), so mutations around each start from it.
+        TRITONZ_FUZZ_SEEDS_OUT="$work/corpus" "$BUILD/tests/unit_common" --gtest_filter='RtpsGuardCves.*' > /dev/null ||
+            { echo "fuzz: $BUILD/tests/unit_common did not write the CVE seeds (build it first)" >&2; exit 1; } ;;
     serial_frame_fuzz)
         # Every "wire:" line of PROTOCOL.md, one seed file each.
         n=0

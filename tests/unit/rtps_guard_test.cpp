@@ -2,7 +2,9 @@
 // for is named, and every datagram recorded from the running stack (tests/fuzz/corpus) passes.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -883,6 +885,187 @@ TEST(RtpsGuard, ChecksContentFilterAndDataSharingParameters) {
     Bytes flood;
     put32(flood, 0x40000000);  // a billion domain ids in 4 bytes
     EXPECT_EQ(sedp_with(0x8006, flood), RtpsDefect::BadParameter);
+}
+
+}  // namespace
+}  // namespace tritonz
+
+// One shape per published Fast DDS parser fix that Debian's 2.9.1 lacks (docs/rtps-guard.md has
+// the table). With TRITONZ_FUZZ_SEEDS_OUT=DIR each datagram is also written there, named after
+// its row: tests/fuzz/run.sh seeds the fuzzer with them, so each shape reaches a real 2.9.1
+// participant behind the guard in every fuzz run.
+namespace tritonz {
+namespace {
+
+void expect_dropped(const std::string& row, const Bytes& d, RtpsDefect defect) {
+    RtpsVerdict v = check(d);
+    if (v.ok()) {
+        RtpsSequenceTracker sequences;
+        v = sequences.check(d.data(), d.size(), std::chrono::steady_clock::now());
+    }
+    EXPECT_EQ(v.defect, defect) << row << ": " << v.describe();
+    if (const char* dir = std::getenv("TRITONZ_FUZZ_SEEDS_OUT")) {
+        std::ofstream(std::filesystem::path(dir) / ("seed-" + row), std::ios::binary)
+            .write(reinterpret_cast<const char*>(d.data()), static_cast<std::streamsize>(d.size()));
+    }
+}
+
+Bytes spdp_datagram(const Bytes& parameters) {
+    Bytes pl;
+    Bytes lease;
+    put32(lease, 3);
+    put32(lease, 0);
+    param(pl, 0x0050, Bytes(16, 0xab));
+    param(pl, 0x0002, lease);
+    pl.insert(pl.end(), parameters.begin(), parameters.end());
+    auto s = sentinel();
+    pl.insert(pl.end(), s.begin(), s.end());
+    Bytes d = header();
+    submessage(d, 0x15, 0x04, data_body(1, pl));
+    return d;
+}
+
+Bytes sedp_subscription(const Bytes& parameters) {
+    Bytes pl = parameters;
+    auto s = sentinel();
+    pl.insert(pl.end(), s.begin(), s.end());
+    Bytes body = data_body(1, pl);
+    body[9] = 0x00;
+    body[10] = 0x04;  // writer 0x000004c2
+    Bytes d = header();
+    submessage(d, 0x15, 0x04, body);
+    return d;
+}
+
+// An identity token (class id, properties, binary properties) with one binary property whose
+// name length, value length and counts are given.
+Bytes token(std::uint32_t properties, std::uint32_t binaries, std::uint32_t name_length, std::uint32_t value_length) {
+    Bytes t = cdr_string("DDS:Auth:PKI-DH:1.0");
+    put32(t, properties);
+    for (const auto& s : {cdr_string("dds.cert.sn"), cdr_string("1")}) t.insert(t.end(), s.begin(), s.end());
+    put32(t, binaries);
+    put32(t, name_length);
+    t.insert(t.end(), {'c', '.', 'i', 'd', 0});
+    pad4(t);
+    put32(t, value_length);
+    t.insert(t.end(), {1, 2, 3, 4});
+    Bytes p;
+    param(p, 0x1001, t);
+    return p;
+}
+
+TEST(RtpsGuardCves, EachPublishedParserFixHasItsShapeDropped) {
+    // CVE-2024-28231 (and GHSA-9m2j, CVE-2025-65865): inline QoS running past the submessage, so
+    // 2.9.1's payload size wraps to ~4 GiB.
+    {
+        Bytes body;
+        put16(body, 0);
+        put16(body, 16);
+        put_entity(body, 0x000100c7);
+        put_entity(body, 0x000100c2);
+        put_sn(body, 1);
+        put16(body, 0x0070);  // PID_KEY_HASH claiming 200 bytes
+        put16(body, 200);
+        body.resize(body.size() + 16, 0);
+        Bytes d = header();
+        submessage(d, 0x15, 0x06, body);
+        expect_dropped("cve-2024-28231", d, RtpsDefect::BadParameterList);
+    }
+    // CVE-2023-50716 (GHSA-5m2f): DATA_FRAG with inline QoS and no payload: a bad free.
+    {
+        Bytes body = data_frag_body(1, 1, 1000, 2500, 0);
+        put16(body, 0x0071);
+        put16(body, 4);
+        put32(body, 0);
+        put16(body, 0x0001);
+        put16(body, 0);
+        Bytes d = header();
+        submessage(d, 0x16, 0x02, body);
+        expect_dropped("cve-2023-50716", d, RtpsDefect::BadFragment);
+    }
+    // CVE-2024-30258 / -30259: a token parameter shorter than what it holds.
+    {
+        Bytes t = token(1, 1, 5, 4);
+        t[2] = 8;  // the parameter's length: 8 bytes of a token of about 60
+        t[3] = 0;
+        expect_dropped("cve-2024-30259", spdp_datagram(t), RtpsDefect::BadParameter);
+        Bytes cut = token(1, 1, 5, 4);
+        cut.resize(cut.size() - 8);  // what the count promises is not there
+        cut[2] = static_cast<std::uint8_t>(cut.size() - 4);
+        expect_dropped("cve-2024-30258", spdp_datagram(cut), RtpsDefect::BadParameter);
+    }
+    expect_dropped("cve-2025-62599", spdp_datagram(token(0x10000000, 1, 5, 4)), RtpsDefect::BadParameter);
+    expect_dropped("cve-2025-62600", spdp_datagram(token(1, 0xc0000000, 5, 4)), RtpsDefect::BadParameter);
+    expect_dropped("cve-2025-62601", spdp_datagram(token(1, 1, 0xfffffd94, 4)), RtpsDefect::BadParameter);
+    expect_dropped("cve-2025-62602", spdp_datagram(token(1, 1, 5, 0xfffffff0)), RtpsDefect::BadParameter);
+    expect_dropped("cve-2025-64098", spdp_datagram(token(1, 1, 5, 0x01000000)), RtpsDefect::BadParameter);
+    expect_dropped("cve-2025-62603", stateless_data(handshake_sample(0x10000000, 5)), RtpsDefect::BadSecurityMessage);
+    expect_dropped("cve-2025-62601-handshake", stateless_data(handshake_sample(1, 0xfffffd94)),
+                   RtpsDefect::BadSecurityMessage);
+    {
+        Bytes d = header();
+        submessage(d, 0x16, 0, data_frag_body(1, 1, 1000, 2003, 1000));
+        expect_dropped("cve-2025-62799", d, RtpsDefect::BadFragment);
+        d = header();
+        submessage(d, 0x16, 0, data_frag_body(3, 1, 1000, 2500, 100));
+        expect_dropped("cve-2026-22590", d, RtpsDefect::BadFragment);
+    }
+    {
+        Bytes gap(4, 0);
+        put_entity(gap, 0x102);
+        put_sn(gap, 1);
+        put_sn(gap, std::int64_t{1} << 40);
+        put32(gap, 0);
+        Bytes d = header();
+        submessage(d, 0x08, 0, gap);
+        expect_dropped("cve-2025-64438", d, RtpsDefect::SequenceJump);
+        expect_dropped("cve-2025-65016", heartbeat_datagram(0x102, std::int64_t{1} << 40, std::int64_t{1} << 40),
+                       RtpsDefect::SequenceJump);
+    }
+    {
+        Bytes partition;
+        put32(partition, 1);
+        put32(partition, 8);
+        partition.insert(partition.end(), {'t', 'r', 'i', 't', 'o', 'n', 'z', '/'});  // no NUL
+        Bytes p;
+        param(p, 0x0029, partition);
+        expect_dropped("cve-2026-55063", sedp_subscription(p), RtpsDefect::BadParameter);
+        Bytes representation;
+        put32(representation, 0x7fffffff);
+        p.clear();
+        param(p, 0x0073, representation);
+        expect_dropped("cve-2026-49861-representation", sedp_subscription(p), RtpsDefect::BadParameter);
+        Bytes sharing;
+        put32(sharing, 0x40000000);
+        p.clear();
+        param(p, 0x8006, sharing);
+        expect_dropped("cve-2026-49861-datasharing", sedp_subscription(p), RtpsDefect::BadParameter);
+        Bytes filter;
+        for (const char* s : {"cft", "pilot/command", "DDSSQL"}) {
+            auto b = cdr_string(s);
+            filter.insert(filter.end(), b.begin(), b.end());
+        }
+        put32(filter, 0xfffffffc);  // the filter expression's length, wrapping
+        put32(filter, 0);
+        p.clear();
+        param(p, 0x0035, filter);
+        expect_dropped("pid-0035-filter-expression", sedp_subscription(p), RtpsDefect::BadParameter);
+    }
+    {
+        const Bytes sample = serialized_list(unterminated_persistence_guid_list());
+        expect_dropped("issue21-persistence-guid-data-frag",
+                       discovery_frag(0x000100c2, 1, 1, 1, static_cast<std::uint16_t>(sample.size()), sample),
+                       RtpsDefect::BadParameter);
+        Bytes no_lease;
+        param(no_lease, 0x0050, Bytes(16, 0xab));
+        auto s = sentinel();
+        no_lease.insert(no_lease.end(), s.begin(), s.end());
+        Bytes d = header();
+        submessage(d, 0x15, 0x04, data_body(1, no_lease));
+        expect_dropped("pr4220-spdp-without-lease", d, RtpsDefect::ShortLease);
+    }
+    expect_dropped("cec0cf5d6c-clear-crypto-tokens", stateless_data(handshake_sample(1, 5), 0xff0202c3),
+                   RtpsDefect::UnprotectedSecureMessage);
 }
 
 }  // namespace
