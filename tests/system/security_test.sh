@@ -38,8 +38,10 @@ pids+=($!)
 flying() { tail -n 5 "$TMP/thrusters.json" | grep -q '"name":"h_port","effort":0.5,'; }
 check "  and flies it: surge 0.5 on the thrusters" eventually 20 flying
 kill $centred
+# A new secure participant authenticates before its first sample: seconds on a loaded machine
+# (the fresh-machine run of issue 31 missed a 5 s limit once), so the echo gets 15.
 check "  the simulator (node vehicle) follows" bash -c \
-    "'$CLI' topic echo sim/ground_truth --json --once --timeout 5 | grep -qE '\"surge_mps\":([1-9]|0\.[0-9]*[1-9])'"
+    "'$CLI' topic echo sim/ground_truth --json --once --timeout 15 | grep -qE '\"surge_mps\":([1-9]|0\.[0-9]*[1-9])'"
 
 # With keys the guards take only protected traffic and the handshake (check_protected_only):
 # everything the secure stack sends itself must still pass.
