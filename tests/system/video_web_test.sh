@@ -109,6 +109,14 @@ fi
 "$CLI" web --port "$PORT" > "$TMP/web.log" 2>&1 &
 web_pid=$!
 pids+=($web_pid)
+# A second server on the same port is an error, not a twin that takes half the requests.
+listening() { grep -q "tritonz web: http://127.0.0.1:$PORT/" "$TMP/web.log"; }
+eventually 10 listening
+"$CLI" web --port "$PORT" > "$TMP/web2.log" 2>&1 &
+await_exit $! 10
+check "a second tritonz web on port $PORT: exit 1, one line naming the port" \
+    bash -c "[ '$rc' = 1 ] && [ \$(wc -l < '$TMP/web2.log') -eq 1 ] && grep -q 'cannot listen on 127.0.0.1:$PORT' '$TMP/web2.log'" ||
+    cat "$TMP/web2.log"
 mkdir -p "$TMP/chromium"
 coproc BROWSER { "$CDP" "$TMP/chromium"; }
 pids+=($BROWSER_PID)

@@ -179,6 +179,12 @@ void add_web(CLI::App& app, Context& ctx) {
         svr.Post("/api/arm", request(true));
         svr.Post("/api/disarm", request(false));
 
+        // cpp-httplib sets SO_REUSEPORT, with which a second `tritonz web` on the same port
+        // started without error and took half the requests: SO_REUSEADDR alone makes it refuse.
+        svr.set_socket_options([](socket_t sock) {
+            int yes = 1;
+            setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+        });
         if (!svr.bind_to_port(o->bind, o->port)) {
             fail(ctx, fmt::format("cannot listen on {}:{} (in use, or not an address of this host)", o->bind, o->port));
             return;
