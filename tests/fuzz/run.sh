@@ -5,12 +5,18 @@
 #   serial_frame_fuzz  the serial frame decoder, from gateway/PROTOCOL.md's worked examples
 # Exit 0: no crash, abort, sanitizer report or hang (an input taking over 10 s). A finding is
 # written under BUILD/fuzz/findings and its path printed: add it to the unit tests once fixed.
-#   tests/fuzz/run.sh BUILD_DIR [SECONDS] [TARGET]
+# Every run also starts from tests/fuzz/seeds/TARGET: inputs earlier long runs found that add
+# coverage. --keep merges this run's new ones in there (libFuzzer -merge=1: only what adds
+# coverage), for a developer to commit after a clean long run.
+#   tests/fuzz/run.sh BUILD_DIR [SECONDS] [TARGET] [--keep]
 set -euo pipefail
 HERE=$(cd "$(dirname "$0")" && pwd)
 BUILD=$(mkdir -p "$1" && cd "$1" && pwd)
 SECONDS_TO_RUN=${2:-60}
 TARGET=${3:-rtps_guard_fuzz}
+KEEP=0
+[ "${4:-}" = --keep ] && KEEP=1
+SEEDS=$HERE/seeds/$TARGET
 # Both targets share one build tree: two tests building it at once would race.
 exec 9> "$BUILD/fuzz.lock"
 flock 9
@@ -36,6 +42,7 @@ case $TARGET in
         [ "$n" -gt 0 ] || { echo "fuzz: no worked examples found in gateway/PROTOCOL.md" >&2; exit 1; } ;;
     *) echo "fuzz: unknown target $TARGET" >&2; exit 2 ;;
 esac
+[ -d "$SEEDS" ] && cp "$SEEDS"/* "$work/corpus/" 2>/dev/null
 # Fast DDS's own statistics writers trip ASan's new-delete-type-mismatch (not our code), and its
 # participant lives until exit: leaks at exit are not findings.
 export ASAN_OPTIONS=new_delete_type_mismatch=0:detect_leaks=0
@@ -45,6 +52,12 @@ if "$BUILD/fuzz/$TARGET" -max_total_time="$SECONDS_TO_RUN" -timeout=10 -rss_limi
         -print_final_stats=1 "$work/corpus" > "$work/fuzz.log" 2>&1; then
     grep -E "^stat::(number_of_executed_units|average_exec_per_sec|new_units_added)" "$work/fuzz.log"
     echo "fuzz: $TARGET, no finding in ${SECONDS_TO_RUN} s"
+    if [ "$KEEP" -eq 1 ]; then
+        mkdir -p "$SEEDS"
+        before=$(ls "$SEEDS" | wc -l)
+        "$BUILD/fuzz/$TARGET" -merge=1 "$SEEDS" "$work/corpus" > "$work/merge.log" 2>&1
+        echo "fuzz: kept $(( $(ls "$SEEDS" | wc -l) - before )) new seeds in $SEEDS"
+    fi
 else
     grep -v '^#' "$work/fuzz.log" | tail -40
     finding=$(ls -t "$BUILD/fuzz/findings" | head -1)

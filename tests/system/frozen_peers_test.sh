@@ -28,6 +28,10 @@ kill $centred
 pids+=($!)
 "$CLI" topic echo propulsion/thrusters --json --max-rate 20 > "$TMP/thrusters.json" 2>&1 &
 pids+=($!)
+# A second, independent recorder: when the first shows a gap, the second tells whether propulsion
+# stopped publishing (both see it) or one reader stalled (issue 22: one CI run saw 10.1 s).
+"$CLI" topic echo propulsion/thrusters --json --max-rate 20 > "$TMP/thrusters2.json" 2>&1 &
+pids+=($!)
 # The rounds start once propulsion follows the surge: on a loaded machine the new pilot writer
 # and the echo take a varying time to match, and those first samples say nothing about peers.
 for _ in $(seq 100); do grep -q '"name":"h_port","effort":0.5,' "$TMP/thrusters.json" && break; sleep 0.1; done
@@ -68,8 +72,16 @@ wait $sim_pid 2>/dev/null
 sleep 1
 check "propulsion survived $rounds rounds of frozen and killed peers, and the simulator's" kill -0 $prop_pid
 tail -n +$((skip + 1)) "$TMP/thrusters.json" > "$TMP/rounds.json"
-gap=$(grep -oE '"stamp_ns":[0-9]+' "$TMP/rounds.json" | cut -d: -f2 |
-    awk 'p { d = ($1 - p) / 1e6; if (d > m) m = d } { p = $1 } END { printf "%.0f", m }')
+# longest_gap FILE: "MS FROM_NS" of the longest gap between consecutive samples' source stamps.
+longest_gap() {
+    grep -oE '"stamp_ns":[0-9]+' "$1" | cut -d: -f2 |
+        awk 'p { d = ($1 - p) / 1e6; if (d > m) { m = d; at = p } } { p = $1 } END { printf "%.0f %s", m, at }'
+}
+read -r gap gap_at <<< "$(longest_gap "$TMP/rounds.json")"
+started=$(grep -oE '"stamp_ns":[0-9]+' "$TMP/rounds.json" | head -1 | cut -d: -f2)
+read -r gap2 gap2_at <<< "$(awk -v t="${started:-0}" 'match($0, /"stamp_ns":[0-9]+/) && substr($0, RSTART + 11, RLENGTH - 11) + 0 >= t + 0' \
+    "$TMP/thrusters2.json" > "$TMP/rounds2.json"; longest_gap "$TMP/rounds2.json")"
+echo "longest gap: first recorder ${gap} ms from ${gap_at:-?} ns, second recorder ${gap2:-?} ms from ${gap2_at:-?} ns"
 n=$(grep -c '"h_port"' "$TMP/rounds.json")
 driving=$(grep -c '"name":"h_port","effort":0.5,' "$TMP/rounds.json")
 check "  its outputs flowed throughout: longest gap ${gap} ms (< 500 ms, the pilot timeout)" test "${gap:-9999}" -lt 500
