@@ -44,6 +44,9 @@ fi
 
 work=$(mktemp -d /var/tmp/tritonz-fresh.XXXXXX)
 root=$work/root
+# Each command's whole output, kept after the root is gone.
+logs=$(mktemp -d /var/tmp/tritonz-fresh-logs.XXXXXX)
+commit=$(git -C "$SRC" rev-parse --short HEAD)
 cleanup() {
     if [ "$keep" -eq 1 ]; then echo "fresh-check: the root is kept in $root"; else rm -rf --one-file-system "$work"; fi
 }
@@ -55,12 +58,16 @@ debootstrap --variant=minbase bookworm "$root" "$mirror" > "$work/debootstrap.lo
     { tail -20 "$work/debootstrap.log"; echo "fresh-check: debootstrap failed" >&2; exit 1; }
 cp /etc/resolv.conf "$root/etc/resolv.conf"
 git clone -q --no-local "$SRC" "$root/root/tritonz"
-echo "fresh-check: minimal root ready in $((SECONDS - start)) s, $(chroot "$root" dpkg-query -W -f '.\n' | wc -l) packages; clone of $(git -C "$SRC" rev-parse --short HEAD)"
+mkdir -m 1777 "$work/tmp"
+echo "fresh-check: minimal root ready in $((SECONDS - start)) s, $(chroot "$root" dpkg-query -W -f '.\n' | wc -l) packages; clone of $commit"
 chroot "$root" dpkg-query -W -f '${Package}\n' | sort > "$work/packages-before"
 
 run_in_root() {  # run_in_root LOG COMMAND: the command as README gives it, in the clone, as root
-    # /proc/sys and /sys writable, as on a real machine (the tests' network namespaces set sysctls).
+    # /proc/sys and /sys writable, as on a real machine (the tests' network namespaces set sysctls);
+    # /tmp on disk as on a default Debian 12, not nspawn's nodev tmpfs (the package test's
+    # debootstrap makes device nodes there).
     SYSTEMD_NSPAWN_API_VFS_WRITABLE=1 systemd-nspawn -q --register=no --keep-unit --as-pid2 --capability=all \
+        --bind="$work/tmp:/tmp" \
         --system-call-filter='@mount @privileged @raw-io @clock @module @swap @reboot @obsolete @cpu-emulation @debug' \
         -D "$root" --chdir=/root/tritonz --pipe -E LANG=C.UTF-8 bash -c "$2" < /dev/null > "$1" 2>&1
 }
@@ -72,7 +79,7 @@ for cmd in "${commands[@]}"; do
     n=$((n + 1))
     name=$([ $n -eq 1 ] && echo demo || echo test)
     [ -z "$only" ] || [ "$only" = "$name" ] || continue
-    log=$work/$name.log
+    log=$logs/$name.log
     echo "fresh-check: running '$cmd' (log: $log)"
     t0=$SECONDS
     rc=0
@@ -90,7 +97,7 @@ for cmd in "${commands[@]}"; do
         echo
     fi
 done
-echo "== fresh-check on minimal Debian 12 ($(git -C "$SRC" rev-parse --short HEAD), $((SECONDS / 60)) min in all)"
+echo "== fresh-check on minimal Debian 12 ($commit, $((SECONDS / 60)) min in all; logs in $logs)"
 printf '   %s\n' "${results[@]}"
 [ "$failed" -eq 0 ] && echo "fresh-check: passed" || echo "fresh-check: FAILED"
 exit "$failed"
