@@ -310,13 +310,14 @@ Bytes data_frag_body(std::uint32_t first, std::uint16_t count, std::uint16_t siz
     return b;
 }
 
+// The guard's verdict on a DATA_FRAG of a user writer with these numbers and payload bytes.
+RtpsDefect frag(std::uint32_t first, std::uint16_t count, std::uint16_t size, std::uint32_t sample, std::size_t payload) {
+    Bytes d = header();
+    submessage(d, 0x16, 0, data_frag_body(first, count, size, sample, payload));
+    return check(d).defect;
+}
+
 TEST(RtpsGuard, DataFragMustDescribeARealFragmentOfABoundedSample) {
-    auto frag = [](std::uint32_t first, std::uint16_t count, std::uint16_t size, std::uint32_t sample,
-                   std::size_t payload) {
-        Bytes d = header();
-        submessage(d, 0x16, 0, data_frag_body(first, count, size, sample, payload));
-        return check(d).defect;
-    };
     EXPECT_EQ(frag(1, 1, 1000, 2500, 1000), RtpsDefect::None);
     EXPECT_EQ(frag(3, 1, 1000, 2500, 500), RtpsDefect::None);  // the short last fragment
     EXPECT_EQ(frag(1, 1, 0, 2500, 0), RtpsDefect::BadFragment);
@@ -559,15 +560,20 @@ TEST(RtpsGuard, ChecksADiscoverySampleInADataFragAsInAData) {
 }
 
 TEST(RtpsGuard, ADataFragCarriesEveryByteItClaims) {
-    auto frag = [](std::uint32_t first, std::uint16_t count, std::uint16_t size, std::uint32_t sample,
-                   std::size_t payload) {
-        Bytes d = header();
-        submessage(d, 0x16, 0, data_frag_body(first, count, size, sample, payload));
-        return check(d).defect;
-    };
     EXPECT_EQ(frag(1, 2, 1000, 2500, 2000), RtpsDefect::None);
     EXPECT_EQ(frag(1, 2, 1000, 2500, 1500), RtpsDefect::BadFragment);  // two fragments claimed, one and a half sent
     EXPECT_EQ(frag(3, 1, 1000, 2500, 100), RtpsDefect::BadFragment);   // the last fragment is 500 bytes
+}
+
+// An SPDP announcement with a GUID and no lease at all.
+Bytes spdp_without_lease() {
+    Bytes pl;
+    param(pl, 0x0050, Bytes(16, 0xab));
+    auto s = sentinel();
+    pl.insert(pl.end(), s.begin(), s.end());
+    Bytes d = header();
+    submessage(d, 0x15, 0x04, data_body(1, pl));
+    return d;
 }
 
 TEST(RtpsGuard, AnSpdpLeaseShorterThanASecondIsRefused) {
@@ -597,13 +603,8 @@ TEST(RtpsGuard, AnSpdpLeaseShorterThanASecondIsRefused) {
     // Found by the fuzzer (the get_persistence_guid over-read it kept reporting): an SPDP list
     // with no lease at all, which Fast DDS 2.9.1 takes as 0, so its event thread removed the new
     // proxy while discovery walked it. And of two leases, Fast DDS keeps the last.
-    Bytes pl;
-    param(pl, 0x0050, Bytes(16, 0xab));
+    EXPECT_EQ(check(spdp_without_lease()).defect, RtpsDefect::ShortLease);
     auto s = sentinel();
-    pl.insert(pl.end(), s.begin(), s.end());
-    Bytes d = header();
-    submessage(d, 0x15, 0x04, data_body(1, pl));
-    EXPECT_EQ(check(d).defect, RtpsDefect::ShortLease);
     Bytes two;
     for (std::uint32_t sec : {10u, 0u}) {
         Bytes lease;
@@ -612,7 +613,7 @@ TEST(RtpsGuard, AnSpdpLeaseShorterThanASecondIsRefused) {
         param(two, 0x0002, lease);
     }
     two.insert(two.end(), s.begin(), s.end());
-    d = header();
+    Bytes d = header();
     submessage(d, 0x15, 0x04, data_body(1, two));
     EXPECT_EQ(check(d).defect, RtpsDefect::ShortLease);
     // A serialized key (K flag, no D) is not an announcement: a departing participant's.
@@ -834,16 +835,16 @@ namespace {
 // CVE-2025-62799: Fast DDS 2.9.1 writes a 4-byte index at each fragment's aligned start inside a
 // buffer of exactly the sample's size.
 TEST(RtpsGuard, RefusesFragmentLayoutsWhoseIndexWouldLandPastTheSample) {
-    auto frag = [](std::uint16_t size, std::uint32_t sample) {
+    auto layout = [](std::uint16_t size, std::uint32_t sample) {
         Bytes d = header();
         submessage(d, 0x16, 0, data_frag_body(1, 1, size, sample, size));
         return check(d).defect;
     };
-    EXPECT_EQ(frag(1000, 2004), RtpsDefect::None);         // last fragment 4 bytes at 2000
-    EXPECT_EQ(frag(1000, 2003), RtpsDefect::BadFragment);  // 3 bytes: the index would end at 2004
-    EXPECT_EQ(frag(999, 2001), RtpsDefect::BadFragment);   // last starts at 1998, aligned 2000
-    EXPECT_EQ(frag(3, 9), RtpsDefect::BadFragment);        // fragments under 4 bytes
-    EXPECT_EQ(frag(1000, 64000), RtpsDefect::None);
+    EXPECT_EQ(layout(1000, 2004), RtpsDefect::None);         // last fragment 4 bytes at 2000
+    EXPECT_EQ(layout(1000, 2003), RtpsDefect::BadFragment);  // 3 bytes: the index would end at 2004
+    EXPECT_EQ(layout(999, 2001), RtpsDefect::BadFragment);   // last starts at 1998, aligned 2000
+    EXPECT_EQ(layout(3, 9), RtpsDefect::BadFragment);        // fragments under 4 bytes
+    EXPECT_EQ(layout(1000, 64000), RtpsDefect::None);
 }
 
 TEST(RtpsGuard, ChecksContentFilterAndDataSharingParameters) {
@@ -1056,13 +1057,7 @@ TEST(RtpsGuardCves, EachPublishedParserFixHasItsShapeDropped) {
         expect_dropped("issue21-persistence-guid-data-frag",
                        discovery_frag(0x000100c2, 1, 1, 1, static_cast<std::uint16_t>(sample.size()), sample),
                        RtpsDefect::BadParameter);
-        Bytes no_lease;
-        param(no_lease, 0x0050, Bytes(16, 0xab));
-        auto s = sentinel();
-        no_lease.insert(no_lease.end(), s.begin(), s.end());
-        Bytes d = header();
-        submessage(d, 0x15, 0x04, data_body(1, no_lease));
-        expect_dropped("pr4220-spdp-without-lease", d, RtpsDefect::ShortLease);
+        expect_dropped("pr4220-spdp-without-lease", spdp_without_lease(), RtpsDefect::ShortLease);
     }
     expect_dropped("cec0cf5d6c-clear-crypto-tokens", stateless_data(handshake_sample(1, 5), 0xff0202c3),
                    RtpsDefect::UnprotectedSecureMessage);

@@ -92,6 +92,19 @@ bool read_string(const View& v, std::size_t& pos) {
     return true;
 }
 
+// sequence<string>: a count, then that many strings (each at least 5 bytes: bounds the loop).
+bool read_string_sequence(const View& v, std::size_t& pos) {
+    pos = align4(pos);
+    if (!v.has(pos, 4)) return false;
+    const std::uint32_t count = v.u32(pos);
+    pos += 4;
+    if (count > (v.n - pos) / 5) return false;
+    for (std::uint32_t i = 0; i < count; ++i) {
+        if (!read_string(v, pos)) return false;
+    }
+    return true;
+}
+
 bool read_octet_sequence(const View& v, std::size_t& pos) {
     pos = align4(pos);
     if (!v.has(pos, 4)) return false;
@@ -135,16 +148,8 @@ bool parameter_value_ok(std::uint16_t pid, const View& v) {
         case 0x0007:  // PID_TYPE_NAME
         case 0x0062:  // PID_ENTITY_NAME
             return read_string(v, pos);
-        case 0x0029: {  // PID_PARTITION: sequence<string>
-            if (!v.has(0, 4)) return false;
-            const std::uint32_t count = v.u32(0);
-            pos = 4;
-            if (count > (v.n - pos) / 5) return false;
-            for (std::uint32_t i = 0; i < count; ++i) {
-                if (!read_string(v, pos)) return false;
-            }
-            return true;
-        }
+        case 0x0029:  // PID_PARTITION
+            return read_string_sequence(v, pos);
         case 0x002c:  // PID_USER_DATA
         case 0x002d:  // PID_GROUP_DATA
         case 0x002e:  // PID_TOPIC_DATA
@@ -158,20 +163,11 @@ bool parameter_value_ok(std::uint16_t pid, const View& v) {
         case 0x1004:  // PID_ENDPOINT_SECURITY_INFO: two uint32 masks
         case 0x1005:  // PID_PARTICIPANT_SECURITY_INFO
             return v.n >= 8;
-        case 0x0035: {  // PID_CONTENT_FILTER_PROPERTY: four strings, then sequence<string> parameters
+        case 0x0035:  // PID_CONTENT_FILTER_PROPERTY: four strings, then the expression's parameters
             for (int i = 0; i < 4; ++i) {
                 if (!read_string(v, pos)) return false;
             }
-            pos = align4(pos);
-            if (!v.has(pos, 4)) return false;
-            const std::uint32_t count = v.u32(pos);
-            pos += 4;
-            if (count > (v.n - pos) / 5) return false;
-            for (std::uint32_t i = 0; i < count; ++i) {
-                if (!read_string(v, pos)) return false;
-            }
-            return true;
-        }
+            return read_string_sequence(v, pos);
         case 0x8006:  // Fast DDS's PID_DATASHARING: uint32 count, then uint64 domain ids; read from any vendor
             return v.has(0, 4) && v.u32(0) <= (v.n - 4) / 8;
         case 0x0073: {  // PID_DATA_REPRESENTATION: sequence<int16>
