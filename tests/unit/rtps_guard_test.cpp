@@ -824,6 +824,14 @@ TEST(RtpsGuard, ASecureParticipantTakesOnlyProtectedTrafficAndTheHandshake) {
     const auto v = check_protected_only(after.data(), after.size());
     EXPECT_EQ(v.defect, RtpsDefect::Unprotected);
     EXPECT_EQ(v.submessage_id, 0x07);
+    // An SRTPS_PREFIX that is not the first submessage protects nothing: Fast DDS skips it and
+    // parses what follows in the clear.
+    Bytes late = header();
+    submessage(late, 0x09, 0, ts);
+    late.insert(late.end(), wrapped.begin() + 20, wrapped.end());
+    const auto w = check_protected_only(late.data(), late.size());
+    EXPECT_EQ(w.defect, RtpsDefect::Unprotected);
+    EXPECT_EQ(w.submessage_id, 0x33);
 }
 
 }  // namespace

@@ -762,7 +762,14 @@ RtpsVerdict check_protected_only(const std::uint8_t* data, std::size_t size) {
     bool in_submessage = false;  // between SEC_PREFIX and SEC_POSTFIX
     return for_each_submessage(data, size, [&](const Submessage& m) -> RtpsVerdict {
         switch (m.id) {
-            case kSrtpsPrefix: in_message = true; return {};
+            // Fast DDS verifies a protected message only when SRTPS_PREFIX comes first
+            // (SecurityManager::decode_rtps_message); one further in is skipped as unknown and
+            // what follows it parsed in the clear. (A forged SEC_PREFIX fails its check and
+            // ends the datagram's parsing, so those may stand anywhere.)
+            case kSrtpsPrefix:
+                if (m.offset != kRtpsHeaderSize) break;
+                in_message = true;
+                return {};
             case kSrtpsPostfix: in_message = false; return {};
             case kSecPrefix: in_submessage = true; return {};
             case kSecPostfix: in_submessage = false; return {};
