@@ -46,8 +46,16 @@ check "  the simulator (node vehicle) follows" bash -c \
 # With keys the guards take only protected traffic and the handshake (check_protected_only):
 # everything the secure stack sends itself must still pass.
 dropped_now() { "$CLI" status --once --json | grep -oE "\"service\":\"$1\",[^]]*" | grep -oE '"rtps_dropped":[0-9]+' | head -1 | cut -d: -f2; }
-check "secure traffic of our own: nothing dropped by propulsion's guard ($(dropped_now propulsion))" test "$(dropped_now propulsion)" = 0
-check "  nor by the simulator's ($(dropped_now simulator))" test "$(dropped_now simulator)" = 0
+# A fresh secure status may not hear a service's health before it ends (load): asked again then.
+heard_drops() {
+    local n _
+    for _ in 1 2 3 4 5; do n=$(dropped_now "$1"); [ -n "$n" ] && { echo "$n"; return; }; done
+    echo "no status heard from $1"
+}
+drops=$(heard_drops propulsion)
+check "secure traffic of our own: nothing dropped by propulsion's guard ($drops)" test "$drops" = 0
+drops=$(heard_drops simulator)
+check "  nor by the simulator's ($drops)" test "$drops" = 0
 
 # Outsiders. Each echo below would print a sample within 5 s if it got one.
 nothing_read() { ! "$@" topic echo propulsion/thrusters --json --once --timeout 5 > "$TMP/outsider.txt" 2>&1; }
