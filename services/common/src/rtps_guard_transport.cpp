@@ -10,6 +10,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <string>
 
 
 namespace tritonz {
@@ -37,9 +38,15 @@ void report_drop(const RtpsVerdict& verdict, const Locator_t& remote, std::uint3
     if (last != 0 && now - last < interval) return;
     if (!g_last_log_ns.compare_exchange_strong(last, now)) return;  // another thread logs this one
     const std::uint64_t since = total - g_dropped_at_last_log.exchange(total);
-    spdlog::warn("dropped {} malformed RTPS datagram{} ({} in all); last: {} bytes from {}:{}, {}", since,
-                 since == 1 ? "" : "s", total, size, IPLocator::ip_to_string(remote), IPLocator::getPhysicalPort(remote),
-                 verdict.describe());
+    std::string reasons;  // since start, per reason: what a flood or a misbehaving peer is made of
+    for (std::size_t i = 1; i < kRtpsDefectCount; ++i) {
+        if (const std::uint64_t n = g_dropped_by[i].load(); n > 0) {
+            reasons += fmt::format("{}{} {}", reasons.empty() ? "" : ", ", n, defect_name(static_cast<RtpsDefect>(i)));
+        }
+    }
+    spdlog::warn("dropped {} malformed RTPS datagram{} ({} in all: {}); last: {} bytes from {}:{}, {}", since,
+                 since == 1 ? "" : "s", total, reasons, size, IPLocator::ip_to_string(remote),
+                 IPLocator::getPhysicalPort(remote), verdict.describe());
 }
 
 bool is_shared_memory(const rtps::TransportDescriptorInterface* d) {
@@ -58,7 +65,6 @@ std::shared_ptr<rtps::UDPv4TransportDescriptor> builtin_udp(const eprosima::fast
 }  // namespace
 
 std::uint64_t rtps_datagrams_dropped() { return g_dropped.load(); }
-std::uint64_t rtps_datagrams_dropped(RtpsDefect reason) { return g_dropped_by[static_cast<std::size_t>(reason)].load(); }
 
 RtpsGuardTransportDescriptor::RtpsGuardTransportDescriptor(
     std::shared_ptr<rtps::TransportDescriptorInterface> low_level, bool secure)
@@ -92,11 +98,8 @@ void RtpsGuardTransport::receive(rtps::TransportReceiverInterface* next_receiver
         report_drop(verdict, remote_locator, receive_buffer_size);
         return;
     }
-    if (announces_participant(receive_buffer, receive_buffer_size)) {
-        std::lock_guard lock(announcements_);
-        next_receiver->OnDataReceived(receive_buffer, receive_buffer_size, local_locator, remote_locator);
-        return;
-    }
+    std::unique_lock one_at_a_time(announcements_, std::defer_lock);
+    if (announces_participant(receive_buffer, receive_buffer_size)) one_at_a_time.lock();
     next_receiver->OnDataReceived(receive_buffer, receive_buffer_size, local_locator, remote_locator);
 }
 

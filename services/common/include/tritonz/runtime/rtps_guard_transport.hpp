@@ -19,10 +19,9 @@ class DomainParticipantQos;
 
 namespace tritonz {
 
-// Datagrams the guard dropped since start, process-wide over every guarded transport: in all,
-// and for one reason.
+// Datagrams the guard dropped since start, process-wide over every guarded transport (the drop
+// log line also counts them per reason).
 std::uint64_t rtps_datagrams_dropped();
-std::uint64_t rtps_datagrams_dropped(RtpsDefect reason);
 
 class RtpsGuardTransportDescriptor : public eprosima::fastdds::rtps::ChainingTransportDescriptor {
 public:
