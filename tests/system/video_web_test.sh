@@ -24,6 +24,10 @@ sed 's|^backend: sim .*|backend: v4l2|; s|^device: .*|device: /dev/video-not-plu
     "$(dirname "$0")/../../deploy/config/video.yaml" > "$TMP/v4l2.yaml"
 "$VIDEO" --config "$TMP/v4l2.yaml" > "$TMP/v4l2.log" 2>&1 &
 v4l2_pid=$!
+# The shipped config's cpu_policy idle: every thread of the service, started after it was set.
+check "tritonz-video runs every thread under SCHED_IDLE (cpu_policy: idle)" bash -c "
+    for _ in \$(seq 50); do [ \$(ls /proc/$v4l2_pid/task | wc -l) -gt 3 ] && break; sleep 0.1; done
+    for t in /proc/$v4l2_pid/task/*; do chrt -p \${t##*/} | grep -q SCHED_IDLE || exit 1; done"
 sleep 3.5
 check "missing camera: said once, still running, retrying" \
     bash -c "kill -0 $v4l2_pid && test \$(grep -c '/dev/video-not-plugged does not exist' '$TMP/v4l2.log') -eq 1"
@@ -34,15 +38,14 @@ pids+=($!)
 "$PROP" > "$TMP/prop.log" 2>&1 &
 pids+=($!)
 # Adaptation at 60 %: a loaded CI machine makes real receivers' frames late, and this test must
-# step the level itself (below) from a known start.
-sed 's|^  step_down_pct: .*|  step_down_pct: 60|' "$(dirname "$0")/../../deploy/config/video.yaml" > "$TMP/video.yaml"
+# step the level itself (below) from a known start. cpu_policy normal (at the shipped nice 10):
+# under SCHED_IDLE the service gets no CPU while both cores are busy, by design, and beside two
+# CPU hogs its first frame came 15 s after start (flake-hunt); what follows checks what it sends.
+sed 's|^  step_down_pct: .*|  step_down_pct: 60|; s|^cpu_policy: .*|cpu_policy: normal|' \
+    "$(dirname "$0")/../../deploy/config/video.yaml" > "$TMP/video.yaml"
 "$VIDEO" --config "$TMP/video.yaml" > "$TMP/video.log" 2>&1 &
 video_pid=$!
 pids+=($video_pid)
-# The shipped config's cpu_policy idle: every thread of the service, started after it was set.
-check "tritonz-video runs every thread under SCHED_IDLE (cpu_policy: idle)" bash -c "
-    for _ in \$(seq 50); do [ \$(ls /proc/$video_pid/task | wc -l) -gt 3 ] && break; sleep 0.1; done
-    for t in /proc/$video_pid/task/*; do chrt -p \${t##*/} | grep -q SCHED_IDLE || exit 1; done"
 
 "$CLI" topic echo video/detections --json > "$TMP/detections.json" 2>&1 &
 det_pid=$!
@@ -70,7 +73,7 @@ check "tritonz status shows the camera's setting" \
 # A budget below what the stream needs (quality 95, 150 kB/s, adaptation off): frames are held
 # back to fit and still arrive whole. (Handing them all to the flow controller delivered none:
 # each was replaced, newest-only, before its slices were out.)
-sed 's|^jpeg_quality: .*|jpeg_quality: 95|; s|^budget_bytes_per_s: .*|budget_bytes_per_s: 150000|; s|^  step_down_pct: .*|  step_down_pct: 100|' \
+sed 's|^jpeg_quality: .*|jpeg_quality: 95|; s|^budget_bytes_per_s: .*|budget_bytes_per_s: 150000|; s|^  step_down_pct: .*|  step_down_pct: 100|; s|^cpu_policy: .*|cpu_policy: normal|' \
     "$(dirname "$0")/../../deploy/config/video.yaml" > "$TMP/thin.yaml"
 TRITONZ_VEHICLE=thin$$ "$VIDEO" --config "$TMP/thin.yaml" > "$TMP/thin-video.log" 2>&1 &
 thin_pid=$!
