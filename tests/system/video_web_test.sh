@@ -19,15 +19,23 @@ status() { "$CLI" topic echo propulsion/status --json --once --timeout 3; }
 export CLI
 export -f status json_field
 
+# The shipped config's cpu_policy idle: every thread of the service, started after it was set.
+# An idle-class process runs only when a core is free, so on a loaded machine its threads take
+# seconds to appear (up to 30 s allowed). Every other tritonz-video of this test runs at
+# cpu_policy normal (the shipped nice 10): beside two CPU hogs an idle-class one sent its first
+# frame 15 s late and printed a missing camera after 3.5 s, as the policy intends.
+TRITONZ_VEHICLE=idle$$ "$VIDEO" --config "$(dirname "$0")/../../deploy/config/video.yaml" > "$TMP/idle-video.log" 2>&1 &
+idle_pid=$!
+check "tritonz-video runs every thread under SCHED_IDLE (cpu_policy: idle)" bash -c "
+    for _ in \$(seq 300); do [ \$(ls /proc/$idle_pid/task | wc -l) -gt 3 ] && break; sleep 0.1; done
+    for t in /proc/$idle_pid/task/*; do chrt -p \${t##*/} | grep -q SCHED_IDLE || exit 1; done"
+kill $idle_pid; wait $idle_pid 2>/dev/null
+
 # A camera that is not there: one line, health degraded, the process keeps running and retrying.
-sed 's|^backend: sim .*|backend: v4l2|; s|^device: .*|device: /dev/video-not-plugged|' \
+sed 's|^backend: sim .*|backend: v4l2|; s|^device: .*|device: /dev/video-not-plugged|; s|^cpu_policy: .*|cpu_policy: normal|' \
     "$(dirname "$0")/../../deploy/config/video.yaml" > "$TMP/v4l2.yaml"
 "$VIDEO" --config "$TMP/v4l2.yaml" > "$TMP/v4l2.log" 2>&1 &
 v4l2_pid=$!
-# The shipped config's cpu_policy idle: every thread of the service, started after it was set.
-check "tritonz-video runs every thread under SCHED_IDLE (cpu_policy: idle)" bash -c "
-    for _ in \$(seq 50); do [ \$(ls /proc/$v4l2_pid/task | wc -l) -gt 3 ] && break; sleep 0.1; done
-    for t in /proc/$v4l2_pid/task/*; do chrt -p \${t##*/} | grep -q SCHED_IDLE || exit 1; done"
 sleep 3.5
 check "missing camera: said once, still running, retrying" \
     bash -c "kill -0 $v4l2_pid && test \$(grep -c '/dev/video-not-plugged does not exist' '$TMP/v4l2.log') -eq 1"
@@ -38,9 +46,7 @@ pids+=($!)
 "$PROP" > "$TMP/prop.log" 2>&1 &
 pids+=($!)
 # Adaptation at 60 %: a loaded CI machine makes real receivers' frames late, and this test must
-# step the level itself (below) from a known start. cpu_policy normal (at the shipped nice 10):
-# under SCHED_IDLE the service gets no CPU while both cores are busy, by design, and beside two
-# CPU hogs its first frame came 15 s after start (flake-hunt); what follows checks what it sends.
+# step the level itself (below) from a known start. cpu_policy normal: see the SCHED_IDLE check.
 sed 's|^  step_down_pct: .*|  step_down_pct: 60|; s|^cpu_policy: .*|cpu_policy: normal|' \
     "$(dirname "$0")/../../deploy/config/video.yaml" > "$TMP/video.yaml"
 "$VIDEO" --config "$TMP/video.yaml" > "$TMP/video.log" 2>&1 &
@@ -77,12 +83,14 @@ sed 's|^jpeg_quality: .*|jpeg_quality: 95|; s|^budget_bytes_per_s: .*|budget_byt
     "$(dirname "$0")/../../deploy/config/video.yaml" > "$TMP/thin.yaml"
 TRITONZ_VEHICLE=thin$$ "$VIDEO" --config "$TMP/thin.yaml" > "$TMP/thin-video.log" 2>&1 &
 thin_pid=$!
-TRITONZ_VEHICLE=thin$$ "$CLI" video save --snapshots "$TMP/thin" --every-frame --seconds 4 --timeout 4 > "$TMP/thin.out" 2>&1
+# 8 s, a new receiver's discovery included (seconds beside a loaded neighbour; 4 s once saw only 2
+# frames); at most the budget's worth over them, one second of slack.
+TRITONZ_VEHICLE=thin$$ "$CLI" video save --snapshots "$TMP/thin" --every-frame --seconds 8 --timeout 8 > "$TMP/thin.out" 2>&1
 kill $thin_pid; wait $thin_pid 2>/dev/null
 cat "$TMP/thin.out"
 thin_n=$(ls "$TMP/thin" 2>/dev/null | wc -l); thin_bytes=$(cat "$TMP/thin"/* 2>/dev/null | wc -c)
-check "video over a thin budget: whole frames still arrive ($thin_n, >= 3), at most the budget's worth ($thin_bytes bytes in 4 s, <= 750000)" \
-    bash -c "test $thin_n -ge 3 && test $thin_bytes -le $((150000 * 5))"
+check "video over a thin budget: whole frames still arrive ($thin_n, >= 3), at most the budget's worth ($thin_bytes bytes in 8 s, <= 1350000)" \
+    bash -c "test $thin_n -ge 3 && test $thin_bytes -le $((150000 * 9))"
 
 # Snapshots on a key: two presses of s (from a pipe), then q.
 (sleep 2; printf s; sleep 0.5; printf ' '; sleep 0.5; printf q) | "$CLI" video save --snapshots "$TMP/snaps" > "$TMP/snaps.out" 2>&1
