@@ -101,6 +101,11 @@ add_test(NAME unit_bash_completion COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/syst
   $<TARGET_FILE:tritonz> ${CMAKE_SOURCE_DIR}/deploy/bash-completion/tritonz)
 set_tests_properties(unit_bash_completion PROPERTIES LABELS unit TIMEOUT 60)
 
+# Issue 23, items 10-12: usage errors and the commonest failures' sentences.
+add_test(NAME unit_cli_usage COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/cli_usage_test.sh
+  ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/deploy)
+set_tests_properties(unit_cli_usage PROPERTIES LABELS unit ENVIRONMENT "TRITONZ_DOMAIN=49" TIMEOUT 60)
+
 add_test(NAME system_firewall COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/firewall_test.sh
   ${CMAKE_SOURCE_DIR}/deploy/firewall/tritonz.nft)
 set_tests_properties(system_firewall PROPERTIES LABELS system TIMEOUT 60)

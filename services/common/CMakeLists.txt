@@ -11,7 +11,7 @@ target_link_libraries(tritonz_common
 # tritonz_runtime: the DDS side every process links (participant, typed writers/readers, health).
 add_library(tritonz_runtime STATIC src/participant.cpp src/health.cpp src/topic_registry.cpp src/discovery.cpp
   src/service_main.cpp src/pilot_client.cpp src/rtps_guard_transport.cpp src/systemd_notifier.cpp
-  src/shipped_files.cpp src/security.cpp)
+  src/shipped_files.cpp src/security.cpp src/cli_options.cpp)
 target_include_directories(tritonz_runtime PUBLIC include)
 target_compile_definitions(tritonz_runtime PRIVATE TRITONZ_DEPLOY_DIR="${TRITONZ_DEPLOY_DIR}")
 # tinyxml2 is the XML parser Fast DDS itself uses (libfastrtps-dev depends on it); we ask it why a

@@ -89,7 +89,7 @@ lcd_t=$(echo "$lcd" | sed -E 's/^lcd \|T(-?[0-9.]+)C H([0-9]+)% B.*/\1/')
 lcd_h=$(echo "$lcd" | sed -E 's/^lcd \|T(-?[0-9.]+)C H([0-9]+)% B.*/\2/')
 check "LCD line 1 shows sensing's hull air ${temp} C and ${hum} % (${lcd})" \
     awk -v t="$temp" -v h="$hum" -v lt="$lcd_t" -v lh="$lcd_h" 'BEGIN { exit !(lt - t < 0.2 && t - lt < 0.2 && lh - h <= 1 && h - lh <= 1) }'
-check "LCD line 2: armed, the handheld in control, link quality" bash -c "echo '$lcd' | grep -qE '\|ARMED   HND L *[0-9]+\| armed=1 in_control=1'"
+check "LCD line 2: armed, the handheld in control, link quality" bash -c "echo '$lcd' | grep -qE '\|ARMED   HND L *[0-9]+\| armed=1 handheld_in_control=1'"
 check "tritonz status shows the handheld link" eventually 6 bash -c "'$CLI' status --once | grep -qE '^handheld +connected  loss [0-9]+ %  rssi -55 dBm'"
 
 # Silence (2 s; the disarm timeout is 3 s). Judged from what was recorded on the wire: the

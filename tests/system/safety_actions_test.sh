@@ -99,6 +99,17 @@ check "critical battery: surfacing (${t:-not within 8 s})" test -n "$t"
 v=$(vertical_effort)
 check "  up-thrust (mean effort $v)" awk -v v="$v" 'BEGIN { exit !(v < -0.3) }'
 
+# Closed with nothing in the jaws: the answer is at the end stop, as the next state says (issue
+# 23, item 12: close once answered "position 0.0225, at_end_stop false", stop then "0.00, at an end stop").
+"$CLI" gripper close --json --timeout 8 > "$TMP/closed.json"; rc=$?
+"$CLI" gripper stop --json --timeout 3 > "$TMP/stopped.json"
+closed=$(json_field position < "$TMP/closed.json") stopped=$(json_field position < "$TMP/stopped.json")
+check "gripper close --json answers at the end stop (position $closed), as stop says next ($stopped)" \
+    bash -c "test $rc -eq 0 && grep -q '\"at_end_stop\":true' '$TMP/closed.json' && grep -q '\"at_end_stop\":true' '$TMP/stopped.json' &&
+        awk -v a='$closed' -v b='$stopped' 'BEGIN { d = a - b; exit !(d < 0.01 && d > -0.01) }'" ||
+    cat "$TMP/closed.json" "$TMP/stopped.json"
+check "  and opens again" "$CLI" gripper open --timeout 8
+
 # Gripper on an object: it stalls short of closed, and holds after the commands stop.
 sim '{gripper_object: 0.4}'
 "$CLI" gripper close --timeout 8 > "$TMP/grip.txt"; rc=$?

@@ -104,7 +104,7 @@ check "out-of-range value is refused" bash -c "test $rc -eq 1 && grep -q 'surge:
 check "no writer within timeout" bash -c "test $rc -eq 1 && grep -q \"no writer of 'gateway/link' seen within 1 s\" '$TMP/e3'"
 
 "$CLI" topic pub pilot/command '{surge: 0.5}' --count 5 2> "$TMP/e4"; rc=$?
-check "--count without --rate is a usage error" bash -c "test $rc -eq 1 && grep -q -- '--count and --duration go with --rate' '$TMP/e4'"
+check "--count without --rate is a usage error" bash -c "test $rc -eq 2 && grep -q -- '--count and --duration go with --rate' '$TMP/e4'"
 "$CLI" topic pub pilot/command '{}' --rate nan 2> /dev/null; rc=$?
 check "--rate nan is refused as usage, exit 2" test "$rc" -eq 2
 "$CLI" topic pub pilot/command '{surge: 0.1, surge: 0.9}' 2> "$TMP/e5"; rc=$?

@@ -4,6 +4,7 @@
 #include "../test_support.hpp"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include "tritonz/common/config.hpp"
@@ -80,6 +81,25 @@ TEST(Config, BrokenYamlGivesLine) {
 TEST(Config, MissingFile) {
     EXPECT_EQ(error_of([] { ConfigSection::load_file("/nonexistent/x.yaml"); }),
               "/nonexistent/x.yaml: cannot open config file");
+}
+
+TEST(Config, NamedFileThatIsNotThereNamesItsKeyAndWhereItWasLooked) {
+    const std::string dir = ::testing::TempDir() + "tritonz_config_moved";
+    std::filesystem::create_directories(dir);
+    const std::string config = dir + "/propulsion.yaml";
+    std::ofstream(config) << "backend: sim\n";
+    const auto root = ConfigSection::load_file(config);
+    EXPECT_EQ(error_of([&] { root.file_path("frame_file", "frame.yaml"); }),
+              config + ":1: frame_file: cannot open '" + dir +
+                  "/frame.yaml' (not set: the default frame.yaml is taken from this config file's folder)");
+    std::ofstream(config) << "frame_file: ../frames/mine.yaml\n";
+    const auto set = ConfigSection::load_file(config);
+    EXPECT_THAT(error_of([&] { set.file_path("frame_file", "frame.yaml"); }),
+                HasSubstr(":1: frame_file: cannot open '" + dir +
+                          "/../frames/mine.yaml' (a relative path is taken from this config file's folder)"));
+    EXPECT_EQ(set.file_path("frame_file", "frame.yaml", ConfigSection::Missing::Allowed), dir + "/../frames/mine.yaml");
+    std::ofstream(dir + "/frame.yaml") << "thrusters: []\n";
+    EXPECT_EQ(root.file_path("frame_file", "frame.yaml"), dir + "/frame.yaml");
 }
 
 TEST(Config, ListItemsTrackUnknownKeys) {

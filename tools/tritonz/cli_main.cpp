@@ -49,7 +49,7 @@ int run_cli(int argc, char** argv, const std::function<void(CLI::App&, Context&)
             level = level->get_subcommands().front();
         }
         if (level->get_subcommands({}).empty()) {
-            return usage_exit(app, e);
+            return usage_exit(app, e, "tritonz");
         }
         std::string verbs;
         for (const auto* sub : level->get_subcommands({})) {
@@ -60,7 +60,7 @@ int run_cli(int argc, char** argv, const std::function<void(CLI::App&, Context&)
                   << "; the verbs here are: " << verbs << "\n";
         return kExitUsage;
     } catch (const CLI::ParseError& e) {
-        return usage_exit(app, e);
+        return usage_exit(app, e, "tritonz");
     } catch (const ValueError& e) {
         return fail(ctx, e.what());
     } catch (const std::exception& e) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "tritonz/common/shutdown.hpp"
+#include "tritonz/runtime/cli_options.hpp"
 #include "tritonz/runtime/participant.hpp"
 #include "tritonz/runtime/topic_registry.hpp"
 
@@ -26,6 +27,14 @@ inline int fail(Context& ctx, const std::string& message) {
     std::cerr << "tritonz: " << message << "\n";
     ctx.exit_code = 1;
     return 1;
+}
+
+// A usage error found after parsing (options that go together): one line, exit status 2, as
+// CLI11's own usage errors.
+inline int usage_fail(Context& ctx, const std::string& message) {
+    std::cerr << "tritonz: " << message << "\n";
+    ctx.exit_code = kExitUsage;
+    return kExitUsage;
 }
 
 // The contract topic called `name`, or nullptr after telling the user which names exist.

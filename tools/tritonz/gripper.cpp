@@ -43,13 +43,21 @@ int run_gripper(Context& ctx, const GripperOptions& o) {
     const auto start = std::chrono::steady_clock::now();
     const auto deadline = start + from_seconds(o.timeout_s);
     // Arrived: the gripper took this command (its target is ours) and stands still there, or
-    // stalled on the way closed.
+    // stalled on the way closed. Open and close arrive at the end stop as manipulation judges it
+    // (its end_tolerance), so the state printed says "at an end stop" as the next one will: the
+    // jaws measured 0.0225 with the ramp already at 0 are still settling.
     const auto arrived = [&](const msg::GripperState& s) {
         if (action == msg::GRIPPER_ACTION_STOP) {
             return !s.moving();
         }
         const bool ours = std::abs(s.target() - wanted) < 0.01f;
-        return ours && !s.moving() && (std::abs(s.position() - wanted) < 0.03f || s.stalled());
+        if (!ours || s.moving()) {
+            return false;
+        }
+        if (s.stalled()) {
+            return true;
+        }
+        return action == msg::GRIPPER_ACTION_POSITION ? std::abs(s.position() - wanted) < 0.03f : s.at_end_stop();
     };
     std::optional<msg::GripperState> last;
     int sent = 0;
@@ -78,10 +86,10 @@ void add_gripper(CLI::App& app, Context& ctx) {
     auto* cmd = app.add_subcommand("gripper", "open, close, stop or set the gripper (held until it arrives)");
     cmd->add_option("action", o->action, "open | close | stop | set")
         ->required()
-        ->check(CLI::IsMember({"open", "close", "stop", "set"}));
-    cmd->add_option("position", o->position, "with set: 0 closed .. 1 open")->check(CLI::Range(0.0, 1.0));
-    cmd->add_option("--speed", o->speed, "fraction of the configured speed limit (0: the limit)")->check(CLI::Range(0.0, 1.0));
-    cmd->add_option("--timeout", o->timeout_s, "give up after this many seconds")->capture_default_str()->check(CLI::Range(0.5, 60.0));
+        ->check(checks::one_of({"open", "close", "stop", "set"}));
+    cmd->add_option("position", o->position, "with set: 0 closed .. 1 open")->check(checks::in_range(0.0, 1.0));
+    cmd->add_option("--speed", o->speed, "fraction of the configured speed limit (0: the limit)")->check(checks::in_range(0.0, 1.0));
+    cmd->add_option("--timeout", o->timeout_s, "give up after this many seconds")->capture_default_str()->check(checks::in_range(0.5, 60.0));
     cmd->add_flag("--json", o->json, "print the final manipulation/state as JSON");
     cmd->callback([&ctx, o, cmd] {
         if (o->action == "set" && cmd->count("position") == 0) {

@@ -259,7 +259,7 @@ int run_handheld(Context& ctx, const HandheldOptions& o) {
             vehicle_gone_shown = false;
             if (text != shown) {
                 shown = text;
-                std::cout << "lcd " << text << fmt::format(" armed={} in_control={} failsafe={}", lcd->flags & 1,
+                std::cout << "lcd " << text << fmt::format(" armed={} handheld_in_control={} failsafe={}", lcd->flags & 1,
                                                            lcd->flags >> 1 & 1, lcd->flags >> 2 & 1)
                           << std::endl;
             }
@@ -268,7 +268,7 @@ int run_handheld(Context& ctx, const HandheldOptions& o) {
         if (!vehicle_gone_shown && clock.now() - last_lcd > std::chrono::seconds(2)) {
             vehicle_gone_shown = true;
             shown.clear();
-            std::cout << "lcd |NO VEHICLE      |not answering   | armed=0 in_control=0 failsafe=0" << std::endl;
+            std::cout << "lcd |NO VEHICLE      |not answering   | armed=0 handheld_in_control=0 failsafe=0" << std::endl;
         }
     }
     if (reader_done) {
@@ -287,8 +287,8 @@ void add_handheld(CLI::App& app, Context& ctx) {
         ->required();
     cmd->add_option("--script", o->script, "commands from this file, or - for standard input (default: keys)");
     cmd->add_option("--config", o->config, "the gateway config whose button map names the buttons")->check(CLI::ExistingFile);
-    cmd->add_option("--rate", o->rate_hz, "button frames per second")->check(CLI::Range(1.0, 200.0));
-    cmd->add_option("--rssi", o->rssi_dbm, "the RSSI reported with each packet, dBm")->check(CLI::Range(-127, 0));
+    cmd->add_option("--rate", o->rate_hz, "button frames per second")->check(checks::in_range(1.0, 200.0));
+    cmd->add_option("--rssi", o->rssi_dbm, "the RSSI reported with each packet, dBm")->check(checks::in_range(-127, 0));
     cmd->callback([&ctx, o] { ctx.exit_code = run_handheld(ctx, *o); });
 }
 

@@ -27,14 +27,14 @@ void add_keys(CLI::App& app, Context& ctx) {
     auto* cmd = app.add_subcommand("keys", "make DDS Security keys: a CA, an identity per node, signed permissions");
     cmd->add_option("--out", r->out_dir, "directory to write (its CA is reused when there)")->required();
     cmd->add_option("--node", r->nodes, "nodes to issue (default: vehicle topside gateway web)")
-        ->check(CLI::IsMember({"vehicle", "topside", "gateway", "web"}));
-    cmd->add_option("--days", r->days, "validity in days")->check(CLI::Range(1, 36500))->capture_default_str();
+        ->check(checks::one_of({"vehicle", "topside", "gateway", "web"}));
+    cmd->add_option("--days", r->days, "validity in days")->check(checks::in_range(1, 36500))->capture_default_str();
     cmd->add_option("--not-before", *not_before, "valid from (UTC, YYYY-MM-DD[THH:MM:SS]; default: an hour ago)");
     cmd->callback([&ctx, r, not_before] {
         if (!not_before->empty()) {
             const auto t = parse_utc(*not_before);
             if (!t) {
-                fail(ctx, "--not-before '" + *not_before + "' is not YYYY-MM-DD or YYYY-MM-DDTHH:MM:SS");
+                usage_fail(ctx, "--not-before '" + *not_before + "' is not YYYY-MM-DD or YYYY-MM-DDTHH:MM:SS");
                 return;
             }
             r->not_before = *t;

@@ -194,10 +194,10 @@ void add_mcu_emulator(CLI::App& app, Context& ctx) {
     auto* cmd = app.add_subcommand("mcu-emulator", "play the I/O board (ESCs, relays, servo, sensors) on a pseudo-terminal");
     cmd->add_option("--device", o->device, "the path to create, a link to the pty (the mcu backends' device)")->required();
     cmd->add_option("--record", o->record, "write every change of the board's outputs here (CSV, CLOCK_MONOTONIC ns)");
-    cmd->add_option("--temperature", o->temperature_c, "DHT11 reading, degC")->check(CLI::Range(-40.0, 80.0));
-    cmd->add_option("--humidity", o->humidity_pct, "DHT11 reading, % RH")->check(CLI::Range(0.0, 100.0));
-    cmd->add_option("--battery", o->battery_v, "battery volts")->check(CLI::Range(0.0, 60.0));
-    cmd->add_option("--current", o->current_a, "battery amps, + discharging")->check(CLI::Range(-30.0, 30.0));
+    cmd->add_option("--temperature", o->temperature_c, "DHT11 reading, degC")->check(checks::in_range(-40.0, 80.0));
+    cmd->add_option("--humidity", o->humidity_pct, "DHT11 reading, % RH")->check(checks::in_range(0.0, 100.0));
+    cmd->add_option("--battery", o->battery_v, "battery volts")->check(checks::in_range(0.0, 60.0));
+    cmd->add_option("--current", o->current_a, "battery amps, + discharging")->check(checks::in_range(-30.0, 30.0));
     cmd->add_flag("--leak", o->leak, "the leak probe starts wet");
     cmd->add_flag("--one-way", o->one_way, "one-way ESCs with polarity relays: neutral is 1000 us (propulsion's mcu.relays)");
     cmd->footer("Standard input takes 'set temperature|humidity|battery|current|leak|dht VALUE' and 'quit'.");

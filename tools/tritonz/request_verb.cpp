@@ -28,7 +28,7 @@ CLI::App* add_request_verb(CLI::App& app, Context& ctx, const std::string& name,
     auto timeout_s = std::make_shared<double>(3.0);
     auto* cmd = app.add_subcommand(name, description);
     cmd->add_option("--timeout", *timeout_s, "seconds to wait for propulsion's answer")
-        ->check(CLI::Range(0.1, 600.0))
+        ->check(checks::in_range(0.1, 600.0))
         ->capture_default_str();
     cmd->callback([&ctx, timeout_s, name, request] {
         PilotRequest req = request();
@@ -45,7 +45,7 @@ CLI::App* add_request_verb(CLI::App& app, Context& ctx, const std::string& name,
             },
             settled, kNextParticipantAfter, ctx.dds.keys_dir.empty() ? kParticipants : 1);
         if (!r.ok()) {
-            fail(ctx, name + " " + r.message);
+            fail(ctx, name + ": " + r.message);
             return;
         }
         std::cout << r.message << "\n";

@@ -176,7 +176,7 @@ void add_status(CLI::App& app, Context& ctx) {
     cmd->add_flag("--json", *json, "with --once: one JSON document (propulsion, thrusters, health, ages)");
     cmd->callback([&ctx, once, json] {
         if (*json && !*once) {
-            fail(ctx, "status --json goes with --once");
+            usage_fail(ctx, "status --json goes with --once");
             return;
         }
         Participant p(ctx.dds);

@@ -72,14 +72,14 @@ int run_echo(Context& ctx, const EchoOptions& o) {
 void add_topic_echo(CLI::App& topic, Context& ctx) {
     auto o = std::make_shared<EchoOptions>();
     auto* cmd = topic.add_subcommand("echo", "print samples of a topic as they arrive");
-    cmd->add_option("topic", o->topic, "topic name, e.g. sim/ground_truth")->required();
+    cmd->add_option("topic", o->topic, "topic name, e.g. sim/ground_truth")->required()->check(checks::not_an_option());
     cmd->add_flag("--json", o->json, "one JSON object per line");
     cmd->add_flag("--once", o->once, "exit after the first sample");
-    cmd->add_option("--count", o->count, "exit after this many samples")->check(CLI::PositiveNumber);
+    cmd->add_option("--count", o->count, "exit after this many samples")->check(checks::at_least(1L));
     cmd->add_option("--timeout", o->timeout_s, "fail when no sample arrives within this many seconds")
-        ->check(CLI::PositiveNumber);
+        ->check(checks::positive());
     cmd->add_option("--max-rate", o->max_rate_hz, "print at most this many samples per second")
-        ->check(CLI::PositiveNumber);
+        ->check(checks::positive());
     cmd->callback([&ctx, o] { ctx.exit_code = run_echo(ctx, *o); });
 }
 

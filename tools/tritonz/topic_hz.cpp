@@ -85,11 +85,11 @@ int run_hz(Context& ctx, const HzOptions& o) {
 void add_topic_hz(CLI::App& topic, Context& ctx) {
     auto o = std::make_shared<HzOptions>();
     auto* cmd = topic.add_subcommand("hz", "measure the rate of a topic");
-    cmd->add_option("topic", o->topic, "topic name")->required();
-    cmd->add_option("--window", o->window, "samples the rate is computed over")->check(CLI::Range(2, 100000))->capture_default_str();
-    cmd->add_option("--duration", o->duration_s, "stop after this many seconds")->check(CLI::PositiveNumber);
+    cmd->add_option("topic", o->topic, "topic name")->required()->check(checks::not_an_option());
+    cmd->add_option("--window", o->window, "samples the rate is computed over")->check(checks::in_range(2, 100000))->capture_default_str();
+    cmd->add_option("--duration", o->duration_s, "stop after this many seconds")->check(checks::positive());
     cmd->add_option("--timeout", o->timeout_s, "fail when no rate can be measured within this many seconds")
-        ->check(CLI::PositiveNumber);
+        ->check(checks::positive());
     cmd->callback([&ctx, o] { ctx.exit_code = run_hz(ctx, *o); });
 }
 

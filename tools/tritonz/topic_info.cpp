@@ -41,8 +41,8 @@ void add_topic_info(CLI::App& topic, Context& ctx) {
     auto* cmd = topic.add_subcommand("info", "one topic: type, QoS class, and its writers and readers with QoS and partitions");
     auto name = std::make_shared<std::string>();
     auto wait_s = std::make_shared<double>(2.0);
-    cmd->add_option("topic", *name, "topic name, e.g. propulsion/status")->required();
-    cmd->add_option("--wait", *wait_s, "seconds to listen for discovery")->check(CLI::Range(0.1, 60.0))->capture_default_str();
+    cmd->add_option("topic", *name, "topic name, e.g. propulsion/status")->required()->check(checks::not_an_option());
+    cmd->add_option("--wait", *wait_s, "seconds to listen for discovery")->check(checks::in_range(0.1, 60.0))->capture_default_str();
     cmd->callback([&ctx, name, wait_s] { ctx.exit_code = run_info(ctx, *name, *wait_s); });
 }
 

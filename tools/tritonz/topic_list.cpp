@@ -35,7 +35,7 @@ void add_topic_list(CLI::App& topic, Context& ctx) {
     auto wait_s = std::make_shared<double>(2.0);
     auto verbose = std::make_shared<bool>(false);
     auto vehicle_only = std::make_shared<bool>(false);
-    cmd->add_option("--wait", *wait_s, "seconds to listen for discovery")->check(CLI::Range(0.1, 60.0))->capture_default_str();
+    cmd->add_option("--wait", *wait_s, "seconds to listen for discovery")->check(checks::in_range(0.1, 60.0))->capture_default_str();
     cmd->add_flag("--verbose", *verbose, "show the type of every endpoint");
     cmd->add_flag("--vehicle-only", *vehicle_only, "only endpoints of this vehicle (--vehicle / TRITONZ_VEHICLE)");
     cmd->callback([&ctx, wait_s, verbose, vehicle_only] { ctx.exit_code = run_list(ctx, *wait_s, *verbose, *vehicle_only); });

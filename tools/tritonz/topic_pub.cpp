@@ -53,7 +53,7 @@ int run_pub(Context& ctx, const PubOptions& o) {
     }
     // Values and options are checked before DDS starts, so a typo costs no discovery time.
     if (o.rate_hz <= 0 && (o.count > 0 || o.duration_s > 0)) {
-        return fail(ctx, "--count and --duration go with --rate: without it one sample is sent");
+        return usage_fail(ctx, "--count and --duration go with --rate: without it one sample is sent");
     }
     topic->render_values(o.values, !o.unchecked);
     if (topic->name() == topics::pilot_command.name && !o.quiet) {
@@ -123,17 +123,17 @@ int run_pub(Context& ctx, const PubOptions& o) {
 void add_topic_pub(CLI::App& topic, Context& ctx) {
     auto o = std::make_shared<PubOptions>();
     auto* cmd = topic.add_subcommand("pub", "publish a sample built from YAML values, e.g. '{surge: 0.5}'");
-    cmd->add_option("topic", o->topic, "topic name")->required();
+    cmd->add_option("topic", o->topic, "topic name")->required()->check(checks::not_an_option());
     cmd->add_option("values", o->values, "fields to set, as YAML: '{surge: 0.5, source: TOPSIDE}'; unset fields are 0");
     cmd->add_option("--rate", o->rate_hz, "publish repeatedly at this rate (Hz) until Ctrl-C, --count or --duration")
         ->check(CLI::Validator([](std::string& v) { return finite_number(v); }, "FINITE"))
-        ->check(CLI::Range(0.01, 10000.0));
-    cmd->add_option("--count", o->count, "with --rate: stop after this many samples")->check(CLI::PositiveNumber);
-    cmd->add_option("--duration", o->duration_s, "with --rate: stop after this many seconds")->check(CLI::PositiveNumber);
+        ->check(checks::in_range(0.01, 10000.0));
+    cmd->add_option("--count", o->count, "with --rate: stop after this many samples")->check(checks::at_least(1L));
+    cmd->add_option("--duration", o->duration_s, "with --rate: stop after this many seconds")->check(checks::positive());
     cmd->add_option("--wait", o->wait_s, "seconds to wait for a reader before the first sample")
-        ->check(CLI::Range(0.0, 60.0))->capture_default_str();
+        ->check(checks::in_range(0.0, 60.0))->capture_default_str();
     cmd->add_option("--strength", o->strength, "ownership strength of this writer (command topics)")
-        ->check(CLI::Range(0L, 2147483647L));
+        ->check(checks::in_range(0L, 2147483647L));
     cmd->add_flag("--unchecked", o->unchecked, "send out-of-range values as given (fault injection)");
     cmd->add_flag("--as-vehicle", o->as_vehicle,
                   "allow a topic only vehicle services write (thrusters, status, telemetry): tests and fault injection");

@@ -10,7 +10,7 @@ void add_topic_type(CLI::App& topic, Context& ctx) {
     auto* cmd = topic.add_subcommand("type", "the IDL type of a topic (offline)");
     auto name = std::make_shared<std::string>();
     auto sample = std::make_shared<bool>(false);
-    cmd->add_option("topic", *name, "topic name, e.g. pilot/command")->required();
+    cmd->add_option("topic", *name, "topic name, e.g. pilot/command")->required()->check(checks::not_an_option());
     cmd->add_flag("--sample", *sample, "also print every field with its default value (what `topic pub` leaves out is this)");
     cmd->callback([&ctx, name, sample] {
         const AnyTopic* t = topic_or_explain(ctx, *name);

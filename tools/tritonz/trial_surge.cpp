@@ -189,11 +189,11 @@ void add_trial(CLI::App& app, Context& ctx) {
     auto o = std::make_shared<TrialOptions>();
     auto* surge = trial->add_subcommand("surge", "full surge over 400 cm: the paper's Table II, with CSV and PNG");
     surge->add_flag("--waves", o->waves, "the wave scenario (trial 4)");
-    surge->add_option("--distance", o->distance_m, "metres to cover")->check(CLI::Range(0.1, 100.0))->capture_default_str();
-    surge->add_option("--timeout", o->timeout_s, "give up after this many seconds")->check(CLI::Range(1.0, 3600.0))->capture_default_str();
+    surge->add_option("--distance", o->distance_m, "metres to cover")->check(checks::in_range(0.1, 100.0))->capture_default_str();
+    surge->add_option("--timeout", o->timeout_s, "give up after this many seconds")->check(checks::in_range(1.0, 3600.0))->capture_default_str();
     surge->add_option("--out", o->out_dir, "folder for the CSV and PNG")->capture_default_str();
     surge->add_option("--number", o->number, "trial number, for the table and file names (default: 1, or 4 with --waves, as in the paper)")
-        ->check(CLI::Range(1, 999));
+        ->check(checks::in_range(1, 999));
     surge->callback([&ctx, o] { ctx.exit_code = run_trial(ctx, *o); });
 }
 

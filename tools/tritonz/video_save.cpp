@@ -34,16 +34,16 @@ void add_video_save(CLI::App& video_cmd, Context& ctx) {
     cmd->add_option("output", o->output, "video file to write (.avi, MJPEG)");
     cmd->add_option("--snapshots", o->snapshots, "a JPEG DIR/frame-<seq>-<capture ns>.jpg per press of s or space (q quits)");
     cmd->add_flag("--every-frame", o->every_frame, "with --snapshots: every frame, no keys");
-    cmd->add_option("--frames", o->frames, "stop after this many frames (0: until Ctrl-C or --seconds)")->check(CLI::NonNegativeNumber);
-    cmd->add_option("--seconds", o->seconds, "stop after this long (0: no limit)")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--frames", o->frames, "stop after this many frames (0: until Ctrl-C or --seconds)")->check(checks::at_least(0));
+    cmd->add_option("--seconds", o->seconds, "stop after this long (0: no limit)")->check(checks::non_negative());
     cmd->add_option("--timeout", o->timeout, "give up when no frame comes for this long")->capture_default_str();
     cmd->callback([&ctx, o] {
         if (o->output.empty() == o->snapshots.empty()) {
-            fail(ctx, "video save needs a video file or --snapshots DIR (one of the two)");
+            usage_fail(ctx, "video save needs a video file or --snapshots DIR (one of the two)");
             return;
         }
         if (o->every_frame && o->snapshots.empty()) {
-            fail(ctx, "--every-frame goes with --snapshots DIR");
+            usage_fail(ctx, "--every-frame goes with --snapshots DIR");
             return;
         }
         if (!o->snapshots.empty()) {

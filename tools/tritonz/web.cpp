@@ -58,7 +58,7 @@ void add_web(CLI::App& app, Context& ctx) {
     auto* cmd = app.add_subcommand("web", "the pilot's web page: video with detections, telemetry, controls");
     cmd->add_option("--bind", o->bind, "address to listen on (another than localhost lets the network drive)")
         ->capture_default_str();
-    cmd->add_option("--port", o->port, "TCP port")->check(CLI::Range(1, 65535))->capture_default_str();
+    cmd->add_option("--port", o->port, "TCP port")->check(checks::in_range(1, 65535))->capture_default_str();
     cmd->callback([&ctx, o] {
         if (ctx.dds.node.empty()) {
             ctx.dds.node = "web";  // its own identity under DDS Security

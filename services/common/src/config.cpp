@@ -189,12 +189,25 @@ std::vector<double> ConfigSection::numbers(const std::string& key, std::size_t c
     return out;
 }
 
-std::string ConfigSection::file_path(const std::string& key, const std::string& fallback) const {
+std::string ConfigSection::file_path(const std::string& key, const std::string& fallback, Missing missing) const {
     const std::filesystem::path file = text(key, fallback);
-    if (file.empty() || file.is_absolute()) {
-        return file.string();
+    if (file.empty()) {
+        return {};
     }
-    return (std::filesystem::path(shared_->origin).parent_path() / file).string();
+    const std::filesystem::path resolved =
+        file.is_absolute() ? file : std::filesystem::path(shared_->origin).parent_path() / file;
+    std::error_code ec;
+    if (missing == Missing::Error && !std::filesystem::is_regular_file(resolved, ec)) {
+        // A config copied alone to another folder lands here: say which key names the file,
+        // and where it was looked for.
+        const bool set_here = node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
+        fail(key, "cannot open '" + resolved.string() + "'" +
+                      (file.is_absolute() ? std::string{}
+                       : set_here         ? std::string(" (a relative path is taken from this config file's folder)")
+                                          : " (not set: the default " + file.string() +
+                                                " is taken from this config file's folder)"));
+    }
+    return resolved.string();
 }
 
 ConfigSection ConfigSection::section(const std::string& key) const {

@@ -172,7 +172,8 @@ RequestResult PilotClient::request(PilotRequest request, Duration timeout, const
         return {Outcome::Cancelled, "cancelled"};
     }
     if (!matched) {
-        return {Outcome::NoPropulsion, "no propulsion service answers on propulsion/arm (is tritonz-propulsion running?)"};
+        return {Outcome::NoPropulsion, "no propulsion service answers on propulsion/arm: tritonz-propulsion is not running or not "
+                                        "reachable, or the vehicle runs DDS Security and this side has no TRITONZ_KEYS"};
     }
     const std::uint32_t id = request.id != 0 ? request.id : new_request_id();
     msg::ArmRequest req;

@@ -127,7 +127,7 @@ int run_service(int argc, char** argv, const ServiceInfo& info, const std::funct
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return usage_exit(app, e);
+        return usage_exit(app, e, program);
     }
     try {
         init_logging(program, log_level);

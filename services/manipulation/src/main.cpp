@@ -15,7 +15,7 @@ public:
     };
     static void add_options(CLI::App& app, Options& o) {
         app.add_option("--backend", o.backend, "override the config's servo backend")
-            ->check(CLI::IsMember({"sim", "pca9685", "sysfs-pwm", "mcu"}));
+            ->check(checks::one_of({"sim", "pca9685", "sysfs-pwm", "mcu"}));
     }
 
     ManipulationService(ServiceEnv& env, const Options& o)

@@ -16,7 +16,7 @@ public:
     };
     static void add_options(CLI::App& app, Options& o) {
         app.add_option("--backend", o.backend, "override the config's output backend")
-            ->check(CLI::IsMember({"sim", "pca9685", "sysfs-pwm", "mcu"}));
+            ->check(checks::one_of({"sim", "pca9685", "sysfs-pwm", "mcu"}));
         app.add_flag("--write-neutral", o.write_neutral,
                      "write neutral to every thruster channel and exit, without joining the data space "
                      "(systemd's ExecStopPost: after a kill -9 the device keeps the last pulse)");

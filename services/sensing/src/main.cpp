@@ -13,7 +13,7 @@ public:
         std::string backend;
     };
     static void add_options(CLI::App& app, Options& o) {
-        app.add_option("--backend", o.backend, "override the config's sensor backend")->check(CLI::IsMember({"sim", "linux", "mcu"}));
+        app.add_option("--backend", o.backend, "override the config's sensor backend")->check(checks::one_of({"sim", "linux", "mcu"}));
     }
 
     SensingService(ServiceEnv& env, const Options& o)

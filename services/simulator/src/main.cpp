@@ -16,7 +16,7 @@ public:
     static void add_options(CLI::App& app, Options& o) {
         app.add_option("--scenario", o.scenario, "scenario file replacing the config's (e.g. deploy/config/scenarios/waves.yaml)");
         app.add_option("--duration", o.duration_s, "stop after this many seconds (0: run until Ctrl-C)")
-            ->check(CLI::NonNegativeNumber);
+            ->check(checks::non_negative());
     }
 
     SimulatorService(ServiceEnv& env, const Options& o)

@@ -16,7 +16,7 @@ SourceConfig load_source_config(const ConfigSection& config) {
     c.backend = config.choice("backend", "sim", {"sim", "v4l2", "gstreamer", "file"});
     c.device = config.text("device", c.device);
     c.pipeline = config.text("pipeline", "");
-    c.file = config.file_path("file", "");
+    c.file = config.file_path("file", "", ConfigSection::Missing::Allowed);
     c.width = static_cast<int>(config.integer("width", 640, 64, 1920));
     c.height = static_cast<int>(config.integer("height", 480, 48, 1080));
     c.fps = config.number("fps", 30.0, 1.0, 60.0);

@@ -16,7 +16,7 @@ public:
     };
     static void add_options(CLI::App& app, Options& o) {
         app.add_option("--backend", o.backend, "override the config's capture backend")
-            ->check(CLI::IsMember({"sim", "v4l2", "gstreamer", "file"}));
+            ->check(checks::one_of({"sim", "v4l2", "gstreamer", "file"}));
     }
 
     VideoService(ServiceEnv& env, const Options& o) {

@@ -36,8 +36,11 @@ public:
                        const std::vector<std::string>& allowed) const;
     std::vector<double> numbers(const std::string& key, std::size_t count, double min, double max) const;
     // A file named in the config: relative paths are taken from the config file's folder, so a
-    // config and the files it names move together. Empty stays empty.
-    std::string file_path(const std::string& key, const std::string& fallback) const;
+    // config and the files it names move together. Empty stays empty. A file that is not there is
+    // a ConfigError naming the key and the path looked at, unless it may be missing at start (a
+    // video file is a device: its absence is the service's degraded state, not a config error).
+    enum class Missing { Error, Allowed };
+    std::string file_path(const std::string& key, const std::string& fallback, Missing missing = Missing::Error) const;
 
     // A missing section reads as empty, so every key in it takes its fallback.
     ConfigSection section(const std::string& key) const;
