@@ -1,7 +1,7 @@
 add_subdirectory(browser)
 
 # Teleop key handling: plain logic, unit-tested without a terminal.
-add_library(tritonz_cli_logic STATIC tritonz/teleop_keys.cpp tritonz/handheld_script.cpp tritonz/mcu_board.cpp tritonz/keys_maker.cpp)
+add_library(tritonz_cli_logic STATIC tritonz/teleop_keys.cpp tritonz/teleop_screen.cpp tritonz/handheld_script.cpp tritonz/mcu_board.cpp tritonz/keys_maker.cpp)
 target_include_directories(tritonz_cli_logic PUBLIC tritonz)
 find_package(OpenSSL REQUIRED)
 target_link_libraries(tritonz_cli_logic PUBLIC tritonz_common tritonz_gateway PRIVATE tritonz_runtime OpenSSL::Crypto tritonz_warnings)

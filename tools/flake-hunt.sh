@@ -2,21 +2,24 @@
 # Runs ctest tests again and again beside CPU hogs, as the check before a stop asks: a test that
 # fails one run in ten fails CI one run in ten. Prints passes and failures per test, and keeps
 # the output of every failed run.
-#   tools/flake-hunt.sh [--runs N] [--hogs N] [--build DIR] [TEST...]
+#   tools/flake-hunt.sh [--runs N] [--hogs N] [--build DIR] [--keep] [TEST...]
 #     TEST     ctest names (exact); default: every test labelled system
 #     --runs   runs per test (default 10); --hogs: busy loops beside it (default 2)
+#     --keep   keep the output of passed runs too (figures a test prints, e.g. frozen_peers' gaps)
 # Exit 0 when every run of every test passed.
 set -uo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 build=$ROOT/build
 runs=10
 hogs=2
+keep=0
 tests=()
 while [ $# -gt 0 ]; do
     case $1 in
         --runs) runs=${2:?--runs takes a number}; shift 2 ;;
         --hogs) hogs=${2:?--hogs takes a number}; shift 2 ;;
         --build) build=${2:?--build takes a directory}; shift 2 ;;
+        --keep) keep=1; shift ;;
         -*) echo "flake-hunt: unknown option $1" >&2; exit 2 ;;
         *) tests+=("$1"); shift ;;
     esac
@@ -40,14 +43,14 @@ for t in "${tests[@]}"; do
     for i in $(seq "$runs"); do
         t0=$SECONDS
         if ctest -R "^${t}\$" --output-on-failure > "$logs/$t.$i.log" 2>&1; then
-            pass=$((pass + 1)); rm -f "$logs/$t.$i.log"
+            pass=$((pass + 1)); [ "$keep" = 1 ] || rm -f "$logs/$t.$i.log"
         else
             fail=$((fail + 1)); failed=1
         fi
         [ $((SECONDS - t0)) -gt "$slowest" ] && slowest=$((SECONDS - t0))
     done
     line=$(printf '%-28s %2d/%d passed  slowest %4d s' "$t" "$pass" "$runs" "$slowest")
-    [ "$fail" -gt 0 ] && line+="  FAILED $fail: $(cd "$logs" && ls "$t".*.log | tr '\n' ' ')"
+    [ "$fail" -gt 0 ] && line+="  FAILED $fail: $(cd "$logs" && grep -L '^100% tests passed' "$t".*.log | tr '\n' ' ')"
     echo "$line"
     summary+=("$line")
 done

@@ -170,9 +170,19 @@ check "armed before the freeze" arm_when_ready
 "$CLI" status > "$TMP/frozen-screen.txt" &
 screen_pid=$!
 pids+=($screen_pid)
+# Teleop too (issue 23, item 1: it read "ARMED" 12 s after propulsion was gone). Started as an
+# argument vector: tmux runs a string with the login shell, which may be nologin.
+sock=loop$$
+cleanup_hooks+=("tmux -L $sock kill-server 2>/dev/null")
+tmux -f /dev/null -L "$sock" new-session -d -s teleop -x 200 -y 20 \
+    env TRITONZ_DOMAIN="$TRITONZ_DOMAIN" TRITONZ_VEHICLE="$TRITONZ_VEHICLE" "$CLI" teleop
+teleop_screen() { tmux -L "$sock" capture-pane -p -t teleop 2>&1 | grep -v '^$' | tail -1; }
+check "teleop shows the vehicle armed" eventually 10 bash -c "tmux -L '$sock' capture-pane -p -t teleop | grep -q '^ARMED '" ||
+    teleop_screen
 sleep 1.5
 kill -STOP "$prop_pid"
 sleep 2.5
+teleop_screen > "$TMP/frozen-teleop.txt"
 last_screen() { tail -c 4000 "$TMP/frozen-screen.txt" | awk '/TritonZ vehicle/ { buf = "" } { buf = buf $0 "\n" } END { printf "%s", buf }'; }
 last_screen > "$TMP/frozen.txt"
 "$CLI" status --once > "$TMP/frozen-once.txt" 2>&1; once_rc=$?
@@ -181,6 +191,9 @@ kill -INT "$screen_pid"; wait "$screen_pid" 2>/dev/null
 cat "$TMP/frozen.txt"
 check "the status screen says STALE beside the last ARMED it heard" grep -q "propulsion  STALE: last status .* s ago, not the present state" "$TMP/frozen.txt"
 check "  and beside the outputs" grep -q "thrusters   STALE" "$TMP/frozen.txt"
+check "teleop says propulsion is lost, not ARMED: $(cut -c1-60 "$TMP/frozen-teleop.txt")" \
+    bash -c "grep -qE '^PROPULSION LOST: no status for [0-9.]+ s' '$TMP/frozen-teleop.txt' && ! grep -q ARMED '$TMP/frozen-teleop.txt'"
+tmux -L "$sock" kill-server 2>/dev/null
 check "a new status --once shows no propulsion rather than an old ARMED, and exits 1" \
     bash -c "test $once_rc -eq 1 && grep -q 'no status (tritonz-propulsion not running?)' '$TMP/frozen-once.txt'"
 check "thawed, it answers again" bash -c "'$CLI' disarm"

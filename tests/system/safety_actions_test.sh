@@ -93,6 +93,8 @@ sim '{battery_pct: 22}'
 t=$(wait_for 8 reason_is FAILSAFE_LOW_BATTERY)
 check "low battery: gain limited (${t:-not within 8 s})" test -n "$t"
 check "  and the last event says so" event_says 'battery low \(2[0-9] %\): gain limited'
+g=$(status | json_field gain)
+check "  the status gives the gain applied, 0.5, not the pilot's 1 (got $g)" test "$g" = 0.5
 sim '{battery_pct: 8}'
 t=$(wait_for 8 reason_is FAILSAFE_CRITICAL_BATTERY)
 check "critical battery: surfacing (${t:-not within 8 s})" test -n "$t"

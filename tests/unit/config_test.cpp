@@ -4,6 +4,8 @@
 #include "../test_support.hpp"
 
 #include <cstdio>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -84,7 +86,8 @@ TEST(Config, MissingFile) {
 }
 
 TEST(Config, NamedFileThatIsNotThereNamesItsKeyAndWhereItWasLooked) {
-    const std::string dir = ::testing::TempDir() + "tritonz_config_moved";
+    const std::string dir = ::testing::TempDir() + "tritonz_config_moved." + std::to_string(::getpid());
+    std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     const std::string config = dir + "/propulsion.yaml";
     std::ofstream(config) << "backend: sim\n";
@@ -124,11 +127,12 @@ namespace {
 
 TEST(Config, FilePathsAreRelativeToTheConfigsFolder) {
     const auto c = ConfigSection::from_string("a: frame.yaml\nb: /etc/x.yaml\nc: sub/s.yaml\n", "/opt/rov/cfg/p.yaml");
-    EXPECT_EQ(c.file_path("a", ""), "/opt/rov/cfg/frame.yaml");
-    EXPECT_EQ(c.file_path("b", ""), "/etc/x.yaml");
-    EXPECT_EQ(c.file_path("c", ""), "/opt/rov/cfg/sub/s.yaml");
+    constexpr auto kAllowed = ConfigSection::Missing::Allowed;  // none of these exist here
+    EXPECT_EQ(c.file_path("a", "", kAllowed), "/opt/rov/cfg/frame.yaml");
+    EXPECT_EQ(c.file_path("b", "", kAllowed), "/etc/x.yaml");
+    EXPECT_EQ(c.file_path("c", "", kAllowed), "/opt/rov/cfg/sub/s.yaml");
     EXPECT_EQ(c.file_path("missing", ""), "");
-    EXPECT_EQ(c.file_path("missing", "d.yaml"), "/opt/rov/cfg/d.yaml");
+    EXPECT_EQ(c.file_path("missing", "d.yaml", kAllowed), "/opt/rov/cfg/d.yaml");
 }
 
 }  // namespace

@@ -121,6 +121,10 @@ TEST_F(SafetyTest, LowBatteryLimitsTheGain) {
     const Outputs o = run(m, c, t, 100ms, input(1.0));
     EXPECT_NEAR(horizontal(o), full * 0.5, 1e-6);
     EXPECT_EQ(c.status().failsafe_reason, FailsafeReason::LowBattery);
+    // The status says the gain applied, not the pilot's 1.0 (issue 23, item 8).
+    EXPECT_DOUBLE_EQ(c.status().gain, 0.5);
+    c.on_pilot_input(input(1.0), t);
+    EXPECT_DOUBLE_EQ(c.status().gain, 0.5);
 }
 
 TEST_F(SafetyTest, CriticalBatteryOutranksLow) {

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "teleop_keys.hpp"
+#include "teleop_screen.hpp"
 
 namespace tritonz::cli {
 namespace {
@@ -63,6 +64,45 @@ TEST(TeleopKeys, ActionKeys) {
     EXPECT_EQ(k.press(27, TimePoint{}), TeleopAction::Quit);
     EXPECT_EQ(k.press('W', TimePoint{}), TeleopAction::None);
     EXPECT_EQ(k.command(TimePoint{}).surge, 1.0);  // caps lock does not stop the pilot
+}
+
+}  // namespace
+}  // namespace tritonz::cli
+
+namespace tritonz::cli {
+namespace {
+
+using namespace std::chrono_literals;
+
+const PropulsionSeen kArmedTopside{true, false, "NONE", "TOPSIDE", 1.0};
+
+TEST(TeleopScreen, AStatusOlderThanTheStalenessLimitIsNeverShownAsLive) {
+    TeleopScreen s;
+    const TimePoint heard{10s};
+    EXPECT_EQ(s.propulsion_text(kArmedTopside, heard, 1.0, heard + 1400ms), "ARMED    in control: TOPSIDE  ");
+    const std::string lost = s.propulsion_text(kArmedTopside, heard, 1.0, heard + TeleopScreen::kStaleAfter);
+    EXPECT_EQ(lost, "PROPULSION LOST: no status for 1.5 s");
+    EXPECT_EQ(s.propulsion_text(kArmedTopside, heard, 1.0, heard + 12s), "PROPULSION LOST: no status for 12.0 s");
+    EXPECT_EQ(s.propulsion_text(std::nullopt, std::nullopt, 1.0, heard), "NO PROPULSION: no status heard");
+}
+
+TEST(TeleopScreen, FailsafeReasonAndTheGainAppliedWhenACapLimitsIt) {
+    TeleopScreen s;
+    const TimePoint t{1s};
+    PropulsionSeen limited = kArmedTopside;
+    limited.failsafe = true;
+    limited.failsafe_reason = "LOW_BATTERY";
+    limited.gain = 0.5;
+    EXPECT_EQ(s.propulsion_text(limited, t, 1.0, t), "ARMED    in control: TOPSIDE   FAILSAFE LOW_BATTERY gain applied 0.50");
+    EXPECT_EQ(s.propulsion_text(limited, t, 0.5, t), "ARMED    in control: TOPSIDE   FAILSAFE LOW_BATTERY");
+}
+
+TEST(TeleopScreen, AnAnswerFadesInsteadOfStandingBesideALaterState) {
+    TeleopScreen s;
+    EXPECT_EQ(s.answer_text(TimePoint{0s}), "");
+    s.answer("armed", TimePoint{5s});
+    EXPECT_EQ(s.answer_text(TimePoint{5s} + TeleopScreen::kAnswerShownFor - 1ms), "armed");
+    EXPECT_EQ(s.answer_text(TimePoint{5s} + TeleopScreen::kAnswerShownFor), "");
 }
 
 }  // namespace

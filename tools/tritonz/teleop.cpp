@@ -10,27 +10,39 @@
 #include "tritonz/runtime/pilot_client.hpp"
 #include "raw_terminal.hpp"
 #include "teleop_keys.hpp"
+#include "teleop_screen.hpp"
+#include "tritonz/runtime/message_fields.hpp"
 
 namespace tritonz::cli {
 
 namespace {
 
-// The arming thread's answer, shown by the screen loop.
+// The arming thread's answers, taken by the screen loop.
 class Note {
 public:
     void set(std::string text) {
         std::lock_guard lock(mutex_);
         text_ = std::move(text);
     }
-    std::string get() const {
+    std::optional<std::string> take() {
         std::lock_guard lock(mutex_);
-        return text_;
+        auto out = std::move(text_);
+        text_.reset();
+        return out;
     }
 
 private:
-    mutable std::mutex mutex_;
-    std::string text_;
+    std::mutex mutex_;
+    std::optional<std::string> text_;
 };
+
+std::optional<PropulsionSeen> seen_of(const std::optional<msg::PropulsionStatus>& s) {
+    if (!s) {
+        return std::nullopt;
+    }
+    return PropulsionSeen{s->armed(), s->failsafe_active(), msg::enum_short_name(s->failsafe_reason()),
+                          source_name(s->active_source()), s->gain()};
+}
 
 int run_teleop(Context& ctx, std::uint32_t strength) {
     Participant p(ctx.dds);
@@ -44,6 +56,7 @@ int run_teleop(Context& ctx, std::uint32_t strength) {
               << TeleopKeys::help() << "\n";
 
     Note note;
+    TeleopScreen screen;
     std::thread arming;
     const Duration period = std::chrono::milliseconds(50);
     TimePoint next = clock.now();
@@ -92,20 +105,21 @@ int run_teleop(Context& ctx, std::uint32_t strength) {
         }
         last_grip = grip;
 
-        std::string line;
-        if (const auto s = pilot.propulsion().status()) {
-            line = fmt::format("{}{} in control: {:<9}", s->armed() ? "ARMED   " : "disarmed",
-                               s->failsafe_active() ? " FAILSAFE" : "", source_name(s->active_source()));
-        } else {
-            line = "no propulsion status";
+        const TimePoint now = clock.now();
+        if (auto answer = note.take()) {
+            screen.answer(std::move(*answer), now);
         }
+        // The status's arrival by this loop's clock: the view keeps its age by the steady clock.
+        const auto age = pilot.propulsion().status_age();
+        std::string line = screen.propulsion_text(seen_of(pilot.propulsion().status()),
+                                                  age ? std::optional<TimePoint>(now - *age) : std::nullopt, c.gain, now);
         line += fmt::format(" | surge {:+.0f} sway {:+.0f} heave {:+.0f} yaw {:+.0f} gain {:.1f}", c.surge, c.sway, c.heave,
                             c.yaw, c.gain);
         if (grip != GripperKey::Released) {
             line += grip == GripperKey::Open ? " | gripper opening" : " | gripper closing";
         }
-        if (const auto n = note.get(); !n.empty()) {
-            line += " | " + n;
+        if (const auto answer = screen.answer_text(now); !answer.empty()) {
+            line += " | " + answer;
         }
         std::cout << "\r\033[K" << line << std::flush;
     }

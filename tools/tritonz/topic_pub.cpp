@@ -10,19 +10,6 @@ namespace tritonz::cli {
 
 namespace {
 
-// CLI11's Range lets NaN through (every comparison with NaN is false).
-std::string finite_number(const std::string& text) {
-    try {
-        std::size_t used = 0;
-        const double v = std::stod(text, &used);
-        if (used == text.size() && std::isfinite(v)) {
-            return "";
-        }
-    } catch (const std::exception&) {
-    }
-    return "'" + text + "' is not a finite number";
-}
-
 struct PubOptions {
     std::string topic;
     std::string values;
@@ -126,7 +113,6 @@ void add_topic_pub(CLI::App& topic, Context& ctx) {
     cmd->add_option("topic", o->topic, "topic name")->required()->check(checks::not_an_option());
     cmd->add_option("values", o->values, "fields to set, as YAML: '{surge: 0.5, source: TOPSIDE}'; unset fields are 0");
     cmd->add_option("--rate", o->rate_hz, "publish repeatedly at this rate (Hz) until Ctrl-C, --count or --duration")
-        ->check(CLI::Validator([](std::string& v) { return finite_number(v); }, "FINITE"))
         ->check(checks::in_range(0.01, 10000.0));
     cmd->add_option("--count", o->count, "with --rate: stop after this many samples")->check(checks::at_least(1L));
     cmd->add_option("--duration", o->duration_s, "with --rate: stop after this many seconds")->check(checks::positive());

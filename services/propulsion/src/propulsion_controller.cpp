@@ -68,8 +68,16 @@ bool PropulsionController::on_pilot_input(const PilotInput& in, TimePoint now) {
     last_input_ = in;
     last_input_time_ = now;
     status_.active_source = in.source;
-    status_.gain = in.gain;
+    status_.gain = applied_gain(in.gain);
     return true;
+}
+
+bool PropulsionController::limiting_gain() const {
+    return safety_.action == SafetyAction::LimitGain || (safety_.action == SafetyAction::Surface && surface_overridden_);
+}
+
+double PropulsionController::applied_gain(double requested) const {
+    return limiting_gain() ? std::min(requested, limit_gain_) : requested;
 }
 
 bool PropulsionController::pilot_centred() const {
@@ -221,8 +229,7 @@ Outputs PropulsionController::update(TimePoint now) {
         status_.active_source = Source::None;
     }
     const bool surfacing = status_.armed && safety_.action == SafetyAction::Surface && !surface_overridden_;
-    const bool limiting = safety_.action == SafetyAction::LimitGain ||
-                          (safety_.action == SafetyAction::Surface && surface_overridden_);
+    const bool limiting = limiting_gain();
     status_.failsafe_active = pilot_lost_ || output_fault_.has_value() || surfacing || limiting;
     status_.failsafe_reason = output_fault_ ? FailsafeReason::OutputFault
                               : pilot_lost_ ? FailsafeReason::PilotLoss
@@ -243,6 +250,9 @@ Outputs PropulsionController::update(TimePoint now) {
         needs_centre_ = false;
     }
 
+    if (last_input_) {
+        status_.gain = applied_gain(last_input_->gain);
+    }
     Eigen::VectorXd target = Eigen::VectorXd::Zero(efforts_.size());
     status_.saturated = false;
     status_.unachievable_requested = false;
@@ -250,8 +260,7 @@ Outputs PropulsionController::update(TimePoint now) {
         target = allocator_.allocate(Eigen::Vector4d(0, 0, -surface_heave_, 0)).efforts;
     } else if (status_.armed && !pilot_lost_ && !output_fault_ && last_input_ && !needs_centre_) {
         const auto& c = *last_input_;
-        const double gain = limiting ? std::min(c.gain, limit_gain_) : c.gain;
-        const Allocation a = allocator_.allocate(Eigen::Vector4d(c.surge, c.sway, c.heave, c.yaw) * gain);
+        const Allocation a = allocator_.allocate(Eigen::Vector4d(c.surge, c.sway, c.heave, c.yaw) * applied_gain(c.gain));
         target = a.efforts;
         status_.saturated = a.saturated;
         status_.unachievable_requested = a.unachievable_requested;

@@ -62,7 +62,7 @@ CLI::Validator in_range(T lo, T hi) {
                 return fmt::format("must be a number from {} to {}, not '{}'", lo, hi, text);
             }
         },
-        fmt::format("{} to {}", lo, hi));
+        hi == std::numeric_limits<T>::max() ? fmt::format("at least {}", lo) : fmt::format("{} to {}", lo, hi));
 }
 template <typename T>
 CLI::Validator at_least(T lo) {

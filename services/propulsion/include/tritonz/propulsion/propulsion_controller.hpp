@@ -69,7 +69,7 @@ struct Status {
     bool failsafe_active = false;
     FailsafeReason failsafe_reason = FailsafeReason::None;
     Source active_source = Source::None;
-    double gain = 0;
+    double gain = 0;  // as applied: the pilot's, capped while a safety action limits it
     bool saturated = false;
     bool unachievable_requested = false;
     std::string last_refusal;      // of the last arm or mode request, "" when it was granted
@@ -128,6 +128,8 @@ private:
     std::optional<std::string> arming_blocked_;
     SafetyDemand safety_;
     double limit_gain_ = 1.0;
+    bool limiting_gain() const;
+    double applied_gain(double requested) const;
     double surface_heave_ = 0.0;
     bool surface_overridden_ = false;
     bool centred_since_surface_ = false;

@@ -1,0 +1,46 @@
+#pragma once
+// What teleop's status line says about propulsion. Plain logic on an injected clock: the line
+// never shows a state older than the staleness limit as live (a killed propulsion read "ARMED"
+// for 12 s), and an answer to the pilot's own arm or disarm fades instead of standing beside a
+// state someone else changed since.
+
+#include <optional>
+#include <string>
+
+#include "tritonz/common/clock.hpp"
+
+namespace tritonz::cli {
+
+// What propulsion said in its last status, in words.
+struct PropulsionSeen {
+    bool armed = false;
+    bool failsafe = false;
+    std::string failsafe_reason;  // "PILOT_LOSS"
+    std::string in_control;       // "TOPSIDE"
+    double gain = 0;              // as applied: a safety action may cap the pilot's
+};
+
+class TeleopScreen {
+public:
+    // Propulsion's status comes at 10 Hz; older than this it is not the vehicle's present state
+    // (the limit `tritonz status` and the web page use).
+    static constexpr Duration kStaleAfter = std::chrono::milliseconds(1500);
+    // An arm or disarm answer stays on the line this long.
+    static constexpr Duration kAnswerShownFor = std::chrono::seconds(4);
+
+    void answer(std::string text, TimePoint now) {
+        answer_ = std::move(text);
+        answered_at_ = now;
+    }
+    // The propulsion part of the line; `seen_at`: when that status arrived, by the same clock.
+    std::string propulsion_text(const std::optional<PropulsionSeen>& seen, std::optional<TimePoint> seen_at,
+                                double requested_gain, TimePoint now) const;
+    // The last answer while it is fresh, else "".
+    std::string answer_text(TimePoint now) const;
+
+private:
+    std::string answer_;
+    TimePoint answered_at_{};
+};
+
+}  // namespace tritonz::cli
