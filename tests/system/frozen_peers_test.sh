@@ -53,15 +53,15 @@ for i in $(seq $rounds); do
     sleep 0.5
 done
 # discovery_delay: how long a participant started now takes to receive propulsion's status (a
-# State topic: reliable, transient local), in $late.
+# State topic: reliable, transient local), in $late. One participant with one deadline: five
+# fresh ones of 2 s each would read a 2.5 s discovery as "not within 10 s".
 discovery_delay() {
-    local since=$(date +%s%N) _
-    late="not within 10 s"
-    for _ in $(seq 5); do
-        "$CLI" topic echo propulsion/status --json --once --timeout 2 > /dev/null 2>&1 &&
-            { late="$(( ($(date +%s%N) - since) / 1000000 )) ms"; return 0; }
-    done
-    return 1
+    local since=$(date +%s%N)
+    if "$CLI" topic echo propulsion/status --json --once --timeout 10 > /dev/null 2> "$TMP/late.err"; then
+        late="$(( ($(date +%s%N) - since) / 1000000 )) ms"
+    else
+        late="not within 10 s ($(head -1 "$TMP/late.err"))"
+    fi
 }
 
 # Then the simulator, a peer matched with propulsion both ways: frozen, then killed.
@@ -72,16 +72,21 @@ wait $sim_pid 2>/dev/null
 sleep 1
 check "propulsion survived $rounds rounds of frozen and killed peers, and the simulator's" kill -0 $prop_pid
 tail -n +$((skip + 1)) "$TMP/thrusters.json" > "$TMP/rounds.json"
-# longest_gap FILE: "MS FROM_NS" of the longest gap between consecutive samples' source stamps.
+# longest_gap FILE: "MS FROM_NS SEQS" of the longest gap between consecutive samples' source
+# stamps, and how far propulsion's sample counter (hdr.seq, 50 a second) went on across it: a
+# reader that missed what propulsion published shows a jump of about 50 per second of gap (the
+# recorders print at most 20 a second, so about 3 in normal flow); a propulsion that stopped
+# publishing shows a small one.
 longest_gap() {
-    grep -oE '"stamp_ns":[0-9]+' "$1" | cut -d: -f2 |
-        awk 'p { d = ($1 - p) / 1e6; if (d > m) { m = d; at = p } } { p = $1 } END { printf "%.0f %s", m, at }'
+    sed -nE 's/.*"stamp_ns":([0-9]+),"seq":([0-9]+).*/\1 \2/p' "$1" |
+        awk 'p { d = ($1 - p) / 1e6; if (d > m) { m = d; at = p; jump = $2 - q } } { p = $1; q = $2 }
+             END { printf "%.0f %s %s", m, at, jump }'
 }
-read -r gap gap_at <<< "$(longest_gap "$TMP/rounds.json")"
+read -r gap gap_at gap_seqs <<< "$(longest_gap "$TMP/rounds.json")"
 started=$(grep -oE '"stamp_ns":[0-9]+' "$TMP/rounds.json" | head -1 | cut -d: -f2)
-read -r gap2 gap2_at <<< "$(awk -v t="${started:-0}" 'match($0, /"stamp_ns":[0-9]+/) && substr($0, RSTART + 11, RLENGTH - 11) + 0 >= t + 0' \
+read -r gap2 gap2_at gap2_seqs <<< "$(awk -v t="${started:-0}" 'match($0, /"stamp_ns":[0-9]+/) && substr($0, RSTART + 11, RLENGTH - 11) + 0 >= t + 0' \
     "$TMP/thrusters2.json" > "$TMP/rounds2.json"; longest_gap "$TMP/rounds2.json")"
-echo "longest gap: first recorder ${gap} ms from ${gap_at:-?} ns, second recorder ${gap2:-?} ms from ${gap2_at:-?} ns"
+echo "longest gap: first recorder ${gap} ms from ${gap_at:-?} ns (seq +${gap_seqs:-?}), second recorder ${gap2:-?} ms from ${gap2_at:-?} ns (seq +${gap2_seqs:-?})"
 n=$(grep -c '"h_port"' "$TMP/rounds.json")
 driving=$(grep -c '"name":"h_port","effort":0.5,' "$TMP/rounds.json")
 check "  its outputs flowed throughout: longest gap ${gap} ms (< 500 ms, the pilot timeout)" test "${gap:-9999}" -lt 500
