@@ -5,7 +5,8 @@
 #   tools/flake-hunt.sh [--runs N] [--hogs N] [--build DIR] [--keep] [TEST...]
 #     TEST     ctest names (exact); default: every test labelled system
 #     --runs   runs per test (default 10); --hogs: busy loops beside it (default 2)
-#     --keep   keep the output of passed runs too (figures a test prints, e.g. frozen_peers' gaps)
+#     --keep   keep the whole output of passed runs too (ctest -V: the figures a test prints,
+#              e.g. frozen_peers' gaps)
 # Exit 0 when every run of every test passed.
 set -uo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -13,13 +14,14 @@ build=$ROOT/build
 runs=10
 hogs=2
 keep=0
+verbose=""
 tests=()
 while [ $# -gt 0 ]; do
     case $1 in
         --runs) runs=${2:?--runs takes a number}; shift 2 ;;
         --hogs) hogs=${2:?--hogs takes a number}; shift 2 ;;
         --build) build=${2:?--build takes a directory}; shift 2 ;;
-        --keep) keep=1; shift ;;
+        --keep) keep=1; verbose=1; shift ;;
         -*) echo "flake-hunt: unknown option $1" >&2; exit 2 ;;
         *) tests+=("$1"); shift ;;
     esac
@@ -42,7 +44,7 @@ for t in "${tests[@]}"; do
     pass=0 fail=0 slowest=0
     for i in $(seq "$runs"); do
         t0=$SECONDS
-        if ctest -R "^${t}\$" --output-on-failure > "$logs/$t.$i.log" 2>&1; then
+        if ctest -R "^${t}\$" --output-on-failure ${verbose:+-V} > "$logs/$t.$i.log" 2>&1; then
             pass=$((pass + 1)); [ "$keep" = 1 ] || rm -f "$logs/$t.$i.log"
         else
             fail=$((fail + 1)); failed=1

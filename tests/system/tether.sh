@@ -175,7 +175,7 @@ fi
 grep "not done" "$TMP/pilot.out" | head -5 | sed 's/^/tether: /'
 echo "tether: packets rov dropped=$rov_dropped sent=$rov_sent second=$rov_second topside dropped=$top_dropped sent=$top_sent second=$top_second"
 echo "tether: profile=$profile two_addresses=$two loss=$loss seconds=$seconds applied=$applied offered=$offered gap_p99_ms=$gap_p99 gap_max_ms=$gap_max trips=$trips" \
-     "tool_arm=${ta_ok:-0}/${ta_n:-0} tool_arm_p50_ms=$(num p50 "$arm_line") tool_arm_p99_ms=$(num p99 "$arm_line")" \
+     "tool_arm=${ta_ok:-0}/${ta_n:-0} tool_arm_p50_ms=$(num p50 "$arm_line") tool_arm_p99_ms=$(num p99 "$arm_line") tool_arm_max_ms=$(num max "$arm_line")" \
      "tool_disarm=${td_ok:-0}/${td_n:-0} tool_disarm_p99_ms=$(num p99 "$disarm_line")" \
      "fresh_arm=$fa_ok/$fa_n fresh_arm_p50_ms=$fa_p50 fresh_arm_p99_ms=$fa_p99 fresh_disarm=$fd_ok/$fd_n fresh_disarm_p99_ms=$fd_p99" \
      "telemetry_age_p50_ms=$(num p50 "$tele_line") telemetry_age_p99_ms=$(num p99 "$tele_line")${fps:+ video_fps=$fps}"
