@@ -34,6 +34,27 @@ await_exit() {
     for _ in $(seq $(($2 * 10))); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
     if kill -0 "$pid" 2>/dev/null; then kill "$pid"; rc=running; else wait "$pid"; rc=$?; fi
 }
+# bounded SECONDS CMD...: runs CMD with a deadline. One that hangs is named, its threads' stacks
+# printed (gdb where installed, else each thread's kernel wait channel) and killed, so the test
+# says where instead of running into ctest's timeout. Returns CMD's status, or 124 for a hang.
+bounded() {
+    local limit=$1 pid _ t; shift
+    "$@" &
+    pid=$!
+    for _ in $(seq $((limit * 10))); do
+        kill -0 "$pid" 2>/dev/null || { wait "$pid"; return; }
+        sleep 0.1
+    done
+    echo "bounded: '$*' still running after $limit s; its threads:" >&2
+    if command -v gdb > /dev/null; then
+        gdb -p "$pid" -batch -ex 'thread apply all bt 12' 2>/dev/null | grep -E '^(Thread|#)' | head -150 >&2
+    else
+        for t in /proc/"$pid"/task/*; do echo "  $(cat "$t/comm" 2>/dev/null) $(cat "$t/wchan" 2>/dev/null)" >&2; done
+    fi
+    kill -9 "$pid" 2>/dev/null
+    wait "$pid" 2>/dev/null
+    return 124
+}
 eventually() {  # eventually SECONDS COMMAND...: polls every 0.1 s until the command succeeds
     local limit=$(( $1 * 10 )) _; shift
     for _ in $(seq "$limit"); do "$@" > /dev/null 2>&1 && return 0; sleep 0.1; done

@@ -51,15 +51,19 @@ cat "$TMP/flood.txt"
 sleep 1
 check "propulsion survived the flood" kill -0 "$prop_pid" || tail -5 "$TMP/prop.log"
 check "the simulator survived the flood" kill -0 "$sim_pid" || tail -5 "$TMP/sim.log"
-check "propulsion still armed and answering" bash -c "'$CLI' status --once --json | grep -q '\"armed\":true'"
-"$CLI" status --once --json > "$TMP/status.json"
+# Every tool after the flood runs with a deadline: one run in ten beside two CPU hogs hung on the
+# second status --once below (it never returned); a hang now prints its threads' stacks.
+bounded 20 "$CLI" status --once --json > "$TMP/armed.json"
+check "propulsion still armed and answering" grep -q '"armed":true' "$TMP/armed.json"
+bounded 20 "$CLI" status --once --json > "$TMP/status.json"
 dropped() { grep -oE "\"service\":\"$1\",[^]]*" "$TMP/status.json" | grep -oE '"rtps_dropped":[0-9]+' | head -1 | cut -d: -f2; }
 echo "dropped: propulsion $(dropped propulsion), simulator $(dropped simulator)"
 check "propulsion counted malformed datagrams in its health" awk -v n="$(dropped propulsion)" 'BEGIN { exit !(n >= 100) }'
 check "the simulator counted malformed datagrams in its health" awk -v n="$(dropped simulator)" 'BEGIN { exit !(n >= 100) }'
 check "the drop is logged at a bounded rate (at most one line per 5 s)" \
     bash -c "n=\$(grep -c 'malformed RTPS datagram' '$TMP/prop.log'); test \$n -ge 1 -a \$n -le 2"
-check "status shows the count" bash -c "'$CLI' status --once | grep -q 'MALFORMED DATAGRAMS DROPPED'"
+bounded 20 "$CLI" status --once > "$TMP/status.txt"
+check "status shows the count" grep -q 'MALFORMED DATAGRAMS DROPPED' "$TMP/status.txt"
 
 # Fail safe on time: silence the pilot, neutral within the 0.5 s timeout (plus a margin). Read by
 # one subscriber started before the pilot goes silent, so that what is timed is the failsafe and
@@ -76,8 +80,9 @@ seen=$(wc -l < "$TMP/thrusters.jsonl")
 sleep 0.3
 after=$(tail -n +"$((seen + 1))" "$TMP/thrusters.jsonl")
 check "neutral 0.8 s after the pilot went silent" all_neutral "$after"
-check "failsafe PILOT_LOSS reported" bash -c "'$CLI' topic echo propulsion/status --json --once --timeout 3 | grep -q FAILSAFE_PILOT_LOSS"
-check "disarm still answered" "$CLI" disarm
+bounded 20 "$CLI" topic echo propulsion/status --json --once --timeout 3 > "$TMP/failsafe.json"
+check "failsafe PILOT_LOSS reported" grep -q FAILSAFE_PILOT_LOSS "$TMP/failsafe.json"
+check "disarm still answered" bounded 20 "$CLI" disarm
 kill -INT "$prop_pid"; wait "$prop_pid"; rc=$?
 check "propulsion exits cleanly on SIGINT after the flood" test "$rc" -eq 0
 finish
