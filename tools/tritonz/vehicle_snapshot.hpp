@@ -107,8 +107,13 @@ public:
     };
     // A propulsion is matched but nothing arrived yet (as Latest<T>::pending).
     bool pending() const {
+        // The reader's matched count outside mutex_: a sample's callback holds the reader's lock
+        // and then takes mutex_, so asking the reader under mutex_ deadlocked `status --once`
+        // (caught by system_rtps_flood's bounded run: the main thread in get_subscription_matched_status,
+        // the listener thread waiting for mutex_).
+        const bool matched = reader_.matched_writers() > 0;
         std::lock_guard lock(mutex_);
-        return reader_.matched_writers() > 0 && !quality_.since_last(clock_.now());
+        return matched && !quality_.since_last(clock_.now());
     }
     View view() const {
         std::lock_guard lock(mutex_);
