@@ -52,9 +52,12 @@ int run_echo(Context& ctx, const EchoOptions& o) {
                                 });
     if (o.timeout_s > 0) {
         const bool stopped = ctx.shutdown->wait_for(from_seconds(o.timeout_s));
+        // Asked before taking out_mutex: the sample callback holds the reader's lock and then
+        // takes out_mutex (the other order deadlocks, as status --once once did).
+        const bool no_writer = sub->matched_writers() == 0;
         std::lock_guard lock(out_mutex);
         if (!stopped && printed == 0) {
-            if (sub->matched_writers() == 0) {
+            if (no_writer) {
                 return fail(ctx, "no writer of '" + o.topic + "' seen within " + fmt::format("{}", o.timeout_s) +
                                      " s on domain " + std::to_string(ctx.dds.domain) + ", vehicle '" + ctx.dds.vehicle + "'");
             }

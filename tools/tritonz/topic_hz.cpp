@@ -41,10 +41,11 @@ int run_hz(Context& ctx, const HzOptions& o) {
     bool measured = false;
     while (!ctx.shutdown->wait_for(std::chrono::seconds(1))) {
         const double elapsed = to_seconds(clock.now() - start);
+        const bool no_writer = sub->matched_writers() == 0;  // before `mutex`: the callback's lock order
         std::lock_guard lock(mutex);
         if (arrivals.size() < 2) {
             if (o.timeout_s > 0 && elapsed >= o.timeout_s) {
-                return fail(ctx, (sub->matched_writers() == 0 ? "no writer of '" : "too few samples of '") + o.topic +
+                return fail(ctx, (no_writer ? "no writer of '" : "too few samples of '") + o.topic +
                                      "' within " + fmt::format("{}", o.timeout_s) + " s to measure a rate");
             }
             std::cout << "waiting for samples of " << o.topic << " (" << total << " so far)\n";
