@@ -94,9 +94,9 @@ others=$(grep -oE '"name":"h_port","effort":[-0-9.e]+' "$TMP/rounds.json" | grep
     sed 's/.*effort"://' | sort | uniq -c | awk '{ printf "%s x%s ", $2, $1 }')
 check "  and drove at the pilot's surge: $driving of $n samples (others: ${others:-none})" awk -v d="$driving" -v n="$n" 'BEGIN { exit !(n > 200 && d >= 0.97 * n) }'
 check "  nothing in propulsion's log about a lock or a dead owner" bash -c "! grep -qiE 'mutex|deadlock|owner died' '$TMP/prop.log'"
-# Known defect, measured and printed, not asserted (issue 12, item 4): after peers on the host were
-# frozen and then killed, a participant started afterwards may not discover propulsion for tens of
-# seconds (23 s and over 10 s measured here), while every endpoint matched before keeps working.
+# Measured and printed, not asserted (issue 12, item 4): how long a participant started after the
+# frozen peers' kills takes to get propulsion's status. 23 s and "over 10 s" were once printed here
+# by five fresh 2 s tries; with one 10 s deadline, 0.25-0.72 s in 5 runs beside two CPU hogs.
 discovery_delay
-echo "known defect: after the frozen peers' kills, a new reader got propulsion's status: $late"
+echo "after the frozen peers' kills, a new reader got propulsion's status: $late"
 finish
