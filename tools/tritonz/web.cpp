@@ -29,12 +29,11 @@ std::optional<std::string> read_axis(const httplib::Request& req, const char* ke
         return std::nullopt;  // absent: the default
     }
     const std::string text = req.get_param_value(key);
-    char* end = nullptr;
-    const double v = std::strtod(text.c_str(), &end);
-    if (text.empty() || *end != '\0' || !std::isfinite(v) || v < lo || v > hi) {
+    const auto v = parse_finite(text);
+    if (!v || *v < lo || *v > hi) {
         return fmt::format("{} must be a number from {} to {}, got '{}'", key, lo, hi, text);
     }
-    out = static_cast<float>(v);
+    out = static_cast<float>(*v);
     return std::nullopt;
 }
 

@@ -1,5 +1,7 @@
 #include "tritonz/runtime/cli_options.hpp"
 
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
 
 namespace tritonz {
@@ -58,14 +60,22 @@ int usage_exit(const CLI::App& app, const CLI::ParseError& e, const std::string&
     return kExitUsage;
 }
 
+std::optional<double> parse_finite(const std::string& text) {
+    char* end = nullptr;
+    const double value = std::strtod(text.c_str(), &end);
+    if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(value)) {
+        return std::nullopt;
+    }
+    return value;
+}
+
 namespace checks {
 
 CLI::Validator positive() {
     return CLI::Validator(
         [](std::string& text) -> std::string {
-            char* end = nullptr;
-            const double value = std::strtod(text.c_str(), &end);
-            if (!text.empty() && end == text.c_str() + text.size() && std::isfinite(value) && value > 0) {
+            const auto value = parse_finite(text);
+            if (value && *value > 0) {
                 return {};
             }
             return "must be a number over 0, not '" + text + "'";
@@ -76,9 +86,8 @@ CLI::Validator positive() {
 CLI::Validator non_negative() {
     return CLI::Validator(
         [](std::string& text) -> std::string {
-            char* end = nullptr;
-            const double value = std::strtod(text.c_str(), &end);
-            if (!text.empty() && end == text.c_str() + text.size() && std::isfinite(value) && value >= 0) {
+            const auto value = parse_finite(text);
+            if (value && *value >= 0) {
                 return {};
             }
             return "must be 0 or more, not '" + text + "'";

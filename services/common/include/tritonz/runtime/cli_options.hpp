@@ -7,10 +7,9 @@
 #include <fmt/format.h>
 
 #include <charconv>
-#include <cmath>
-#include <cstdlib>
 #include <initializer_list>
 #include <limits>
+#include <optional>
 #include <string>
 #include <type_traits>
 
@@ -34,6 +33,9 @@ int usage_exit(const CLI::App& app, const CLI::ParseError& e, const std::string&
 // Option checks whose messages say what is wanted and what was given, e.g.
 // "--count: must be a whole number of at least 1, not '0'". CLI11's own print ranges such as
 // "0.000000 to 1797693134862315708145..." and "Check ... FAILED".
+// The whole of `text` as a finite number, or nullopt ("", "1x", "nan", "inf").
+std::optional<double> parse_finite(const std::string& text);
+
 namespace checks {
 // A number from lo to hi; whole numbers only when T is an integer type.
 template <typename T>
@@ -53,9 +55,8 @@ CLI::Validator in_range(T lo, T hi) {
                            ? fmt::format("must be a whole number of at least {}, not '{}'", lo, text)
                            : fmt::format("must be a whole number from {} to {}, not '{}'", lo, hi, text);
             } else {
-                char* end = nullptr;
-                const double value = std::strtod(text.c_str(), &end);
-                ok = !text.empty() && end == text.c_str() + text.size() && std::isfinite(value) && value >= lo && value <= hi;
+                const auto value = parse_finite(text);
+                ok = value && *value >= lo && *value <= hi;
                 if (ok) {
                     return {};
                 }
