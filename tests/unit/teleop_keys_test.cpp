@@ -78,23 +78,22 @@ const PropulsionSeen kArmedTopside{true, false, "NONE", "TOPSIDE", 1.0};
 
 TEST(TeleopScreen, AStatusOlderThanTheStalenessLimitIsNeverShownAsLive) {
     TeleopScreen s;
-    const TimePoint heard{10s};
-    EXPECT_EQ(s.propulsion_text(kArmedTopside, heard, 1.0, heard + 1400ms), "ARMED    in control: TOPSIDE  ");
-    const std::string lost = s.propulsion_text(kArmedTopside, heard, 1.0, heard + TeleopScreen::kStaleAfter);
+    EXPECT_EQ(s.propulsion_text(kArmedTopside, 1400ms, 1.0), "ARMED    in control: TOPSIDE  ");
+    const std::string lost = s.propulsion_text(kArmedTopside, TeleopScreen::kStaleAfter, 1.0);
     EXPECT_EQ(lost, "PROPULSION LOST: no status for 1.5 s");
-    EXPECT_EQ(s.propulsion_text(kArmedTopside, heard, 1.0, heard + 12s), "PROPULSION LOST: no status for 12.0 s");
-    EXPECT_EQ(s.propulsion_text(std::nullopt, std::nullopt, 1.0, heard), "NO PROPULSION: no status heard");
+    EXPECT_EQ(s.propulsion_text(kArmedTopside, 12s, 1.0), "PROPULSION LOST: no status for 12.0 s");
+    EXPECT_EQ(s.propulsion_text(std::nullopt, std::nullopt, 1.0), "NO PROPULSION: no status heard");
 }
 
 TEST(TeleopScreen, FailsafeReasonAndTheGainAppliedWhenACapLimitsIt) {
     TeleopScreen s;
-    const TimePoint t{1s};
+    const Duration t{0s};
     PropulsionSeen limited = kArmedTopside;
     limited.failsafe = true;
     limited.failsafe_reason = "LOW_BATTERY";
     limited.gain = 0.5;
-    EXPECT_EQ(s.propulsion_text(limited, t, 1.0, t), "ARMED    in control: TOPSIDE   FAILSAFE LOW_BATTERY gain applied 0.50");
-    EXPECT_EQ(s.propulsion_text(limited, t, 0.5, t), "ARMED    in control: TOPSIDE   FAILSAFE LOW_BATTERY");
+    EXPECT_EQ(s.propulsion_text(limited, t, 1.0), "ARMED    in control: TOPSIDE   FAILSAFE LOW_BATTERY gain applied 0.50");
+    EXPECT_EQ(s.propulsion_text(limited, t, 0.5), "ARMED    in control: TOPSIDE   FAILSAFE LOW_BATTERY");
 }
 
 TEST(TeleopScreen, AnAnswerFadesInsteadOfStandingBesideALaterState) {

@@ -109,10 +109,8 @@ int run_teleop(Context& ctx, std::uint32_t strength) {
         if (auto answer = note.take()) {
             screen.answer(std::move(*answer), now);
         }
-        // The status's arrival by this loop's clock: the view keeps its age by the steady clock.
-        const auto age = pilot.propulsion().status_age();
-        std::string line = screen.propulsion_text(seen_of(pilot.propulsion().status()),
-                                                  age ? std::optional<TimePoint>(now - *age) : std::nullopt, c.gain, now);
+        std::string line =
+            screen.propulsion_text(seen_of(pilot.propulsion().status()), pilot.propulsion().status_age(), c.gain);
         line += fmt::format(" | surge {:+.0f} sway {:+.0f} heave {:+.0f} yaw {:+.0f} gain {:.1f}", c.surge, c.sway, c.heave,
                             c.yaw, c.gain);
         if (grip != GripperKey::Released) {

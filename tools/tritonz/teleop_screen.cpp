@@ -6,14 +6,13 @@
 
 namespace tritonz::cli {
 
-std::string TeleopScreen::propulsion_text(const std::optional<PropulsionSeen>& seen, std::optional<TimePoint> seen_at,
-                                          double requested_gain, TimePoint now) const {
-    if (!seen || !seen_at) {
+std::string TeleopScreen::propulsion_text(const std::optional<PropulsionSeen>& seen, std::optional<Duration> age,
+                                          double requested_gain) const {
+    if (!seen || !age) {
         return "NO PROPULSION: no status heard";
     }
-    const Duration age = now - *seen_at;
-    if (age >= kStaleAfter) {
-        return fmt::format("PROPULSION LOST: no status for {:.1f} s", to_seconds(age));
+    if (*age >= kStaleAfter) {
+        return fmt::format("PROPULSION LOST: no status for {:.1f} s", to_seconds(*age));
     }
     std::string text = fmt::format("{} in control: {:<9}", seen->armed ? "ARMED   " : "disarmed", seen->in_control);
     if (seen->failsafe) {

@@ -32,9 +32,9 @@ public:
         answer_ = std::move(text);
         answered_at_ = now;
     }
-    // The propulsion part of the line; `seen_at`: when that status arrived, by the same clock.
-    std::string propulsion_text(const std::optional<PropulsionSeen>& seen, std::optional<TimePoint> seen_at,
-                                double requested_gain, TimePoint now) const;
+    // The propulsion part of the line; `age`: how long ago that status arrived.
+    std::string propulsion_text(const std::optional<PropulsionSeen>& seen, std::optional<Duration> age,
+                                double requested_gain) const;
     // The last answer while it is fresh, else "".
     std::string answer_text(TimePoint now) const;
 
