@@ -36,6 +36,15 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
 
 void stop(pid_t pid) {
     kill(pid, SIGINT);
+    // A process that gets no CPU (tritonz-video at cpu_policy idle on a busy machine) would keep
+    // the bench waiting: 10 s to stop on request, then it is killed.
+    for (int i = 0; i < 1000; ++i) {
+        if (waitpid(pid, nullptr, WNOHANG) == pid) {
+            return;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    kill(pid, SIGKILL);
     waitpid(pid, nullptr, 0);
 }
 

@@ -61,6 +61,29 @@ struct ReceiptFigures {
     double bytes_per_s = 0;
 };
 
+// The share of CPU time no process wanted over `window`, from /proc/stat's first line (idle and
+// iowait over all fields).
+double idle_share(Duration window) {
+    const auto read = [] {
+        std::ifstream f("/proc/stat");
+        std::string cpu;
+        f >> cpu;
+        std::vector<double> v;
+        for (double x; v.size() < 8 && f >> x;) {
+            v.push_back(x);
+        }
+        double total = 0;
+        for (const double x : v) {
+            total += x;
+        }
+        return std::pair{v.size() > 4 ? v[3] + v[4] : 0.0, total};
+    };
+    const auto [idle0, total0] = read();
+    std::this_thread::sleep_for(window);
+    const auto [idle1, total1] = read();
+    return total1 > total0 ? (idle1 - idle0) / (total1 - total0) : 1.0;
+}
+
 // Frames as the bench's own receiver gets them, over `window`.
 ReceiptFigures measure_receipt(const cli::VideoReceiver& rx, const Latest<msg::VideoSetting>& setting, pid_t video,
                                Duration window) {
@@ -160,6 +183,15 @@ Stats measure_commands(RoundTrip& through, int samples) {
 }  // namespace
 
 int run_video_bench(double seconds, int samples, const VideoBenchBinaries& bins) {
+    // tritonz-video runs at cpu_policy idle (the shipped config): on a machine whose CPUs are all
+    // busy it gets next to no time, by design, and every figure would measure the other load.
+    if (const double idle = idle_share(1s); idle < 0.2) {
+        std::cout << fmt::format("video: not measured: the CPUs were {:.0f} % idle over 1 s; tritonz-video runs at "
+                                 "cpu_policy idle and would get no time beside this load (run it on a quiet machine)\n"
+                                 "TARGETS MISSED\n",
+                                 100.0 * idle);
+        return 3;
+    }
     const std::string vehicle = fmt::format("benchv{}", getpid());
     const std::string log = "/tmp/tritonz-bench-" + std::to_string(getpid()) + ".log";
     setenv("TRITONZ_VEHICLE", vehicle.c_str(), 1);
