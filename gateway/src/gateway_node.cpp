@@ -10,6 +10,9 @@ namespace {
 constexpr auto kLcdPeriod = std::chrono::milliseconds(500);
 constexpr auto kLinkPeriod = std::chrono::seconds(1);
 constexpr auto kRequestTimeout = std::chrono::seconds(2);
+// How long the LCD shows why the vehicle refused the handheld's request: read at a glance, then
+// back to the live lines.
+constexpr auto kNoticeShown = std::chrono::seconds(4);
 // A sample older than a few of its periods is not the present state.
 constexpr auto kSensingStale = std::chrono::seconds(5);
 constexpr auto kPropulsionStale = std::chrono::seconds(1);
@@ -20,12 +23,12 @@ std::string short_failsafe(msg::FailsafeReason r) {
         case msg::FAILSAFE_PILOT_LOSS: return "LINK";
         case msg::FAILSAFE_LEAK: return "LEAK";
         case msg::FAILSAFE_LOW_BATTERY: return "BATT";
-        case msg::FAILSAFE_CRITICAL_BATTERY: return "BATT!";
+        case msg::FAILSAFE_CRITICAL_BATTERY: return "BAT!";
         case msg::FAILSAFE_OVER_TEMPERATURE: return "TEMP";
         case msg::FAILSAFE_OUTPUT_FAULT: return "OUT";
         case msg::FAILSAFE_DUPLICATE_SERVICE: return "DUP";
         case msg::FAILSAFE_SENSING_LOST: return "SENS";
-        case msg::FAILSAFE_CONTROL_STALL: return "STALL";
+        case msg::FAILSAFE_CONTROL_STALL: return "CTRL";
     }
     return "?";
 }
@@ -64,8 +67,7 @@ GatewayConfig load_gateway_config(const ConfigSection& root) {
 GatewayNode::GatewayNode(Participant& participant, const GatewayConfig& config, Clock& clock)
     : config_(config),
       clock_(clock),
-      mapping_(config.mapping),
-      quality_(config.quality_window, config.silence_timeout),
+      receiver_(config.mapping, config.quality_window, config.silence_timeout),
       port_(config.device, config.baud),
       health_(participant, "gateway"),
       pilot_(participant, msg::PILOT_SOURCE_HANDHELD, "tritonz-gateway", config.strength),
@@ -91,10 +93,8 @@ void GatewayNode::on_port_event(hardware::FramedPort::Event event, const std::st
         spdlog::warn("radio bridge unavailable: {}; retrying every 0.5 s, no handheld commands until it is back", detail);
         health_.set(msg::HEALTH_DEGRADED, "radio unavailable: " + detail);
     }
-    // Either way the sequence and the buttons start afresh: a button held across an unplug is
-    // not a new press.
-    quality_.on_reopen();
-    mapping_.forget_edges();
+    // Either way the next frame starts afresh (LinkQuality decides, the mapping follows).
+    receiver_.on_reopen();
 }
 
 void GatewayNode::request(bool arm) {
@@ -106,6 +106,19 @@ void GatewayNode::request(bool arm) {
     pending_request_ = std::async(std::launch::async, [this, arm] {
         const auto r = arm ? pilot_.arm(kRequestTimeout) : pilot_.disarm(kRequestTimeout);
         spdlog::info("handheld {}: {}", arm ? "arm" : "disarm", r.message);
+        std::string notice;
+        using O = RequestResult::Outcome;
+        if (r.outcome == O::Refused) {
+            // The reason alone: 32 columns have no room for the "refused: " the pilot can infer.
+            notice = r.message.rfind("refused: ", 0) == 0 ? r.message.substr(9) : r.message;
+        } else if (r.outcome == O::NoPropulsion || r.outcome == O::NoAnswer) {
+            notice = std::string(arm ? "arm" : "disarm") + ": no answer from propulsion";
+        } else if (r.outcome == O::Conflict) {
+            notice = "two propulsion services answer";
+        }
+        std::lock_guard lock(notice_mutex_);
+        notice_ = notice;
+        notice_until_ = clock_.now() + kNoticeShown;
     });
 }
 
@@ -122,10 +135,18 @@ void GatewayNode::on_frame(const serial::Frame& frame) {
         }
         return;
     }
-    if (!quality_.on_frame(now, frame.seq, buttons->rssi_dbm)) {
+    const auto received = receiver_.on_buttons(now, frame.seq, *buttons);
+    if (!received) {
         return;  // a duplicate or a replay: acting on it would repeat an old command
     }
-    const HandheldIntent in = mapping_.translate(buttons->buttons);
+    const auto fresh = received->fresh_start;
+    if ((fresh == FreshStart::HandheldRebooted || fresh == FreshStart::SequenceRestarted) &&
+        (!reboot_logged_ || now - *reboot_logged_ > std::chrono::seconds(1))) {
+        spdlog::info("handheld: {} (seq {}, boot id {}): its buttons start afresh, gain {:.1f}", describe(fresh), frame.seq,
+                     buttons->boot_id, receiver_.gain());
+        reboot_logged_ = now;
+    }
+    const HandheldIntent& in = received->intent;
     msg::PilotCommand c;
     c.surge(in.surge);
     c.sway(in.sway);
@@ -170,13 +191,20 @@ void GatewayNode::send_lcd() {
     } else {
         in.pilot = "---";
     }
-    in.link_quality_pct = quality_.snapshot(clock_.now()).quality_pct();
+    in.link_quality_pct = receiver_.quality().snapshot(clock_.now()).quality_pct();
+    in.gain = receiver_.gain();
+    {
+        std::lock_guard lock(notice_mutex_);
+        if (clock_.now() < notice_until_) {
+            in.notice = notice_;
+        }
+    }
     const auto lcd = lay_out_lcd(in);
     port_.send(static_cast<std::uint8_t>(serial::MessageType::LcdText), lcd.payload());
 }
 
 void GatewayNode::publish_link() {
-    const auto s = quality_.snapshot(clock_.now());
+    const auto s = receiver_.quality().snapshot(clock_.now());
     if (s.connected != was_connected_) {
         if (s.connected) {
             spdlog::info("handheld heard (rssi {} dBm)", s.rssi_dbm.value_or(0));
@@ -192,8 +220,18 @@ void GatewayNode::publish_link() {
     m.loss_pct(static_cast<float>(s.loss_pct));
     m.rtt_ms(-1.0f);  // one-way link: the handheld does not echo, so no round trip to measure
     m.rssi_dbm(static_cast<std::int16_t>(s.rssi_dbm.value_or(0)));
-    m.crc_errors(static_cast<std::uint32_t>(port_.stats().crc_errors));
-    m.frames_received(static_cast<std::uint32_t>(s.frames_received));
+    const auto count = [](std::uint64_t n) { return static_cast<std::uint32_t>(n); };
+    const auto& port = port_.stats();
+    m.crc_errors(count(port.crc_errors));
+    m.cobs_errors(count(port.cobs_errors));
+    m.short_frames(count(port.too_short));
+    m.oversized_frames(count(port.oversized));
+    m.version_errors(count(port.bad_version));
+    m.unknown_types(count(unknown_types_));
+    m.frames_received(count(s.frames_received));
+    m.frames_lost(count(s.frames_lost));
+    m.old_frames(count(s.old_frames));
+    m.handheld_reboots(count(s.reboots));
     m.last_frame_age_ms(s.last_frame_age ? static_cast<float>(to_seconds(*s.last_frame_age) * 1000.0) : -1.0f);
     link_writer_.publish(m);
 }
@@ -216,7 +254,7 @@ void GatewayNode::run(const ShutdownSignal& shutdown, Heartbeat& heartbeat) {
         }
         // At once when the handheld is lost or found: the pilot must not learn of a lost link a
         // second late.
-        if (quality_.connected(now) != was_connected_) {
+        if (receiver_.quality().connected(now) != was_connected_) {
             publish_link();
         }
         if (now >= next_link) {
@@ -229,7 +267,7 @@ void GatewayNode::run(const ShutdownSignal& shutdown, Heartbeat& heartbeat) {
                              st.bad_version);
                 rejected_logged_ = st.rejected();
             }
-            if (const auto old = quality_.snapshot(now).old_frames; old > old_logged_) {
+            if (const auto old = receiver_.quality().snapshot(now).old_frames; old > old_logged_) {
                 spdlog::warn("radio: {} duplicated, replayed or late frames ignored in the last second ({} so far)",
                              old - old_logged_, old);
                 old_logged_ = old;

@@ -11,9 +11,8 @@
 #include "tritonz/common/heartbeat.hpp"
 #include "tritonz/common/shutdown.hpp"
 #include "tritonz/common/serial_protocol.hpp"
-#include "tritonz/gateway/handheld_mapping.hpp"
+#include "tritonz/gateway/handheld_receiver.hpp"
 #include "tritonz/gateway/lcd_layout.hpp"
-#include "tritonz/gateway/link_quality.hpp"
 #include "tritonz/hardware/framed_port.hpp"
 #include "tritonz/runtime/health.hpp"
 #include "tritonz/runtime/latest.hpp"
@@ -48,14 +47,18 @@ private:
     // State first (see service_main.hpp for the node shape). Touched by the radio loop only.
     GatewayConfig config_;
     Clock& clock_;
-    HandheldMapping mapping_;
-    LinkQuality quality_;
+    HandheldReceiver receiver_;
     hardware::FramedPort port_;
     std::uint64_t rejected_logged_ = 0;
     std::uint64_t old_logged_ = 0;
     std::uint64_t unknown_types_ = 0;
     std::future<void> pending_request_;
     bool was_connected_ = false;
+    std::optional<TimePoint> reboot_logged_;
+    // The answer to the handheld's last refused request, for the LCD; set by the request thread.
+    std::mutex notice_mutex_;
+    std::string notice_;
+    TimePoint notice_until_{};
     // Writers next.
     HealthReporter health_;
     PilotClient pilot_;

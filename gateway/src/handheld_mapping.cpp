@@ -48,6 +48,11 @@ MappingConfig load_mapping(const ConfigSection& root) {
 
 HandheldMapping::HandheldMapping(MappingConfig config) : config_(config), gain_(config.start_gain) {}
 
+void HandheldMapping::start_afresh() {
+    previous_.reset();
+    gain_ = config_.start_gain;
+}
+
 bool HandheldMapping::down(std::uint16_t buttons, ButtonAction a) const {
     const int bit = config_.bit[static_cast<std::size_t>(a)];
     return bit >= 0 && (buttons >> bit & 1U) != 0;

@@ -3,22 +3,52 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <sstream>
 
 namespace tritonz::gateway {
 
 namespace {
+constexpr std::size_t kColumns = serial::LcdTextMsg::kColumns;
+
 std::string fit(std::string s) {
-    s.resize(serial::LcdTextMsg::kColumns, ' ');
+    s.resize(kColumns, ' ');
     return s;
+}
+
+// Two columns, right-aligned, "--" when missing: the DHT11 reads whole degrees and percent.
+std::string two_digits(std::optional<double> v, double lo) {
+    return v ? fmt::format("{:>2.0f}", std::clamp(std::round(*v), lo, 99.0) + 0.0) : "--";  // + 0.0: no "-0"
+}
+
+// Word-wrapped over the two lines; a word longer than a line is cut.
+std::pair<std::string, std::string> wrap(const std::string& text) {
+    std::array<std::string, 2> lines;
+    std::size_t line = 0;
+    std::istringstream words(text);
+    for (std::string w; line < 2 && words >> w;) {
+        w.resize(std::min(w.size(), kColumns));
+        const std::size_t need = lines[line].empty() ? w.size() : lines[line].size() + 1 + w.size();
+        if (need > kColumns && ++line == 2) {
+            break;
+        }
+        lines[line] += (lines[line].empty() ? "" : " ") + w;
+    }
+    return {fit(lines[0]), fit(lines[1])};
 }
 }  // namespace
 
 serial::LcdTextMsg lay_out_lcd(const LcdInputs& in) {
     serial::LcdTextMsg m;
-    const std::string t = in.temperature_c ? fmt::format("{:.1f}", std::clamp(*in.temperature_c, -9.9, 99.9)) : "--.-";
-    const std::string h = in.humidity_pct ? fmt::format("{:.0f}", std::clamp(*in.humidity_pct, 0.0, 99.0)) : "--";
-    const std::string b = in.battery_pct ? fmt::format("{:.0f}", std::clamp(*in.battery_pct, 0.0, 99.0)) : "--";
-    m.line1 = fit(fmt::format("T{}C H{}% B{}%", t, h, b));
+    m.flags = static_cast<std::uint8_t>((in.armed ? kLcdArmed : 0) | (in.handheld_in_control ? kLcdHandheldInControl : 0) |
+                                        (!in.failsafe.empty() ? kLcdFailsafe : 0));
+    if (!in.notice.empty()) {
+        std::tie(m.line1, m.line2) = wrap(in.notice);
+        m.flags |= kLcdNotice;
+        return m;
+    }
+    m.line1 = fit(fmt::format("T{} H{} B{} G{:.1f}", two_digits(in.temperature_c, -9), two_digits(in.humidity_pct, 0),
+                              two_digits(in.battery_pct, 0), std::clamp(in.gain, 0.0, 1.0)));
     std::string state;
     if (in.leak) {
         state = "LEAK!";
@@ -31,7 +61,6 @@ serial::LcdTextMsg lay_out_lcd(const LcdInputs& in) {
     }
     state.resize(7, ' ');
     m.line2 = fit(fmt::format("{} {:<3} L{:>3}", state, in.pilot.substr(0, 3), std::clamp(in.link_quality_pct, 0, 100)));
-    m.flags = static_cast<std::uint8_t>((in.armed ? 1 : 0) | (in.handheld_in_control ? 2 : 0) | (!in.failsafe.empty() ? 4 : 0));
     return m;
 }
 

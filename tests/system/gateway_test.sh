@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # System tier, in sim, with the handheld emulator on a pseudo-terminal: tritonz-sim, -propulsion,
 # -sensing and -gateway. The handheld arms and drives forward and the simulated vehicle moves;
-# it falls silent and propulsion fails safe (the gateway sends nothing meanwhile); the topside's
+# an arm refused is told on the LCD; a reboot of the handheld (a new boot id, its count from 1)
+# is a fresh start at once, with no button held through it taken as a press and the gain back at
+# 0.5; it falls silent and propulsion fails safe (the gateway sends nothing meanwhile); the topside's
 # teleop (in tmux) takes over by ownership and the handheld gets control back when the topside stops; the LCD
 # shows what sensing publishes; unplugging the radio and plugging it back resumes control;
 # corrupt frames are counted, never acted on.
@@ -50,6 +52,8 @@ pids+=($gate_pid)
 sleep 2
 check "gateway without its radio keeps running and says so once" \
     bash -c "kill -0 $gate_pid && test \$(grep -c 'radio bridge unavailable' '$TMP/gateway.log') -eq 1"
+check "tritonz status: a handheld never heard is NEVER HEARD, with no RSSI" \
+    eventually 6 bash -c "'$CLI' status --once | grep -E '^handheld ' | grep 'NEVER HEARD' | grep -qv rssi"
 
 "$CLI" topic echo pilot/command --json > "$TMP/commands.json" 2>&1 &
 pids+=($!)
@@ -70,6 +74,14 @@ check "the gateway opens the radio when it appears" eventually 5 grep -q "radio 
 check "the gateway hears the handheld (gateway/link connected)" eventually 5 bash -c "link | grep -q '\"connected\":true'"
 # And propulsion hears the gateway: its commands are what propulsion follows (disarmed or not).
 check "propulsion hears the handheld's commands" eventually 10 source_is PILOT_SOURCE_HANDHELD
+# An arm with forward held is refused (not centred): the LCD says why, with its notice flag.
+say "press forward"
+say "tap arm"
+check "a refused handheld arm: the LCD shows the reason" \
+    eventually 5 bash -c "grep -F 'lcd |pilot input is  |not centred     |' '$TMP/handheld.log' | grep -q 'notice=1'"
+check "  and then the live lines again" \
+    eventually 6 bash -c "grep '^lcd ' '$TMP/handheld.log' | tail -1 | grep -qE '^lcd \|T.. H.. B.. G0.5\|DISARM  HND L'"
+say "release all"
 say "tap arm"
 check "handheld arm: armed by the gateway" eventually 5 bash -c "status | grep -q '\"armed\":true'"
 n0=$(north)
@@ -85,17 +97,14 @@ temp=$(echo "$env_json" | json_field temperature_c)
 hum=$(echo "$env_json" | json_field humidity_pct)
 lcd=$(grep '^lcd ' "$TMP/handheld.log" | tail -1)
 # The hull warms slowly in the simulator: the LCD may be one 2 Hz update behind the sample.
-lcd_t=$(echo "$lcd" | sed -E 's/^lcd \|T(-?[0-9.]+)C H([0-9]+)% B.*/\1/')
-lcd_h=$(echo "$lcd" | sed -E 's/^lcd \|T(-?[0-9.]+)C H([0-9]+)% B.*/\2/')
-check "LCD line 1 shows sensing's hull air ${temp} C and ${hum} % (${lcd})" \
-    awk -v t="$temp" -v h="$hum" -v lt="$lcd_t" -v lh="$lcd_h" 'BEGIN { exit !(lt - t < 0.2 && t - lt < 0.2 && lh - h <= 1 && h - lh <= 1) }'
+lcd_t=$(echo "$lcd" | sed -E 's/^lcd \|T *(-?[0-9]+) H *([0-9]+) B.*/\1/')
+lcd_h=$(echo "$lcd" | sed -E 's/^lcd \|T *(-?[0-9]+) H *([0-9]+) B.*/\2/')
+check "LCD line 1 shows sensing's hull air ${temp} C and ${hum} % in whole units, and the gain (${lcd})" \
+    awk -v t="$temp" -v h="$hum" -v lt="$lcd_t" -v lh="$lcd_h" -v l="$lcd" \
+        'BEGIN { exit !(lt - t <= 0.7 && t - lt <= 0.7 && lh - h <= 1 && h - lh <= 1 && index(l, " G0.5|") > 0) }'
 check "LCD line 2: armed, the handheld in control, link quality" bash -c "echo '$lcd' | grep -qE '\|ARMED   HND L *[0-9]+\| armed=1 handheld_in_control=1'"
 check "tritonz status shows the handheld link" eventually 6 bash -c "'$CLI' status --once | grep -qE '^handheld +connected  loss [0-9]+ %  rssi -55 dBm'"
 
-# Silence (2 s; the disarm timeout is 3 s). Judged from what was recorded on the wire: the
-# handheld's commands have one gap of the silence's length (the gateway invented nothing to
-# cover it), and from 0.7 s into that gap (propulsion's pilot timeout is 0.5 s) every thruster
-# sample is neutral and every status names pilot loss.
 # outage_gap SINCE_NS: sets gap_from, gap_to (ns) and gap (s) to the longest gap between the
 # handheld's commands on the wire after SINCE_NS.
 outage_gap() {
@@ -113,6 +122,31 @@ neutral_in_gap() {
     driven=$(in_gap "$TMP/thrusters.json" | grep -cE '"effort":-?0?\.[0-9]*[1-9]|"effort":-?[1-9]')
     test "$n" -ge 5 -a "$driven" -eq 0
 }
+# Reboots (PROTOCOL.md's boot id). The second comes 2 s (40 frames) after the first: counting
+# from 1 again, its frames are about 40 behind the newest, which the sequence alone calls old
+# (ignored for 2 s more). It is off for 1 s and comes back with disarm held (a baseline, not a
+# press: still armed) and forward held (driving at once), its gain back at 0.5 after a step up.
+say "tap gain_up"
+check "gain up: the LCD shows G0.6" eventually 3 bash -c "grep '^lcd ' '$TMP/handheld.log' | tail -1 | grep -q ' G0.6|'"
+say "reboot 0.2"
+check "a handheld reboot is recognised by its boot id" eventually 3 grep -q 'the handheld rebooted (new boot id)' "$TMP/gateway.log"
+reboot_from=$(date +%s%N)
+say "wait 2"
+say "reboot 1"
+say "press disarm"
+check "  the second reboot, 40 frames later, too" eventually 6 bash -c "test \$(link | json_field handheld_reboots) -eq 2"
+check "  and the handheld drives again (forward held through it)" eventually 2 positive h_port
+outage_gap "$reboot_from"
+check "  its commands stop for the reboot only: longest gap ${gap} s (off for 1 s)" awk -v g="$gap" 'BEGIN { exit !(g >= 0.9 && g < 1.5) }'
+check "  none of its frames ignored as old" test "$(link | json_field old_frames)" -eq 0
+check "  disarm held through the reboot is not a press: still armed" bash -c "status | grep -q '\"armed\":true'"
+check "  the gain is back at 0.5 on the LCD" eventually 3 bash -c "grep '^lcd ' '$TMP/handheld.log' | tail -1 | grep -q ' G0.5|'"
+say "release disarm"
+
+# Silence (2 s; the disarm timeout is 3 s). Judged from what was recorded on the wire: the
+# handheld's commands have one gap of the silence's length (the gateway invented nothing to
+# cover it), and from 0.7 s into that gap (propulsion's pilot timeout is 0.5 s) every thruster
+# sample is neutral and every status names pilot loss.
 silent_from=$(date +%s%N)
 say "silent 2"
 sleep 2.2
@@ -189,6 +223,13 @@ n=$(in_window | wc -l)
 driven=$(in_window | grep -cE '"effort":-?0?\.[0-9]*[1-9]|"effort":-?[1-9]')
 check "replayed forward frames do not drive ($n thruster samples, $driven driven)" test "$n" -ge 5 -a "$driven" -eq 0
 check "  and the gateway logs them as ignored" grep -q 'replayed or late frames ignored' "$TMP/gateway.log"
+check "  and counts them on gateway/link" test "$(link | json_field old_frames)" -gt 0
+
+# A reopen of the port resets no count: gateway/link counts since the gateway started.
+crc_before=$(link | json_field crc_errors)
+say "unplug 0.3"
+check "unplugged and plugged again" eventually 4 bash -c "test \$(grep -c 'radio bridge on' '$TMP/gateway.log') -ge 3"
+check "  the CRC error count is kept across the reopen ($crc_before)" eventually 3 bash -c "link | grep -q '\"connected\":true' && test \$(link | json_field crc_errors) -ge $crc_before"
 
 say "quit"
 exec 7>&-

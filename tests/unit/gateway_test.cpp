@@ -2,8 +2,11 @@
 // handheld emulator's script.
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include "handheld_script.hpp"
 #include "tritonz/gateway/handheld_mapping.hpp"
+#include "tritonz/gateway/handheld_receiver.hpp"
 #include "tritonz/gateway/lcd_layout.hpp"
 #include "tritonz/gateway/link_quality.hpp"
 
@@ -58,12 +61,12 @@ TEST(HandheldMapping, ArmDisarmAndGainAreEdgesNotLevels) {
 
 TEST(HandheldMapping, AButtonHeldAcrossALinkLossIsNotAPress) {
     HandheldMapping m(default_mapping());
-    // The very first frame, and the first after forget_edges, may show the arm button down: it
+    // The very first frame, and the first after start_afresh, may show the arm button down: it
     // was pressed before we could see it, so it does not arm.
     EXPECT_FALSE(m.translate(bit(ButtonAction::Arm)).arm);
     m.translate(0);
     m.translate(bit(ButtonAction::Arm));
-    m.forget_edges();
+    m.start_afresh();
     EXPECT_FALSE(m.translate(bit(ButtonAction::Arm)).arm);
     EXPECT_FALSE(m.translate(bit(ButtonAction::Disarm) | bit(ButtonAction::Arm)).arm);
 }
@@ -101,7 +104,7 @@ TEST(LinkQuality, LossFromGapsOverTheWindow) {
         ++seq;
         t += 50ms;
         if (i % 5 != 4) {
-            q.on_frame(t, seq, -60);
+            q.on_frame(t, seq, 7, -60);
         }
     }
     s = q.snapshot(t);
@@ -114,7 +117,7 @@ TEST(LinkQuality, LossFromGapsOverTheWindow) {
     // Then a clean 5.5 s: the window forgets the losses.
     for (int i = 0; i < 110; ++i) {
         t += 50ms;
-        q.on_frame(t, ++seq, -50);
+        q.on_frame(t, ++seq, 7, -50);
     }
     EXPECT_NEAR(q.snapshot(t).loss_pct, 0.0, 1e-9);
     // Silent past the timeout: disconnected, and that is 100 % loss, not the last good figure.
@@ -126,18 +129,105 @@ TEST(LinkQuality, LossFromGapsOverTheWindow) {
     EXPECT_EQ(*s.last_frame_age, 400ms);
 }
 
-TEST(LinkQuality, DuplicatesAndReplaysAreNotFreshAndNotReceived) {
+TEST(LinkQuality, DuplicatesAndReplaysAreNotActedOnAndNotReceived) {
     LinkQuality q(5s, 300ms);
     TimePoint t{0};
-    EXPECT_TRUE(q.on_frame(t, 10, std::nullopt));
-    EXPECT_TRUE(q.on_frame(t + 50ms, 11, std::nullopt));
-    EXPECT_FALSE(q.on_frame(t + 60ms, 11, std::nullopt));
-    EXPECT_FALSE(q.on_frame(t + 70ms, 5, std::nullopt));
+    EXPECT_TRUE(q.on_frame(t, 10, 7, std::nullopt).act);
+    EXPECT_TRUE(q.on_frame(t + 50ms, 11, 7, std::nullopt).act);
+    EXPECT_FALSE(q.on_frame(t + 60ms, 11, 7, std::nullopt).act);
+    EXPECT_FALSE(q.on_frame(t + 70ms, 5, 7, std::nullopt).act);
     const auto s = q.snapshot(t + 100ms);
     EXPECT_EQ(s.frames_received, 2u);
     EXPECT_EQ(s.old_frames, 2u);
     q.on_reopen();
-    EXPECT_TRUE(q.on_frame(t + 200ms, 1, std::nullopt));  // the count restarts with the port
+    EXPECT_TRUE(q.on_frame(t + 200ms, 1, 7, std::nullopt).act);  // the count restarts with the port
+}
+
+// PROTOCOL.md, "Starting afresh": each way a connection begins, and only those.
+TEST(LinkQuality, FreshStartOnFirstFrameReopenSilenceRebootAndSequenceRestartOnly) {
+    using F = FreshStart;
+    LinkQuality q(5s, 300ms);
+    TimePoint t{0};
+    std::uint16_t seq = 0;
+    const auto next = [&](Duration after, std::uint8_t boot = 7) { return q.on_frame(t += after, ++seq, boot, -60).fresh_start; };
+    EXPECT_EQ(next(50ms), F::FirstFrame);
+    EXPECT_EQ(next(50ms), F::None);
+    seq += 20;  // 20 lost over 1.05 s without a frame: a silence
+    EXPECT_EQ(next(1050ms), F::AfterSilence);
+    seq += 20;  // the same gap arriving within the timeout (frames lost, not a silence)
+    EXPECT_EQ(next(250ms), F::None);
+    EXPECT_EQ(next(300ms), F::None);  // exactly the timeout is still connected
+    q.on_reopen();
+    EXPECT_EQ(next(50ms), F::PortReopened);
+    // A reboot: a new boot id and the count from 1, which the sequence alone would call old
+    // (45 behind the newest) and ignore for 2.3 s.
+    seq = 0;
+    EXPECT_EQ(next(50ms, 8), F::HandheldRebooted);
+    EXPECT_EQ(next(50ms, 8), F::None);
+    seq += 5000;  // no rule fits: the sender restarted its count
+    EXPECT_EQ(next(50ms, 8), F::SequenceRestarted);
+    EXPECT_EQ(q.snapshot(t).reboots, 2u);
+}
+
+TEST(LinkQuality, WithoutABootIdARebootWithinTheOldWindowIsIgnoredUntilItsCountCatchesUp) {
+    // The documented limit of a handheld that sends boot id 0.
+    LinkQuality q(5s, 300ms);
+    TimePoint t{0};
+    for (std::uint16_t seq = 1; seq <= 100; ++seq) {
+        q.on_frame(t += 50ms, seq, 0, std::nullopt);
+    }
+    EXPECT_FALSE(q.on_frame(t += 50ms, 1, 0, std::nullopt).act);  // rebooted, counting from 1 again
+    EXPECT_TRUE(q.on_frame(t += 50ms, 101, 0, std::nullopt).act);
+}
+
+// One rule for the buttons, whatever began the connection: the first frame is a baseline (an arm
+// held through it is not a press, a release then a press arms), movement acts at once, and the
+// gain is back at its start.
+TEST(HandheldReceiver, EveryFreshStartIsABaselineForEdgesAndResetsTheGain) {
+    using F = FreshStart;
+    const std::uint16_t arm = bit(ButtonAction::Arm), fwd = bit(ButtonAction::Forward), up = bit(ButtonAction::GainUp);
+    struct Cause {
+        const char* name;
+        F expected;
+        std::function<void(HandheldReceiver&, TimePoint&, std::uint16_t&, std::uint8_t&)> begin;
+    };
+    const std::vector<Cause> causes{
+        {"first frame", F::FirstFrame, [](auto&, auto&, auto&, auto&) {}},
+        {"reopen", F::PortReopened, [](auto& r, auto&, auto&, auto&) { r.on_reopen(); }},
+        {"silence", F::AfterSilence, [](auto&, auto& t, auto&, auto&) { t += 1s; }},
+        {"reboot", F::HandheldRebooted, [](auto&, auto&, auto& seq, auto& boot) {
+             seq = 0;
+             ++boot;
+         }},
+        {"sequence restart", F::SequenceRestarted, [](auto&, auto&, auto& seq, auto&) { seq += 30000; }},
+    };
+    for (const auto& cause : causes) {
+        SCOPED_TRACE(cause.name);
+        HandheldReceiver r(default_mapping(), 5s, 300ms);
+        TimePoint t{0};
+        std::uint16_t seq = 0;
+        std::uint8_t boot = 3;
+        const auto frame = [&](std::uint16_t buttons) {
+            t += 50ms;
+            return r.on_buttons(t, ++seq, serial::ButtonsMsg{buttons, -60, boot});
+        };
+        if (cause.expected != F::FirstFrame) {
+            frame(0);
+            frame(up);  // gain 0.6
+            frame(0);
+            ASSERT_NEAR(r.gain(), 0.6, 1e-9);
+        }
+        cause.begin(r, t, seq, boot);
+        auto got = frame(arm | fwd);  // arm held (and forward) through whatever began this
+        ASSERT_TRUE(got);
+        EXPECT_EQ(got->fresh_start, cause.expected);
+        EXPECT_FALSE(got->intent.arm);
+        EXPECT_EQ(got->intent.surge, 1.0f);  // movement acts at once
+        EXPECT_FLOAT_EQ(got->intent.gain, 0.5f);
+        EXPECT_FALSE(frame(arm)->intent.arm);  // still held
+        frame(0);
+        EXPECT_TRUE(frame(arm)->intent.arm);   // released, then pressed
+    }
 }
 
 TEST(LcdLayout, SixteenColumnsOfWhatThePilotNeeds) {
@@ -145,32 +235,55 @@ TEST(LcdLayout, SixteenColumnsOfWhatThePilotNeeds) {
     in.temperature_c = 21.46;
     in.humidity_pct = 45.2;
     in.battery_pct = 87.4;
+    in.gain = 0.5;
     in.propulsion_heard = true;
     in.armed = true;
     in.pilot = "HND";
     in.handheld_in_control = true;
     in.link_quality_pct = 98;
     auto l = lay_out_lcd(in);
-    EXPECT_EQ(l.line1, "T21.5C H45% B87%");
+    EXPECT_EQ(l.line1, "T21 H45 B87 G0.5");
     EXPECT_EQ(l.line2, "ARMED   HND L 98");
     EXPECT_EQ(l.flags, 3);
     in.failsafe = "LINK";
     in.pilot = "---";
     in.handheld_in_control = false;
-    in.battery_pct.reset();
+    in.battery_pct = 100;
+    in.temperature_c = -0.3;
+    in.humidity_pct = 5;
+    in.gain = 1.0;
     in.link_quality_pct = 100;
     l = lay_out_lcd(in);
-    EXPECT_EQ(l.line1, "T21.5C H45% B--%");
+    EXPECT_EQ(l.line1, "T 0 H 5 B99 G1.0");  // right-aligned; no "-0"; a full battery fits as 99
     EXPECT_EQ(l.line2, "FS LINK --- L100");
     EXPECT_EQ(l.flags, 5);
+    in.failsafe = "BAT!";
+    EXPECT_EQ(lay_out_lcd(in).line2.substr(0, 8), "FS BAT! ");  // every reason fits whole
     in.leak = true;
     EXPECT_EQ(lay_out_lcd(in).line2.substr(0, 5), "LEAK!");
     in = {};
     l = lay_out_lcd(in);
-    EXPECT_EQ(l.line1, "T--.-C H--% B--%");
+    EXPECT_EQ(l.line1, "T-- H-- B-- G0.0");
     EXPECT_EQ(l.line2.substr(0, 7), "NO PROP");
     EXPECT_EQ(l.line1.size(), 16u);
     EXPECT_EQ(l.line2.size(), 16u);
+}
+
+TEST(LcdLayout, ANoticeTakesBothLinesWordWrappedWithItsFlag) {
+    LcdInputs in;
+    in.propulsion_heard = true;
+    in.failsafe = "LINK";
+    in.notice = "pilot input is not centred";
+    auto l = lay_out_lcd(in);
+    EXPECT_EQ(l.line1, "pilot input is  ");
+    EXPECT_EQ(l.line2, "not centred     ");
+    EXPECT_EQ(l.flags, kLcdFailsafe | kLcdNotice);  // the state bits keep their meaning
+    in.notice = "thruster output failed: pca9685_at_0x40_does_not_answer and more words";
+    l = lay_out_lcd(in);
+    EXPECT_EQ(l.line1, "thruster output ");
+    EXPECT_EQ(l.line2, "failed:         ");  // the word too long for what is left goes to no third line
+    in.notice = "averyveryverylongwordindeed x";
+    EXPECT_EQ(lay_out_lcd(in).line1, "averyveryverylon");
 }
 
 TEST(HandheldScript, ParsesCommandsAndNamesBadLines) {

@@ -275,7 +275,7 @@ TEST(ProtocolMd, EveryWorkedExampleDecodesAndReencodesToItsBytes) {
             ++examples;
         }
     }
-    EXPECT_EQ(examples, 7);
+    EXPECT_EQ(examples, 8);
 }
 
 TEST(Messages, SensorsAndServoExamples) {

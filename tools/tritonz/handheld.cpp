@@ -31,6 +31,7 @@ struct HandheldOptions {
     std::string config = shipped_config("gateway.yaml");
     double rate_hz = 20;
     int rssi_dbm = -55;
+    int boot_id = -1;  // -1: a random one, as a handheld picks at power-up
 };
 
 // Commands from a script source, read off the loop thread so a pipe can feed them as it goes.
@@ -124,15 +125,18 @@ int run_handheld(Context& ctx, const HandheldOptions& o) {
         }
     }
 
+    std::random_device entropy;
+    std::uint8_t boot_id = o.boot_id >= 0 ? static_cast<std::uint8_t>(o.boot_id)
+                                          : static_cast<std::uint8_t>(1 + entropy() % 255);
     auto pty = std::make_unique<hardware::PseudoTerminal>(o.device);
-    std::cout << fmt::format("handheld radio on {} ({}), {:.0f} Hz, rssi {} dBm", o.device, pty->slave_path(), o.rate_hz,
-                             o.rssi_dbm)
+    std::cout << fmt::format("handheld radio on {} ({}), {:.0f} Hz, rssi {} dBm, boot id {}", o.device, pty->slave_path(),
+                             o.rate_hz, o.rssi_dbm, boot_id)
               << std::endl;
     SteadyClock clock;
     const Duration period = from_seconds(1.0 / o.rate_hz);
     std::uint16_t held = 0;           // script buttons
     std::array<TimePoint, 16> key_until{};  // keyboard buttons, held until
-    std::uint16_t seq = 0;
+    std::uint16_t seq = 0;  // PROTOCOL.md: the count starts at 1 at each power-up
     int corrupt_left = 0;
     int replay_left = 0;
     std::deque<std::vector<std::uint8_t>> sent;  // the last 2 s of frames, for replay
@@ -155,6 +159,15 @@ int run_handheld(Context& ctx, const HandheldOptions& o) {
                 pty = std::make_unique<hardware::PseudoTerminal>(o.device);
                 std::cout << "plugged in again (" << pty->slave_path() << ")" << std::endl;
             }
+            if (timed == HandheldStep::Kind::Reboot) {
+                seq = 0;
+                sent.clear();  // a replay after the reboot replays this boot's frames
+                // 0 stays 0: a handheld that does not send a boot id keeps not sending one.
+                if (boot_id != 0) {
+                    boot_id = static_cast<std::uint8_t>(boot_id == 255 ? 1 : boot_id + 1);
+                }
+                std::cout << fmt::format("rebooted: boot id {}, count from 1", boot_id) << std::endl;
+            }
         }
         while (!in_timed) {
             const auto step = queue.pop();
@@ -173,11 +186,14 @@ int run_handheld(Context& ctx, const HandheldOptions& o) {
                     [[fallthrough]];
                 case HandheldStep::Kind::Wait:
                 case HandheldStep::Kind::Silent:
+                case HandheldStep::Kind::Reboot:
                     in_timed = true;
                     timed = step->kind;
                     step_until = now + from_seconds(step->seconds);
                     if (step->kind == HandheldStep::Kind::Silent) {
                         std::cout << fmt::format("silent for {:.1f} s", step->seconds) << std::endl;
+                    } else if (step->kind == HandheldStep::Kind::Reboot) {
+                        std::cout << fmt::format("off for {:.1f} s (reboot)", step->seconds) << std::endl;
                     }
                     break;
             }
@@ -197,10 +213,10 @@ int run_handheld(Context& ctx, const HandheldOptions& o) {
                     buttons = static_cast<std::uint16_t>(buttons | (1U << b));
                 }
             }
-            const bool on_air = pty && !(in_timed && timed == HandheldStep::Kind::Silent);
+            const bool on_air = pty && !(in_timed && (timed == HandheldStep::Kind::Silent || timed == HandheldStep::Kind::Reboot));
             if (on_air) {
                 auto bytes = serial::encode_frame(serial::to_frame(
-                    serial::ButtonsMsg{buttons, static_cast<std::int8_t>(o.rssi_dbm), 0}, seq));
+                    serial::ButtonsMsg{buttons, static_cast<std::int8_t>(o.rssi_dbm), boot_id}, seq));
                 sent.push_back(bytes);
                 if (sent.size() > static_cast<std::size_t>(2 * o.rate_hz)) {
                     sent.pop_front();
@@ -259,8 +275,8 @@ int run_handheld(Context& ctx, const HandheldOptions& o) {
             vehicle_gone_shown = false;
             if (text != shown) {
                 shown = text;
-                std::cout << "lcd " << text << fmt::format(" armed={} handheld_in_control={} failsafe={}", lcd->flags & 1,
-                                                           lcd->flags >> 1 & 1, lcd->flags >> 2 & 1)
+                std::cout << "lcd " << text << fmt::format(" armed={} handheld_in_control={} failsafe={} notice={}", lcd->flags & 1,
+                                                           lcd->flags >> 1 & 1, lcd->flags >> 2 & 1, lcd->flags >> 3 & 1)
                           << std::endl;
             }
         });
@@ -268,7 +284,7 @@ int run_handheld(Context& ctx, const HandheldOptions& o) {
         if (!vehicle_gone_shown && clock.now() - last_lcd > std::chrono::seconds(2)) {
             vehicle_gone_shown = true;
             shown.clear();
-            std::cout << "lcd |NO VEHICLE      |not answering   | armed=0 handheld_in_control=0 failsafe=0" << std::endl;
+            std::cout << "lcd |NO VEHICLE      |not answering   | armed=0 handheld_in_control=0 failsafe=0 notice=0" << std::endl;
         }
     }
     if (reader_done) {
@@ -289,6 +305,8 @@ void add_handheld(CLI::App& app, Context& ctx) {
     cmd->add_option("--config", o->config, "the gateway config whose button map names the buttons")->check(CLI::ExistingFile);
     cmd->add_option("--rate", o->rate_hz, "button frames per second")->check(checks::in_range(1.0, 200.0));
     cmd->add_option("--rssi", o->rssi_dbm, "the RSSI reported with each packet, dBm")->check(checks::in_range(-127, 0));
+    cmd->add_option("--boot-id", o->boot_id, "the boot id sent with each packet, 1-255 (0: none, as an older handheld; default random)")
+        ->check(checks::in_range(0, 255));
     cmd->callback([&ctx, o] { ctx.exit_code = run_handheld(ctx, *o); });
 }
 

@@ -80,8 +80,8 @@ std::vector<HandheldStep> parse_handheld_line(const std::string& raw, const gate
         const auto bits = button_bits(name, mapping);
         const double hold = seconds_arg(in, "tap", 0.3);
         steps = {{K::Press, bits}, {K::Wait, 0, hold}, {K::Release, bits}};
-    } else if (verb == "wait" || verb == "silent" || verb == "unplug") {
-        const K kind = verb == "wait" ? K::Wait : verb == "silent" ? K::Silent : K::Unplug;
+    } else if (verb == "wait" || verb == "silent" || verb == "unplug" || verb == "reboot") {
+        const K kind = verb == "wait" ? K::Wait : verb == "silent" ? K::Silent : verb == "unplug" ? K::Unplug : K::Reboot;
         steps.push_back({kind, 0, seconds_arg(in, verb, -1)});
     } else if (verb == "corrupt" || verb == "replay") {
         int n = 0;
@@ -92,7 +92,7 @@ std::vector<HandheldStep> parse_handheld_line(const std::string& raw, const gate
     } else if (verb == "quit") {
         steps.push_back({K::Quit});
     } else {
-        throw ScriptError("unknown command '" + verb + "' (press, release, tap, wait, silent, unplug, corrupt, replay, quit)");
+        throw ScriptError("unknown command '" + verb + "' (press, release, tap, wait, silent, unplug, reboot, corrupt, replay, quit)");
     }
     if (std::string extra; in >> extra) {
         throw ScriptError(verb + ": unexpected '" + extra + "'");

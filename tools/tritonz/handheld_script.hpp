@@ -8,6 +8,8 @@
 //   wait SECONDS
 //   silent SECONDS                  stop transmitting, as out of radio range
 //   unplug SECONDS                  close the serial device, reopen it after SECONDS
+//   reboot SECONDS                  the handheld off for SECONDS, then on with a new boot id and
+//                                   its count from 1 (buttons held stay held)
 //   corrupt N                       send the next N frames with one bit flipped
 //   replay N                        send, instead of the next N frames, the ones sent 2 s before
 //   quit
@@ -23,10 +25,10 @@
 namespace tritonz::cli {
 
 struct HandheldStep {
-    enum class Kind { Press, Release, Wait, Silent, Unplug, Corrupt, Replay, Quit };
+    enum class Kind { Press, Release, Wait, Silent, Unplug, Reboot, Corrupt, Replay, Quit };
     Kind kind;
     std::uint16_t buttons = 0;  // Press, Release
-    double seconds = 0;         // Wait, Silent, Unplug
+    double seconds = 0;         // Wait, Silent, Unplug, Reboot
     int count = 0;              // Corrupt, Replay
 };
 

@@ -36,7 +36,7 @@ ThrustersMsg read_outputs(PayloadReader& r) {
 }  // namespace
 
 std::vector<std::uint8_t> ButtonsMsg::payload() const {
-    return PayloadWriter().u16(buttons).i8(rssi_dbm).u8(flags).bytes();
+    return PayloadWriter().u16(buttons).i8(rssi_dbm).u8(boot_id).bytes();
 }
 
 std::optional<ButtonsMsg> ButtonsMsg::parse(std::span<const std::uint8_t> p) {
@@ -44,7 +44,7 @@ std::optional<ButtonsMsg> ButtonsMsg::parse(std::span<const std::uint8_t> p) {
         ButtonsMsg m;
         m.buttons = r.u16();
         m.rssi_dbm = r.i8();
-        m.flags = r.u8();
+        m.boot_id = r.u8();
         return m;
     });
 }

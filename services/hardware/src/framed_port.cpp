@@ -12,7 +12,7 @@ FramedPort::~FramedPort() = default;
 
 void FramedPort::close(const std::string& why, const OnEvent& on_event) {
     port_.reset();
-    decoder_ = serial::FrameDecoder{};  // a half frame from before the loss is not to be finished
+    decoder_.drop_partial();  // a half frame from before the loss is not to be finished
     next_try_ = std::chrono::steady_clock::now() + retry_;
     reported_missing_ = true;
     on_event(Event::Lost, why);

@@ -47,9 +47,10 @@ class HandheldMapping {
 public:
     explicit HandheldMapping(MappingConfig config);
     HandheldIntent translate(std::uint16_t buttons);
-    // After the link was lost: the next state is taken as fresh, so a button held through the
-    // outage is not an edge (no arm from a button that was down before).
-    void forget_edges() { previous_.reset(); }
+    // A new connection (LinkQuality's fresh start): the next state is a baseline, so a button
+    // held through the outage or the reboot is not a press (no arm from a button that was down
+    // before), and the gain is back at its start value, as the pilot was told it is.
+    void start_afresh();
     double gain() const { return gain_; }
 
 private:

@@ -1,8 +1,9 @@
 #pragma once
-// The handheld's 16x2 LCD, laid out from what the gateway knows:
-//   T21.5C H45% B87%     hull air, humidity, battery remaining ("--" when not valid)
+// The handheld's 16x2 LCD, laid out from what the gateway knows (PROTOCOL.md gives the columns):
+//   T21 H45 B87 G0.5     hull air C, humidity %, battery remaining % ("--" when not valid), gain
 //   ARMED   HND L 98     state (or the failsafe or leak), who drives, link quality %
-// Pure text so the layout is tested without a radio.
+// or, for a few seconds after the vehicle refused the handheld's request, the reason over both
+// lines. Pure text so the layout is tested without a radio.
 
 #include <optional>
 #include <string>
@@ -13,6 +14,7 @@ namespace tritonz::gateway {
 
 struct LcdInputs {
     std::optional<double> temperature_c, humidity_pct, battery_pct;  // nullopt: not valid or not heard
+    double gain = 0;             // the handheld's own, [0, 1]
     bool leak = false;
     bool propulsion_heard = false;
     bool armed = false;
@@ -20,7 +22,11 @@ struct LcdInputs {
     std::string pilot;           // who drives: "HND", "TOP", "WEB", "AUT", "TST", "---"
     bool handheld_in_control = false;
     int link_quality_pct = 0;
+    std::string notice;          // shown instead of both lines when not empty (a refusal)
 };
+
+// LcdText flag bits (PROTOCOL.md).
+inline constexpr std::uint8_t kLcdArmed = 1, kLcdHandheldInControl = 2, kLcdFailsafe = 4, kLcdNotice = 8;
 
 serial::LcdTextMsg lay_out_lcd(const LcdInputs& in);
 

@@ -59,6 +59,11 @@ class FrameDecoder {
 public:
     using Handler = std::function<void(const Frame&)>;
     void feed(std::span<const std::uint8_t> bytes, const Handler& on_frame);
+    // Forgets a half-received frame (the device went away mid-frame); the counts go on.
+    void drop_partial() {
+        buffer_.clear();
+        overflowed_ = false;
+    }
     const DecodeStats& stats() const { return stats_; }
 
 private:

@@ -27,7 +27,7 @@ struct ButtonsMsg {
     static constexpr MessageType kType = MessageType::Buttons;
     std::uint16_t buttons = 0;
     std::int8_t rssi_dbm = 0;  // of the ESP-NOW packet, as the vehicle's ESP8266 received it
-    std::uint8_t flags = 0;    // reserved, 0
+    std::uint8_t boot_id = 0;  // the handheld's, new at each power-up; 0: it does not send one
     static constexpr std::size_t kSize = 4;
     std::vector<std::uint8_t> payload() const;
     static std::optional<ButtonsMsg> parse(std::span<const std::uint8_t> p);
@@ -46,7 +46,7 @@ struct LcdTextMsg {
 struct HeartbeatMsg {
     static constexpr MessageType kType = MessageType::Heartbeat;
     std::uint32_t uptime_ms = 0;
-    std::uint8_t state = 0;  // sender-defined; the board: 0 running, 1 neutral by its 0.5 s rule
+    std::uint8_t state = 0;  // the board: 0 following the Pi, 1 neutral by its 0.5 s rule, 2 never heard the Pi; others 0
     static constexpr std::size_t kSize = 5;
     std::vector<std::uint8_t> payload() const;
     static std::optional<HeartbeatMsg> parse(std::span<const std::uint8_t> p);

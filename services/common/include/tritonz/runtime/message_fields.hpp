@@ -295,7 +295,15 @@ template <class V> void visit_fields(V& v, LinkStatus& m) {
     v("rtt_ms", m.rtt_ms());
     v("rssi_dbm", m.rssi_dbm());
     v("crc_errors", m.crc_errors());
+    v("cobs_errors", m.cobs_errors());
+    v("short_frames", m.short_frames());
+    v("oversized_frames", m.oversized_frames());
+    v("version_errors", m.version_errors());
+    v("unknown_types", m.unknown_types());
     v("frames_received", m.frames_received());
+    v("frames_lost", m.frames_lost());
+    v("old_frames", m.old_frames());
+    v("handheld_reboots", m.handheld_reboots());
     v("last_frame_age_ms", m.last_frame_age_ms());
 }
 

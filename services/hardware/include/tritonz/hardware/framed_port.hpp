@@ -31,6 +31,7 @@ public:
     // the write failed (the next poll notices a vanished device).
     bool send(std::uint8_t type, std::vector<std::uint8_t> payload);
     bool is_open() const { return port_ != nullptr; }
+    // Since construction: a reopen keeps counting.
     const serial::DecodeStats& stats() const { return decoder_.stats(); }
     const std::string& path() const { return path_; }
 
