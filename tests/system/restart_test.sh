@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # System tier (issue 10, item 3), outside systemd: propulsion under tools/supervise.sh (the demo's
 # launcher). kill -9 while flying: restarted, back in the data space within 2 s, disarmed, the
-# restart visible in `tritonz status`. Frozen (SIGSTOP) for 2 s while the pilot streams, the pilot
-# gone before the thaw: the thawed process flies none of the commands that queued up, it disarms.
+# restart visible in `tritonz status`, which never shows the dead process's last health as a
+# second instance (DUPLICATE). Frozen (SIGSTOP) for 2 s while the pilot streams, the pilot gone
+# before the thaw: the thawed process flies none of the commands that queued up, it disarms; a
+# running `tritonz status` meanwhile says propulsion is silent while the simulator still answers,
+# not that the link is lost.
 # (Under systemd the watchdog ends such a freeze: tests/system/package_test.sh.)
 set -uo pipefail
 BUILD=$(cd "$1" && pwd)
@@ -23,6 +26,11 @@ supervisor=$!
 pids+=($supervisor)
 "$CLI" topic echo propulsion/thrusters --json > "$TMP/thrusters.json" 2>&1 &
 pids+=($!)
+# A running status (a pipe gets one snapshot every 0.25 s): what a pilot watching it sees.
+"$CLI" status > "$TMP/status_stream.txt" 2>&1 &
+pids+=($!)
+stream_lines() { wc -l < "$TMP/status_stream.txt"; }
+stream_since() { tail -n +"$1" "$TMP/status_stream.txt"; }
 prop_pid() { pgrep -P "$supervisor" -f tritonz-propulsion | head -1; }
 pilot_pid=""
 pilot() {
@@ -46,6 +54,7 @@ check "armed and flying under the supervisor" fly
 # kill -9 while flying.
 old=$(prop_pid)
 before=$(date +%s%N)
+at_kill=$(stream_lines)
 kill -9 "$old"
 check "kill -9 propulsion: the supervisor starts a new one" eventually 3 bash -c "p=\$(pgrep -P $supervisor -f tritonz-propulsion); [ -n \"\$p\" ] && [ \"\$p\" != $old ]"
 check "  back disarmed: neutral though the pilot still streams surge 0.5" eventually 5 neutral
@@ -62,21 +71,29 @@ if [ -n "${TRITONZ_PRIVATE_SHM:-}" ]; then
     check "  nothing in this test's /dev/shm: no shared-memory transport, no data sharing" test -z "$(ls /dev/shm)"
 fi
 check "  the supervisor says it restarted it" grep -q "supervise: propulsion exited with status 137; restarting it" "$TMP/propulsion.log"
+# Before the fix the dead pid counted as running for 3 s after its last sample, beside the new one.
+check "  the running status shows the new pid for 3 s" \
+    eventually 10 bash -c "test \$(tail -n +$at_kill '$TMP/status_stream.txt' | grep -cE '^  propulsion .*pid $new_pid ') -ge 12"
+check "  and never DUPLICATE: the dead process is not a second instance" \
+    bash -c "! tail -n +$at_kill '$TMP/status_stream.txt' | grep -E '^  propulsion +DUPLICATE'" ||
+    stream_since "$at_kill" | grep -E '^  propulsion ' | cut -c1-60 | sort | uniq -c
 
 # Frozen while the pilot streams; the pilot leaves during the freeze; thawed.
 check "re-armed and flying" fly
 p=$(prop_pid)
+at_stop=$(stream_lines)
 kill -STOP "$p"
 sleep 0.8
 kill "$pilot_pid"  # its last commands sit in propulsion's socket until the thaw
 pilot_pid=""
-sleep 1.2
+sleep 1.6  # frozen 2.4 s: 0.9 s past the 1.5 s after which status calls outputs lost
+at_thaw=$(stream_lines)
 thaw=$(date +%s%N)
 kill -CONT "$p"
 sleep 1.5
 after=$(grep -oE '"stamp_ns":[0-9]+,"seq":[0-9]+\},"armed":(true|false),"thrusters":\[\{"name":"h_port","effort":[-0-9.e]+' "$TMP/thrusters.json" |
     awk -F'[:,]' -v t="$thaw" '$2 > t' | grep -c '"effort":0.5$')
-check "thawed after 2 s: none of the queued commands flown (samples at surge 0.5 after the thaw: $after)" test "$after" -eq 0
+check "thawed after 2.4 s: none of the queued commands flown (samples at surge 0.5 after the thaw: $after)" test "$after" -eq 0
 check "  the same process (not restarted)" test "$(prop_pid)" = "$p"
 check "  neutral" neutral
 status_json > "$TMP/stall.json" 2>&1
@@ -84,6 +101,10 @@ check "  disarmed, and the last event says why: CONTROL_STALL" \
     bash -c "grep -q '\"armed\":false' '$TMP/stall.json' && grep -q '\"reason\":\"FAILSAFE_CONTROL_STALL\",\"disarmed\":true' '$TMP/stall.json'" ||
     cat "$TMP/stall.json"
 
+frozen_stream() { sed -n "${at_stop},${at_thaw}p" "$TMP/status_stream.txt"; }
+check "frozen: the running status said propulsion is silent, the simulator answering" \
+    grep -qE '^tether +up \(simulator answer\)  \*\*\* PROPULSION SILENT' <(frozen_stream) || frozen_stream | grep '^tether' | sort | uniq -c
+check "  and never that the link is lost (the simulator answered all along)" bash -c "! grep -q 'LINK LOST' '$TMP/status_stream.txt'"
 check "  propulsion's log says why it disarmed" grep -q "disarmed: control loop stood still for 2.[0-9] s (frozen or starved): disarmed" "$TMP/propulsion.log"
 
 # Stopped on request: the supervisor does not restart it.

@@ -2,6 +2,7 @@
 // thruster outputs and every process's health (a process that died shows as LOST within ~1 s).
 // `--once --json` prints the same as one JSON document, for scripts and tests.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <unistd.h>
 
 #include <ctime>
@@ -25,9 +26,16 @@ std::string stale_mark(const Seen<T>& s) {
 }
 
 // The link to the vehicle, as pilots of other ROV software ask for it: loud when telemetry stops.
-std::string render_tether(const TetherMonitor::View& t) {
+// Telemetry is propulsion's outputs; with other vehicle services still heard, their silence is
+// propulsion's, and the pilot is told which service to look at.
+std::string render_tether(const Snapshot& snap) {
+    const auto& t = snap.tether;
     if (!t.since_last) {
         return "tether      no telemetry from the vehicle yet\n";
+    }
+    if (snap.propulsion_silent()) {
+        return fmt::format("tether      up ({} answer)  *** PROPULSION SILENT: no thruster outputs for {:.1f} s ***\n",
+                           fmt::join(snap.others_answering(), ", "), to_seconds(*t.since_last));
     }
     if (t.lost) {
         return fmt::format("tether      *** LINK LOST: no telemetry from the vehicle for {:.1f} s ***\n", to_seconds(*t.since_last));
@@ -82,14 +90,23 @@ std::string render_vehicle(const Snapshot& snap) {
     if (!snap.environment.value && !snap.battery.value && !snap.leak.value) {
         out += "sensing     no readings (tritonz-sensing not running?)\n";
     }
-    out += render_tether(snap.tether);
+    out += render_tether(snap);
     // Shown only where a gateway runs: a vehicle without the handheld is not missing anything.
     if (const auto& k = snap.link.value) {
-        const float age_ms = k->last_frame_age_ms();
-        out += fmt::format("handheld    {}{}  loss {:.0f} %  rssi {} dBm  crc errors {}  frames {}  last frame {}\n",
-                           stale_mark(snap.link), k->connected() ? "connected" : "NOT HEARD", k->loss_pct(), k->rssi_dbm(),
-                           k->crc_errors(), k->frames_received(),
-                           age_ms < 0 ? std::string("never") : fmt::format("{:.1f} s ago", age_ms / 1000.0));
+        const auto errors = k->crc_errors() + k->cobs_errors() + k->short_frames() + k->oversized_frames() + k->version_errors();
+        if (k->frames_received() == 0) {
+            // No RSSI or loss to show: there has been no packet to measure them on.
+            out += fmt::format("handheld    {}NEVER HEARD  no button frame since the gateway started  bad frames {}\n",
+                               stale_mark(snap.link), errors);
+        } else {
+            const float age_ms = k->last_frame_age_ms();
+            out += fmt::format("handheld    {}{}  loss {:.0f} %  rssi {} dBm  crc errors {}  frames {}  last frame {}  "
+                               "lost {}  ignored {}  reboots {}  other bad frames {}\n",
+                               stale_mark(snap.link), k->connected() ? "connected" : "NOT HEARD", k->loss_pct(), k->rssi_dbm(),
+                               k->crc_errors(), k->frames_received(),
+                               age_ms < 0 ? std::string("never") : fmt::format("{:.1f} s ago", age_ms / 1000.0),
+                               k->frames_lost(), k->old_frames(), k->handheld_reboots(), errors - k->crc_errors());
+        }
     }
     // Shown only where a camera runs.
     if (const auto& v = snap.video.value) {
@@ -160,7 +177,8 @@ std::string render_text(const Context& ctx, const Snapshot& snap) {
                                    : row.lost        ? "silent: process gone or unreachable"
                                                      : h.detail().to_string();
         out += fmt::format("  {:<12} {:<9} {:<40} cpu {:5.1f}%  rss {:5.1f} MB  pid {}  up {}", name, state, detail,
-                           h.cpu_pct(), static_cast<double>(h.rss_bytes()) / 1e6, h.pid(), uptime(h, snap.tether));
+                           h.cpu_pct(), static_cast<double>(h.rss_bytes()) / 1e6, h.pid(),
+                           row.lost ? std::string("-") : uptime(h, snap.tether));  // a lost process's clock is not running
         out += h.rtps_dropped() == 0 ? "\n" : fmt::format("  MALFORMED DATAGRAMS DROPPED: {}\n", h.rtps_dropped());
     }
     return out;

@@ -37,8 +37,8 @@ std::string render_json(const std::string& vehicle, int domain, const Snapshot& 
     part("video", snap.video);
     const auto& t = snap.tether;
     const auto opt = [](const auto& v, auto f) { return v ? fmt::format("{:.1f}", f(*v)) : std::string("null"); };
-    out += fmt::format(",\"tether\":{{\"lost\":{},\"loss_pct\":{},\"telemetry_age_ms\":{},\"clock_offset_ms\":{},\"clock_offset_warning\":{}}}",
-                       t.lost ? "true" : "false", opt(t.loss_pct, [](double d) { return d; }),
+    out += fmt::format(",\"tether\":{{\"lost\":{},\"propulsion_silent\":{},\"loss_pct\":{},\"telemetry_age_ms\":{},\"clock_offset_ms\":{},\"clock_offset_warning\":{}}}",
+                       snap.link_lost() ? "true" : "false", snap.propulsion_silent() ? "true" : "false", opt(t.loss_pct, [](double d) { return d; }),
                        opt(t.since_last, [](Duration d) { return to_seconds(d) * 1e3; }),
                        opt(t.clock_offset_ns, [](std::int64_t n) { return static_cast<double>(n) / 1e6; }),
                        t.offset_warning ? "true" : "false");

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "tritonz/common/link_quality.hpp"
 #include "tritonz/runtime/latest.hpp"
@@ -35,6 +36,7 @@ public:
         // writers stay alive, so the deadline is what makes "gone within about a second" hold.
         ReaderEvents events;
         events.on_liveliness_changed = [this](int, int, const EntityId& writer) {
+            forget_process(writer);
             mark_lost([&](const Entry& e) { return e.writer == writer; });
         };
         events.on_deadline_missed = [this](const EntityId& instance) {
@@ -47,7 +49,8 @@ public:
                 auto& e = entries_[h.service().to_string()];
                 e.row.health = h;
                 e.row.lost = false;
-                e.seen[{h.host().to_string(), h.pid()}] = std::chrono::steady_clock::now();
+                e.seen[{h.host().to_string(), h.pid()}] = {std::chrono::steady_clock::now(), meta.writer, h.hdr().stamp_ns(),
+                                                           h.started_ns()};
                 e.writer = meta.writer;
                 e.instance = meta.instance;
             },
@@ -60,19 +63,42 @@ public:
         const auto now = std::chrono::steady_clock::now();
         for (const auto& [name, e] : entries_) {
             out[name] = e.row;
-            out[name].processes = static_cast<int>(std::count_if(
-                e.seen.begin(), e.seen.end(), [&](const auto& kv) { return now - kv.second < kProcessWindow; }));
+            out[name].processes = static_cast<int>(std::count_if(e.seen.begin(), e.seen.end(), [&](const auto& kv) {
+                return now - kv.second.at < kProcessWindow && !superseded(e, kv.first.first, kv.second);
+            }));
         }
         return out;
     }
 
 private:
+    struct Process {
+        std::chrono::steady_clock::time_point at;  // its latest health sample, here
+        EntityId writer;
+        std::uint64_t last_stamp_ns;  // that sample's stamp, on its host's clock
+        std::uint64_t started_ns;
+    };
     struct Entry {
         HealthRow row;
         EntityId writer;
         EntityId instance;
-        std::map<std::pair<std::string, std::uint32_t>, std::chrono::steady_clock::time_point> seen;  // (host, pid)
+        std::map<std::pair<std::string, std::uint32_t>, Process> seen;  // (host, pid)
     };
+    // A process on the same host whose successor started after its last sample: it died (or
+    // froze) and was replaced, it does not run beside the new one. A second process started
+    // while the first still reports is a duplicate. Same host only: both stamps on one clock.
+    static bool superseded(const Entry& e, const std::string& host, const Process& p) {
+        return std::any_of(e.seen.begin(), e.seen.end(), [&](const auto& kv) {
+            return kv.first.first == host && kv.second.started_ns > p.last_stamp_ns;
+        });
+    }
+    // A process whose writer lost its liveliness is gone: it is not a second instance beside the
+    // one that replaced it (a restart under systemd showed DUPLICATE for the window's length).
+    void forget_process(const EntityId& writer) {
+        std::lock_guard lock(mutex_);
+        for (auto& [name, e] : entries_) {
+            std::erase_if(e.seen, [&](const auto& kv) { return kv.second.writer == writer; });
+        }
+    }
     // Alive again shows through the next sample; here only losses matter.
     template <class Pred> void mark_lost(Pred pred) {
         std::lock_guard lock(mutex_);
@@ -173,6 +199,19 @@ struct Snapshot {
     TetherMonitor::View tether;
 
     bool status_stale() const { return status_age && *status_age > kStaleAfter; }
+    // The vehicle services other than propulsion that report health now: with any of them heard,
+    // propulsion's silent outputs mean propulsion is gone, not the link.
+    std::vector<std::string> others_answering() const {
+        std::vector<std::string> out;
+        for (const auto& [name, row] : health) {
+            if (name != "propulsion" && !row.lost && row.health.state() != msg::HEALTH_STOPPING) {
+                out.push_back(name);
+            }
+        }
+        return out;
+    }
+    bool link_lost() const { return tether.lost && others_answering().empty(); }
+    bool propulsion_silent() const { return tether.lost && !others_answering().empty(); }
     bool outputs_stale() const { return outputs_age && *outputs_age > kStaleAfter; }
 };
 

@@ -148,11 +148,14 @@ function render(doc) {
   $("leak").innerHTML = k ? (k.detected ? `<b class="stale">LEAK (${k.location})</b>` : "dry") + age(doc, "leak") : "-";
   const link = doc.tether;
   $("tether").innerHTML = !link ? "-" : link.lost ? `<b class="stale">LINK LOST</b> (no telemetry for ${(link.telemetry_age_ms / 1000).toFixed(1)} s)`
+    : link.propulsion_silent ? `up; <b class="stale">PROPULSION SILENT</b> (no thruster outputs for ${(link.telemetry_age_ms / 1000).toFixed(1)} s)`
     : link.telemetry_age_ms === null ? "no telemetry yet"
     : `telemetry ${link.telemetry_age_ms.toFixed(0)} ms ago, loss ${link.loss_pct === null ? "-" : link.loss_pct.toFixed(1) + " %"}` +
       (link.clock_offset_warning ? `, <span class="stale">vehicle clock ${(link.clock_offset_ms / 1000).toFixed(1)} s off</span>` : "");
   const ln = doc.link;
-  $("link").innerHTML = ln ? `${ln.connected ? "connected" : "NOT HEARD"}, loss ${ln.loss_pct.toFixed(0)} %, ${ln.rssi_dbm} dBm${age(doc, "link")}` : "no gateway";
+  $("link").innerHTML = !ln ? "no gateway"
+    : ln.frames_received === 0 ? `NEVER HEARD${age(doc, "link")}`
+    : `${ln.connected ? "connected" : "NOT HEARD"}, loss ${ln.loss_pct.toFixed(0)} %, ${ln.rssi_dbm} dBm${age(doc, "link")}`;
   const g = doc.gripper;
   $("gripper").innerHTML = g ? `position ${g.position.toFixed(2)}${g.stalled ? ", holding an object" : ""}${g.moving ? ", moving" : ""}${age(doc, "gripper")}` : "no gripper";
   const v = doc.video;
