@@ -84,6 +84,7 @@ check "  and then the live lines again" \
 say "release all"
 say "tap arm"
 check "handheld arm: armed by the gateway" eventually 5 bash -c "status | grep -q '\"armed\":true'"
+check "  propulsion/status names who armed it: the gateway's participant" bash -c "status | grep -q '\"armed_state_by\":\"tritonz-gateway\"'"
 n0=$(north)
 say "press forward"
 check "handheld forward: thrusters driven forward" eventually 3 positive h_port
@@ -173,6 +174,8 @@ teleop_screen() { tmux -L "$sock" capture-pane -p -t teleop 2>&1; }
 show_teleop() { echo "     teleop's screen:"; teleop_screen | grep -v '^$' | sed 's/^/       | /'; }
 check "teleop runs in tmux and shows propulsion's status" \
     eventually 10 bash -c "tmux -L '$sock' capture-pane -p -t teleop | grep -q 'in control:'" || show_teleop
+check "  and who armed it, since teleop did not" \
+    eventually 3 bash -c "tmux -L '$sock' capture-pane -p -t teleop | grep -q '(armed by tritonz-gateway)'" || show_teleop
 (while :; do tmux -L "$sock" send-keys -t teleop s 2>/dev/null; sleep 0.1; done) &
 keys=$!
 pids+=($keys)

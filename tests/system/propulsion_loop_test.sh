@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # System tier: real tritonz-sim + tritonz-propulsion + the tritonz CLI. Arm, drive, stop sending
 # and see neutral then disarm on the wire; kill -9 of the pilot writer triggers the failsafe;
-# a short closed-loop trial; bad input and bad config end in a safe, clear state.
+# who is in control comes from the writer DDS ownership follows (its process and strength), and a
+# trial beside a stronger idle pilot refuses; a short closed-loop trial; bad input and bad config
+# end in a safe, clear state.
 set -uo pipefail
 BUILD=$(cd "$1" && pwd)
 DEPLOY=$(cd "$2" && pwd)
@@ -124,6 +126,25 @@ check "link back: stays disarmed and neutral" bash -c "grep -q '\"armed\":false'
 check "link back: outputs neutral" all_neutral "$o"
 kill "$pilot_pid"; wait "$pilot_pid" 2>/dev/null
 
+# Who drives is the writer DDS ownership follows, named by discovery, whatever its samples
+# claim: a centred topside stream (strength 40), then a stronger writer whose samples name no
+# source. A trial (strength 20) beside an idle stronger pilot refuses at once.
+pilot '{gain: 1, source: TOPSIDE}'
+topside=$pilot_pid
+check "the topside stream is in control: its process and strength" \
+    eventually 5 bash -c "'$CLI' topic echo propulsion/status --json --once --timeout 3 | grep -q '\"active_source\":\"PILOT_SOURCE_TOPSIDE\".*\"in_control_by\":\"tritonz-topic-pub\",\"in_control_strength\":40'"
+"$CLI" trial surge --distance 0.3 --timeout 30 --out "$TMP/outranked" > "$TMP/outranked.txt" 2>&1; rc=$?
+check "a trial beside a stronger idle pilot refuses at once, naming it" \
+    bash -c "test $rc -eq 1 && grep -qF \"trial cannot start: TOPSIDE 'tritonz-topic-pub' (strength 40) is in control; the trial drives at strength 20\" '$TMP/outranked.txt' && ! ls '$TMP/outranked' > /dev/null 2>&1" ||
+    cat "$TMP/outranked.txt"
+"$CLI" topic pub pilot/command '{gain: 1}' --rate 20 --strength 100 --quiet &
+strong=$!
+pids+=($strong)
+check "a stronger writer naming no source: status shows it by process and strength, not NONE" \
+    eventually 5 bash -c "'$CLI' status --once | grep -qF \"in control: a writer 'tritonz-topic-pub' (strength 100)\""
+kill "$strong" "$topside"; wait "$strong" "$topside" 2>/dev/null
+check "  and nobody once both stopped" eventually 5 bash -c "'$CLI' topic echo propulsion/status --json --once --timeout 3 | grep -q '\"in_control_by\":\"\",\"in_control_strength\":0'"
+
 # A short closed-loop trial through DDS.
 "$CLI" trial surge --distance 0.3 --timeout 30 --out "$TMP/trial" > "$TMP/trial.txt" 2>&1; rc=$?
 cat "$TMP/trial.txt"
@@ -195,7 +216,7 @@ check "teleop says propulsion is lost, not ARMED: $(cut -c1-60 "$TMP/frozen-tele
     bash -c "grep -qE '^PROPULSION LOST: no status for [0-9.]+ s' '$TMP/frozen-teleop.txt' && ! grep -q ARMED '$TMP/frozen-teleop.txt'"
 tmux -L "$sock" kill-server 2>/dev/null
 check "a new status --once shows no propulsion rather than an old ARMED, and exits 1" \
-    bash -c "test $once_rc -eq 1 && grep -q 'no status (tritonz-propulsion not running?)' '$TMP/frozen-once.txt'"
+    bash -c "test $once_rc -eq 1 && grep -q 'no status (tritonz-propulsion not running' '$TMP/frozen-once.txt'"
 check "thawed, it answers again" bash -c "'$CLI' disarm"
 kill "$pilot_pid"; wait "$pilot_pid" 2>/dev/null
 

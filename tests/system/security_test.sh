@@ -59,6 +59,12 @@ check "  nor by the simulator's ($drops)" test "$drops" = 0
 
 # Outsiders. Each echo below would print a sample within 5 s if it got one.
 nothing_read() { ! "$@" topic echo propulsion/thrusters --json --once --timeout 5 > "$TMP/outsider.txt" 2>&1; }
+check "propulsion's log says DDS Security is on, with its node and keys" grep -qF "DDS Security on: node 'vehicle', keys $K" "$TMP/prop.log"
+check "tritonz status says so too" bash -c "'$CLI' status --once | head -1 | grep -qF \"DDS Security on (node 'topside', keys $K)\""
+env -u TRITONZ_KEYS "$CLI" status --once > "$TMP/keyless_status.txt" 2>&1
+check "status without keys: security off, and propulsion may be running but need keys" bash -c \
+    "head -1 '$TMP/keyless_status.txt' | grep -q 'DDS Security off' && grep -q 'or the vehicle requires DDS Security keys' '$TMP/keyless_status.txt'" ||
+    cat "$TMP/keyless_status.txt"
 check "no identity: receives nothing" nothing_read env -u TRITONZ_KEYS "$CLI"
 check "an identity from another CA: receives nothing" nothing_read env TRITONZ_KEYS="$TMP/other" "$CLI"
 start=$(wc -l < "$TMP/thrusters.json")

@@ -96,6 +96,19 @@ TEST(TeleopScreen, FailsafeReasonAndTheGainAppliedWhenACapLimitsIt) {
     EXPECT_EQ(s.propulsion_text(limited, t, 0.5), "ARMED    in control: TOPSIDE   FAILSAFE LOW_BATTERY");
 }
 
+TEST(TeleopScreen, OutrankedFirstAndWhoElseArmedOrDisarmed) {
+    TeleopScreen s;
+    PropulsionSeen seen = kArmedTopside;
+    seen.outranked_by = "TOPSIDE 'tritonz-topic-pub' (strength 100) is in control";
+    seen.armed_state_by = "tritonz-web";
+    EXPECT_EQ(s.propulsion_text(seen, 0s, 1.0),
+              "OUTRANKED: TOPSIDE 'tritonz-topic-pub' (strength 100) is in control (ARMED) (armed by tritonz-web)");
+    seen.outranked_by.clear();
+    seen.armed = false;
+    seen.armed_state_by = "tritonz-teleop";  // this pilot's own: its answer says so already
+    EXPECT_EQ(s.propulsion_text(seen, 0s, 1.0), "disarmed in control: TOPSIDE  ");
+}
+
 TEST(TeleopScreen, AnAnswerFadesInsteadOfStandingBesideALaterState) {
     TeleopScreen s;
     EXPECT_EQ(s.answer_text(TimePoint{0s}), "");

@@ -39,6 +39,16 @@ int run_cli(int argc, char** argv, const std::function<void(CLI::App&, Context&)
     // Global options may come after the verb too (`tritonz topic list --vehicle rov2`).
     app.fallthrough();
     add_verbs(app, ctx);
+    // Each verb's participant says which it is ("tritonz-teleop", "tritonz-topic-pub"): what
+    // propulsion shows as the writer in control and `topic info` as each writer's process.
+    const std::function<void(CLI::App&, const std::string&)> name_verbs = [&](CLI::App& level, const std::string& prefix) {
+        for (auto* sub : level.get_subcommands({})) {
+            const std::string name = prefix + "-" + sub->get_name();
+            sub->preparse_callback([&ctx, name](std::size_t) { ctx.dds.participant_name = name; });
+            name_verbs(*sub, name);
+        }
+    };
+    name_verbs(app, "tritonz");
 
     try {
         app.parse(argc, argv);

@@ -136,7 +136,11 @@ std::string describe_event(const msg::SafetyEvent& e) {
 }
 
 std::string render_text(const Context& ctx, const Snapshot& snap) {
-    std::string out = fmt::format("TritonZ vehicle '{}', domain {}\n\n", ctx.dds.vehicle, ctx.dds.domain);
+    const std::string security = ctx.dds.keys_dir.empty()
+                                     ? std::string("DDS Security off")
+                                     : fmt::format("DDS Security on (node '{}', keys {})", ctx.dds.node.empty() ? "topside" : ctx.dds.node,
+                                                   ctx.dds.keys_dir);
+    std::string out = fmt::format("TritonZ vehicle '{}', domain {}, {}\n\n", ctx.dds.vehicle, ctx.dds.domain, security);
     if (const auto& s = snap.status) {
         const std::string stale =
             snap.status_stale() ? fmt::format("STALE: last status {:.1f} s ago, not the present state\n            ",
@@ -149,13 +153,18 @@ std::string render_text(const Context& ctx, const Snapshot& snap) {
         out += fmt::format("propulsion  {}{}   mode {}   failsafe: {}   in control: {}   gain {:.2f}   backend {}\n", stale,
                            s->armed() ? "ARMED" : "disarmed", msg::enum_short_name(s->mode()),
                            s->failsafe_active() ? msg::enum_short_name(s->failsafe_reason()) : std::string("none"),
-                           source_name(s->active_source()), s->gain(), s->backend().to_string());
+                           describe_in_control(*s), s->gain(), s->backend().to_string());
         out += fmt::format("            saturated: {}   cannot produce: {}   rejected commands: {}   last refusal: {}\n",
                            s->saturated() ? "yes" : "no", dofs.empty() ? "-" : dofs, s->rejected_commands(),
                            s->last_refusal().to_string().empty() ? "-" : s->last_refusal().to_string());
-        out += fmt::format("            last safety event: {}\n", describe_event(s->last_event()));
+        out += fmt::format("            last safety event: {}   {} by: {}\n", describe_event(s->last_event()),
+                           s->armed() ? "armed" : "disarmed",
+                           s->armed_state_by().to_string().empty() ? std::string("-") : "'" + s->armed_state_by().to_string() + "'");
     } else {
-        out += "propulsion  no status (tritonz-propulsion not running?)\n";
+        // Without keys, a secure vehicle looks exactly like an absent one: say both.
+        out += ctx.dds.keys_dir.empty()
+                   ? "propulsion  no status (tritonz-propulsion not running, or the vehicle requires DDS Security keys: TRITONZ_KEYS)\n"
+                   : "propulsion  no status (tritonz-propulsion not running, or these keys are not the vehicle's)\n";
     }
     if (const auto& o = snap.outputs) {
         out += snap.outputs_stale() ? fmt::format("thrusters   STALE ({:.1f} s old):", to_seconds(*snap.outputs_age))

@@ -36,12 +36,13 @@ private:
     std::optional<std::string> text_;
 };
 
-std::optional<PropulsionSeen> seen_of(const std::optional<msg::PropulsionStatus>& s) {
+std::optional<PropulsionSeen> seen_of(const std::optional<msg::PropulsionStatus>& s, std::uint32_t strength) {
     if (!s) {
         return std::nullopt;
     }
     return PropulsionSeen{s->armed(), s->failsafe_active(), msg::enum_short_name(s->failsafe_reason()),
-                          source_name(s->active_source()), s->gain()};
+                          describe_in_control(*s), s->gain(), outranked_by(*s, strength).value_or(""),
+                          s->armed_state_by().to_string()};
 }
 
 int run_teleop(Context& ctx, std::uint32_t strength) {
@@ -110,7 +111,7 @@ int run_teleop(Context& ctx, std::uint32_t strength) {
             screen.answer(std::move(*answer), now);
         }
         std::string line =
-            screen.propulsion_text(seen_of(pilot.propulsion().status()), pilot.propulsion().status_age(), c.gain);
+            screen.propulsion_text(seen_of(pilot.propulsion().status(), strength), pilot.propulsion().status_age(), c.gain);
         line += fmt::format(" | surge {:+.0f} sway {:+.0f} heave {:+.0f} yaw {:+.0f} gain {:.1f}", c.surge, c.sway, c.heave,
                             c.yaw, c.gain);
         if (grip != GripperKey::Released) {

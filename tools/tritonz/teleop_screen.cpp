@@ -14,7 +14,14 @@ std::string TeleopScreen::propulsion_text(const std::optional<PropulsionSeen>& s
     if (*age >= kStaleAfter) {
         return fmt::format("PROPULSION LOST: no status for {:.1f} s", to_seconds(*age));
     }
-    std::string text = fmt::format("{} in control: {:<9}", seen->armed ? "ARMED   " : "disarmed", seen->in_control);
+    std::string text = seen->outranked_by.empty()
+                           ? fmt::format("{} in control: {:<9}", seen->armed ? "ARMED   " : "disarmed", seen->in_control)
+                           // This teleop's commands are not followed: the first thing the pilot must read.
+                           : fmt::format("OUTRANKED: {} ({})", seen->outranked_by, seen->armed ? "ARMED" : "disarmed");
+    // Someone else armed or disarmed: say who, since this pilot did not.
+    if (!seen->armed_state_by.empty() && seen->armed_state_by != "tritonz-teleop") {
+        text += fmt::format(" ({} by {})", seen->armed ? "armed" : "disarmed", seen->armed_state_by);
+    }
     if (seen->failsafe) {
         text += " FAILSAFE " + seen->failsafe_reason;
     }

@@ -16,8 +16,10 @@ struct PropulsionSeen {
     bool armed = false;
     bool failsafe = false;
     std::string failsafe_reason;  // "PILOT_LOSS"
-    std::string in_control;       // "TOPSIDE"
+    std::string in_control;       // "TOPSIDE 'tritonz-teleop' (strength 40)"
     double gain = 0;              // as applied: a safety action may cap the pilot's
+    std::string outranked_by;     // a stronger writer drives ("WEB 'tritonz-web' (strength 50) is in control"), or ""
+    std::string armed_state_by;   // who armed or disarmed last ("tritonz-gateway"), or ""
 };
 
 class TeleopScreen {

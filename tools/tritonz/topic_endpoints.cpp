@@ -17,7 +17,8 @@ void print_topic(std::ostream& out, const std::string& name, const TopicEndpoint
     auto fold = [verbose](const std::map<std::string, EndpointInfo>& endpoints) {
         std::map<std::string, int> by_qos;
         for (const auto& [guid, e] : endpoints) {
-            by_qos[verbose ? e.qos + " " + e.type : e.qos]++;
+            // Verbose (topic info): one line per process, named as its participant announced itself.
+            by_qos[verbose ? "'" + (e.process.empty() ? std::string("?") : e.process) + "' " + e.qos + " " + e.type : e.qos]++;
         }
         return by_qos;
     };

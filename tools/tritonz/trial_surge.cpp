@@ -102,6 +102,16 @@ int run_trial(Context& ctx, TrialOptions o) {
     };
     // Centred input first: arming refuses anything else.
     send_for(0.6);
+    // A stronger pilot (an idle teleop) would own the thrusters: the trial would arm and then
+    // measure nothing for its whole timeout.
+    const auto outranked = [&]() -> std::optional<std::string> {
+        const auto s = view.status();
+        return s ? outranked_by(*s, pilot.strength()) : std::nullopt;
+    };
+    if (const auto o = outranked()) {
+        return fail(ctx, fmt::format("trial cannot start: {}; the trial drives at strength {} (stop that pilot first)", *o,
+                                     pilot.strength()));
+    }
     std::thread keepalive([&] { send_for(4.0); });  // pilot input stays live while the request is answered
     const auto armed = pilot.arm(std::chrono::seconds(3), ctx.shutdown);
     stop_sending = true;
@@ -120,7 +130,8 @@ int run_trial(Context& ctx, TrialOptions o) {
     const auto t_end = std::chrono::steady_clock::now() + from_seconds(o.timeout_s);
     double last_print = -1;
     bool done = false;
-    while (!done && std::chrono::steady_clock::now() < t_end && !ctx.shutdown->requested()) {
+    std::optional<std::string> overridden;
+    while (!done && std::chrono::steady_clock::now() < t_end && !ctx.shutdown->requested() && !(overridden = outranked())) {
         pilot.send(cmd);
         ctx.shutdown->wait_for(std::chrono::milliseconds(50));
         std::lock_guard lock(m);
@@ -175,6 +186,9 @@ int run_trial(Context& ctx, TrialOptions o) {
     write_trial_png(stem + ".png", series,
                     "TritonZ surge trial " + label + (simulated ? ", simulator" : ", vehicle"), r);
     std::cout << "samples: " << stem << ".csv\nplot:    " << stem << ".png\n";
+    if (overridden) {
+        return fail(ctx, "trial stopped: " + *overridden + " (outranked: the trial's commands were no longer followed)");
+    }
     if (!r.completed) {
         return fail(ctx, fmt::format("the vehicle did not cover {:.0f} cm within {:.0f} s", o.distance_m * 100, o.timeout_s));
     }

@@ -1,6 +1,7 @@
 #include "tritonz/runtime/discovery.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/rtps/builtin/data/ParticipantProxyData.h>
 #include <fastdds/rtps/builtin/data/ReaderProxyData.h>
 #include <fastdds/rtps/builtin/data/WriterProxyData.h>
 
@@ -62,6 +63,11 @@ std::string guid_text(const eprosima::fastrtps::rtps::GUID_t& guid) {
 
 class DiscoveryMonitor::Listener : public DomainParticipantListener {
 public:
+    void on_participant_discovery(DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+        std::lock_guard lock(mutex_);
+        names_[info.info.m_guid.guidPrefix] = info.info.m_participantName.to_string();
+    }
+
     void on_publisher_discovery(DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
         const auto& q = info.info.m_qos;
         record(info.info, &TopicEndpoints::writers,
@@ -93,11 +99,14 @@ private:
             seen.erase(guid_text(d.guid()));
             return;
         }
-        seen[guid_text(d.guid())] = {d.typeName().to_string(), std::move(qos), partition_names(d.m_qos.m_partition)};
+        const auto name = names_.find(d.guid().guidPrefix);
+        seen[guid_text(d.guid())] = {d.typeName().to_string(), std::move(qos), partition_names(d.m_qos.m_partition),
+                                     name == names_.end() ? std::string() : name->second};
     }
 
     mutable std::mutex mutex_;
     std::map<std::string, TopicEndpoints> topics_;
+    std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> names_;  // participants, as announced
 };
 
 DiscoveryMonitor::DiscoveryMonitor(DdsOptions options)

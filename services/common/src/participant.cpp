@@ -6,6 +6,10 @@
 
 #include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/rtps/builtin/data/ParticipantProxyData.h>
+#include <fastdds/rtps/builtin/data/ReaderProxyData.h>
+#include <fastdds/rtps/builtin/data/WriterProxyData.h>
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -218,7 +222,76 @@ void load_profiles(const std::string& path) {
 
 namespace detail {
 
+// Every participant keeps what discovery says of remote writers (their participant's name and
+// ownership strength), so that a reader can say whose sample it took; the one caller with a
+// listener of its own (DiscoveryMonitor) gets every discovery callback passed on.
+class Directory : public DomainParticipantListener {
+public:
+    explicit Directory(DomainParticipantListener* user) : user_(user) {}
+
+    void on_participant_discovery(DomainParticipant* p, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+        using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+        {
+            std::lock_guard lock(mutex_);
+            const auto& prefix = info.info.m_guid.guidPrefix;
+            if (info.status == S::REMOVED_PARTICIPANT || info.status == S::DROPPED_PARTICIPANT) {
+                names_.erase(prefix);
+            } else {
+                names_[prefix] = info.info.m_participantName.to_string();
+            }
+        }
+        if (user_ != nullptr) {
+            user_->on_participant_discovery(p, std::move(info));
+        }
+    }
+
+    void on_publisher_discovery(DomainParticipant* p, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+        {
+            std::lock_guard lock(mutex_);
+            const auto& guid = info.info.guid();
+            const EntityId id = entity_id(InstanceHandle_t(guid));
+            if (info.status == eprosima::fastrtps::rtps::WriterDiscoveryInfo::REMOVED_WRITER) {
+                writers_.erase(id);
+            } else {
+                writers_[id] = {guid.guidPrefix, static_cast<std::uint32_t>(info.info.m_qos.m_ownershipStrength.value),
+                                info.info.topicName().to_string()};
+            }
+        }
+        if (user_ != nullptr) {
+            user_->on_publisher_discovery(p, std::move(info));
+        }
+    }
+
+    void on_subscriber_discovery(DomainParticipant* p, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
+        if (user_ != nullptr) {
+            user_->on_subscriber_discovery(p, std::move(info));
+        }
+    }
+
+    std::optional<RemoteWriter> writer(const EntityId& id) const {
+        std::lock_guard lock(mutex_);
+        const auto it = writers_.find(id);
+        if (it == writers_.end()) {
+            return std::nullopt;
+        }
+        const auto name = names_.find(it->second.prefix);
+        return RemoteWriter{name == names_.end() ? std::string() : name->second, it->second.strength, it->second.topic};
+    }
+
+private:
+    struct Known {
+        eprosima::fastrtps::rtps::GuidPrefix_t prefix;
+        std::uint32_t strength;
+        std::string topic;
+    };
+    DomainParticipantListener* user_;
+    mutable std::mutex mutex_;
+    std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> names_;
+    std::map<EntityId, Known> writers_;
+};
+
 struct ParticipantCore::Impl {
+    std::unique_ptr<Directory> directory;
     std::mutex mutex;
     Publisher* publisher = nullptr;
     Subscriber* subscriber = nullptr;
@@ -283,7 +356,8 @@ ParticipantCore::ParticipantCore(DdsOptions opts, DomainParticipantListener* lis
         apply_security(pqos, options.keys_dir, options.node);
     }
     pqos.name(options.participant_name);
-    participant = factory->create_participant(static_cast<DomainId_t>(options.domain), pqos, listener,
+    impl_->directory = std::make_unique<Directory>(listener);
+    participant = factory->create_participant(static_cast<DomainId_t>(options.domain), pqos, impl_->directory.get(),
                                               StatusMask::none());
     if (participant == nullptr) {
         throw DdsError("cannot create a DDS participant on domain " + std::to_string(options.domain) +
@@ -401,6 +475,12 @@ Participant::Participant(DdsOptions options, DomainParticipantListener* listener
     : core_(std::make_shared<detail::ParticipantCore>(std::move(options), listener)) {}
 
 Participant::~Participant() = default;
+
+std::optional<RemoteWriter> detail::ParticipantCore::remote_writer(const EntityId& writer) const {
+    return impl_->directory->writer(writer);
+}
+
+std::optional<RemoteWriter> Participant::remote_writer(const EntityId& writer) const { return core_->remote_writer(writer); }
 
 const DdsOptions& Participant::options() const { return core_->options; }
 DomainParticipant* Participant::raw() const { return core_->participant; }

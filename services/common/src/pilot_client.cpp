@@ -20,6 +20,28 @@ std::uint32_t ownership_strength(msg::PilotSource source) {
 
 std::string source_name(msg::PilotSource source) { return msg::enum_short_name(source); }
 
+std::string describe_in_control(const msg::PropulsionStatus& s) {
+    const bool named = s.active_source() != msg::PILOT_SOURCE_NONE;
+    if (!named && s.in_control_strength() == 0 && s.in_control_by().to_string().empty()) {
+        return "NONE";
+    }
+    std::string out = named ? source_name(s.active_source()) : "a writer";  // its samples name no source
+    if (!s.in_control_by().to_string().empty()) {
+        out += " '" + s.in_control_by().to_string() + "'";
+    }
+    if (s.in_control_strength() > 0) {
+        out += " (strength " + std::to_string(s.in_control_strength()) + ")";
+    }
+    return out;
+}
+
+std::optional<std::string> outranked_by(const msg::PropulsionStatus& s, std::uint32_t strength) {
+    if (s.in_control_strength() <= strength) {
+        return std::nullopt;
+    }
+    return describe_in_control(s) + " is in control";
+}
+
 // ---- PropulsionView ----
 
 PropulsionView::PropulsionView(Participant& p) {

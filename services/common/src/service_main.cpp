@@ -96,7 +96,17 @@ Participant& ServiceEnv::participant() {
             // The radio gateway writes pilot commands; every other service is the vehicle.
             dds_.node = name_ == "gateway" ? "gateway" : "vehicle";
         }
+        // With keys, said before the participant starts: Fast DDS prints its own [SECURITY
+        // Error] lines while it starts, and they read better after the line that says what was
+        // asked for. Without, said once it runs (a broken profile stays a one-line error).
+        if (!dds_.keys_dir.empty()) {
+            spdlog::info("DDS Security on: node '{}', keys {} (peers without this vehicle's certificates are not heard)", dds_.node,
+                         dds_.keys_dir);
+        }
         participant_ = std::make_unique<Participant>(dds_);
+        if (dds_.keys_dir.empty()) {
+            spdlog::info("DDS Security off (no keys: TRITONZ_KEYS): any host on the network can read and command");
+        }
     }
     return *participant_;
 }

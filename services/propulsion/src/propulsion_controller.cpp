@@ -68,6 +68,7 @@ bool PropulsionController::on_pilot_input(const PilotInput& in, TimePoint now) {
     last_input_ = in;
     last_input_time_ = now;
     status_.active_source = in.source;
+    status_.pilot_live = true;
     status_.gain = applied_gain(in.gain);
     return true;
 }
@@ -227,6 +228,7 @@ Outputs PropulsionController::update(TimePoint now) {
     }
     if (lost) {
         status_.active_source = Source::None;
+        status_.pilot_live = false;
     }
     const bool surfacing = status_.armed && safety_.action == SafetyAction::Surface && !surface_overridden_;
     const bool limiting = limiting_gain();

@@ -47,7 +47,8 @@ static_assert(enum_mirrors(kDofs, msg::kDofNames.size()));
 
 PropulsionNode::PropulsionNode(Participant& participant, const Frame& frame, PropulsionController& controller,
                                SafetyMonitor& safety, PwmOutput& output, Clock& clock, double rate_hz)
-    : frame_(frame),
+    : participant_(participant),
+      frame_(frame),
       controller_(controller),
       safety_(safety),
       output_(output),
@@ -66,10 +67,12 @@ PropulsionNode::PropulsionNode(Participant& participant, const Frame& frame, Pro
     status_msg_.backend(output.name());
     // Readers last: their callbacks use everything above.
     health_.watch_for_duplicates(participant, [this](const DuplicateService& d) { on_duplicate(d); });
-    command_reader_ = participant.make_reader(topics::pilot_command,
-                                              [this](const msg::PilotCommand& c) { on_command(c); });
-    arm_reader_ = participant.make_reader(topics::propulsion_arm,
-                                          [this](const msg::ArmRequest& r) { on_arm(r); });
+    command_reader_ = participant.make_reader(topics::pilot_command, [this](const msg::PilotCommand& c, const SampleMeta& m) {
+        on_command(c, m);
+    });
+    arm_reader_ = participant.make_reader(topics::propulsion_arm, [this](const msg::ArmRequest& r, const SampleMeta& m) {
+        on_arm(r, m);
+    });
     // What sensing reports; the control loop turns it into actions (cycle_locked).
     leak_reader_ = participant.make_reader(topics::sensing_leak, [this](const msg::Leak& l) {
         std::lock_guard lock(mutex_);
@@ -85,9 +88,16 @@ PropulsionNode::PropulsionNode(Participant& participant, const Frame& frame, Pro
     });
 }
 
-void PropulsionNode::on_command(const msg::PilotCommand& cmd) {
+void PropulsionNode::on_command(const msg::PilotCommand& cmd, const SampleMeta& meta) {
+    // Outside mutex_: the directory has a lock of its own, taken by discovery's thread.
+    const auto writer = participant_.remote_writer(meta.writer);
     std::lock_guard lock(mutex_);
     const TimePoint now = clock_.now();
+    // Exclusive ownership delivers only the strongest live writer's samples: the writer of this
+    // one is who drives, whatever its `source` field says.
+    const auto now_in_control = writer.value_or(RemoteWriter{});
+    const bool control_changed = !(now_in_control == in_control_);
+    in_control_ = now_in_control;
     PilotInput in{cmd.surge(), cmd.sway(), cmd.heave(), cmd.yaw(), cmd.gain(),
                   mirror<Source>(cmd.source()), cmd.hdr().seq()};
     // A source outside the enum (another vendor's program, a corrupt sample) is invalid input.
@@ -103,6 +113,9 @@ void PropulsionNode::on_command(const msg::PilotCommand& cmd) {
         return;
     }
     cycle_locked(now);
+    if (control_changed) {
+        publish_status_locked(now, true);  // who drives changed: every surface hears it now
+    }
 }
 
 void PropulsionNode::on_duplicate(const DuplicateService& d) {
@@ -123,10 +136,13 @@ void PropulsionNode::on_duplicate(const DuplicateService& d) {
     publish_status_locked(now, true);
 }
 
-void PropulsionNode::on_arm(const msg::ArmRequest& req) {
+void PropulsionNode::on_arm(const msg::ArmRequest& req, const SampleMeta& meta) {
+    const auto writer = participant_.remote_writer(meta.writer);
     std::lock_guard lock(mutex_);
     const TimePoint now = clock_.now();
     const std::string who = req.requester().to_string();
+    // Its participant as discovery announced it, not only the name the request gives itself.
+    const std::string by = writer && !writer->participant.empty() ? writer->participant : who;
     // The same request through a second participant of one requester (see PilotRequest): answered
     // already, so it is announced again, not applied again (a late copy of an arm must not re-arm
     // after a disarm that came between). Id 0 names no request (a hand-written one): always applied.
@@ -146,11 +162,15 @@ void PropulsionNode::on_arm(const msg::ArmRequest& req) {
                 spdlog::warn("arm request from '{}' refused: {}", who, *refusal);
             } else {
                 spdlog::info("armed by '{}'", who);
+                status_msg_.armed_state_by(by);
+                arm_request_applied_ = true;
             }
             break;
         case msg::ARM_ACTION_DISARM:
             controller_.disarm();
             spdlog::info("disarmed by '{}'", who);
+            status_msg_.armed_state_by(by);
+            arm_request_applied_ = true;
             break;
         case msg::ARM_ACTION_SET_MODE:
             if ((refusal = controller_.request_mode(mirror<Mode>(req.mode())))) {
@@ -228,6 +248,14 @@ void PropulsionNode::publish_status_locked(TimePoint now, bool force) {
     status_msg_.failsafe_active(s.failsafe_active);
     status_msg_.failsafe_reason(mirror<msg::FailsafeReason>(s.failsafe_reason));
     status_msg_.active_source(mirror<msg::PilotSource>(s.active_source));
+    const bool driving = s.pilot_live;
+    status_msg_.in_control_by(driving ? in_control_.participant : std::string());
+    status_msg_.in_control_strength(driving ? in_control_.strength : 0);
+    if (s.armed != last_armed_ && !arm_request_applied_) {
+        status_msg_.armed_state_by("propulsion");  // a safety action or a stall: last_event says which
+    }
+    last_armed_ = s.armed;
+    arm_request_applied_ = false;
     status_msg_.gain(static_cast<float>(s.gain));
     status_msg_.saturated(s.saturated);
     status_msg_.last_refusal(s.last_refusal);  // the IDL bound truncates

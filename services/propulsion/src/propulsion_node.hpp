@@ -25,13 +25,14 @@ public:
     void run(const ShutdownSignal& shutdown, Heartbeat& heartbeat);
 
 private:
-    void on_command(const msg::PilotCommand& cmd);
-    void on_arm(const msg::ArmRequest& req);
+    void on_command(const msg::PilotCommand& cmd, const SampleMeta& meta);
+    void on_arm(const msg::ArmRequest& req, const SampleMeta& meta);
     void on_duplicate(const DuplicateService& d);
     void cycle_locked(TimePoint now);  // update, write the hardware, publish
     void publish_status_locked(TimePoint now, bool force);
 
     // State, and the mutex that guards it, first (see service_main.hpp for the node shape).
+    Participant& participant_;  // for who a sample's writer is
     const Frame& frame_;
     PropulsionController& controller_;
     SafetyMonitor& safety_;
@@ -45,6 +46,9 @@ private:
     Status last_status_;
     TimePoint last_status_publish_{0};
     bool output_failed_ = false;  // stop writing to hardware that threw
+    RemoteWriter in_control_;      // the writer of the last pilot command followed
+    bool last_armed_ = false;      // as last published: a change no request made is a safety action's
+    bool arm_request_applied_ = false;
     std::string yield_reason_;    // set when a second propulsion older than this one is found
     TimePoint yield_at_{0};
     // A health change found under mutex_, written by run() after releasing it: a health write

@@ -16,6 +16,7 @@ struct EndpointInfo {
     std::string type;
     std::string qos;  // one line: reliability, durability, ownership(strength), deadline, lease, [partitions]
     std::vector<std::string> partitions;
+    std::string process;  // its participant's name ("tritonz-teleop"), "" when not announced
 };
 
 struct TopicEndpoints {

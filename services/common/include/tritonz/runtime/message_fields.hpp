@@ -141,6 +141,9 @@ template <class V> void visit_fields(V& v, PropulsionStatus& m) {
     v("backend", m.backend());
     v("last_event", m.last_event());
     v("recent_answers", m.recent_answers(), Range{0, 4});
+    v("in_control_by", m.in_control_by());
+    v("in_control_strength", m.in_control_strength());
+    v("armed_state_by", m.armed_state_by());
 }
 
 template <class V> void visit_fields(V& v, RequestAnswer& m) {

@@ -98,6 +98,14 @@ struct SampleMeta {
     std::int64_t reception_stamp_ns = 0;  // this host's clock when it arrived
 };
 
+// A remote writer as discovery announced it: what ownership picked it for, and whose it is.
+struct RemoteWriter {
+    std::string participant;  // its participant's name ("tritonz-teleop"); "" before that was announced
+    std::uint32_t strength = 0;
+    std::string topic;
+    bool operator==(const RemoteWriter&) const = default;
+};
+
 struct ReaderEvents {
     // alive / not-alive writer counts after the change, and the writer that changed.
     std::function<void(int alive, int not_alive, const EntityId& writer)> on_liveliness_changed;
@@ -202,6 +210,8 @@ public:
 
     const DdsOptions& options() const;
     eprosima::fastdds::dds::DomainParticipant* raw() const;
+    // The writer a sample came from (SampleMeta::writer), once discovery announced it.
+    std::optional<RemoteWriter> remote_writer(const EntityId& writer) const;
 
 private:
     std::shared_ptr<detail::ParticipantCore> core_;
@@ -223,6 +233,7 @@ public:
                                                       eprosima::fastdds::dds::DataReaderListener* listener);
     void delete_writer(eprosima::fastdds::dds::DataWriter* writer);
     void delete_reader(eprosima::fastdds::dds::DataReader* reader);
+    std::optional<RemoteWriter> remote_writer(const EntityId& writer) const;
 
     DdsOptions options;
     eprosima::fastdds::dds::DomainParticipant* participant = nullptr;

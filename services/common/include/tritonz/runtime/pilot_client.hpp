@@ -21,6 +21,11 @@ namespace tritonz {
 // drives; when it falls silent for the command deadline the next one takes over.
 std::uint32_t ownership_strength(msg::PilotSource source);
 std::string source_name(msg::PilotSource source);  // "TOPSIDE"
+// Who drives, as ownership decided and discovery named it: "TOPSIDE 'tritonz-teleop' (strength
+// 40)", "NONE". The source is what that writer's samples claim; the name and strength are DDS's.
+std::string describe_in_control(const msg::PropulsionStatus& s);
+// When a writer stronger than `strength` drives: the line for the pilot it outranks.
+std::optional<std::string> outranked_by(const msg::PropulsionStatus& s, std::uint32_t strength);
 
 // The latest propulsion/status and propulsion/thrusters, as they arrive.
 class PropulsionView {

@@ -68,7 +68,8 @@ struct Status {
     Mode mode = Mode::Manual;
     bool failsafe_active = false;
     FailsafeReason failsafe_reason = FailsafeReason::None;
-    Source active_source = Source::None;
+    Source active_source = Source::None;  // what the live input's samples claim
+    bool pilot_live = false;              // an input within the pilot timeout: someone drives
     double gain = 0;  // as applied: the pilot's, capped while a safety action limits it
     bool saturated = false;
     bool unachievable_requested = false;
