@@ -44,7 +44,8 @@ kill $v4l2_pid; wait $v4l2_pid 2>/dev/null
 "$SIM" > "$TMP/sim.log" 2>&1 &
 pids+=($!)
 "$PROP" > "$TMP/prop.log" 2>&1 &
-pids+=($!)
+prop_pid=$!
+pids+=($prop_pid)
 # Adaptation at 60 %: a loaded CI machine makes real receivers' frames late, and this test must
 # step the level itself (below) from a known start. cpu_policy normal: see the SCHED_IDLE check.
 sed 's|^  step_down_pct: .*|  step_down_pct: 60|; s|^cpu_policy: .*|cpu_policy: normal|' \
@@ -148,6 +149,32 @@ check "  detections arrive and are drawn over their frame" \
     answered_ok "wait 10 window.tritonz.detections && window.tritonz.detections.objects.some(o => o.label === 'aruco:3')"
 check "  page commands reach propulsion as the web source" \
     bash -c "for i in \$(seq 30); do status | grep -q '\"active_source\":\"PILOT_SOURCE_WEB\"' && exit 0; sleep 0.2; done; exit 1"
+# The page's keys are teleop's: + and - step the gain by 0.1, and the commands carry it.
+check "key + reaches the page" answered_ok "key +"
+check "  the gain slider steps to 0.6" \
+    answered_ok "wait 3 document.querySelector('#gain').value === '0.6' && document.querySelector('#gain-value').textContent === '0.6'"
+check "  and propulsion applies gain 0.6 from the page" \
+    bash -c "for i in \$(seq 30); do status | grep -q '\"gain\":0.6' && exit 0; sleep 0.2; done; exit 1"
+check "key -: back to 0.5" answered_ok "key -"
+check "  on the slider" answered_ok "wait 3 document.querySelector('#gain').value === '0.5'"
+# A small laptop: every control in view at 800x600, and the thruster bars' zero points in one line.
+check "the window at 800x600" answered_ok "viewport 800 600"
+controls="[...document.querySelectorAll('#arm, #disarm, [data-axis], #gain, [data-grip]')]"
+check "  arm, disarm, the pad, the gain and the gripper all in view, no sideways scrolling" \
+    answered_ok "wait 5 window.scrollY === 0 && $controls.every(e => { const r = e.getBoundingClientRect(); return r.width > 0 && r.left >= 0 && r.top >= 0 && r.right <= 800 && r.bottom <= 600; }) && document.documentElement.scrollWidth <= 800" ||
+    ask "eval $controls.map(e => (e.id || e.textContent) + ' ' + JSON.stringify(e.getBoundingClientRect())).join(' ')"
+check "  the six thruster bars start and end at the same x (their zeros line up)" \
+    answered_ok "wait 5 (() => { const b = [...document.querySelectorAll('#thrusters .bar')].map(e => e.getBoundingClientRect()); return b.length === 6 && b.every(r => Math.abs(r.left - b[0].left) < 0.5 && Math.abs(r.width - b[0].width) < 0.5); })()"
+answered_ok "viewport 1400 1000" > /dev/null
+# A POST the server cannot read gets its reason, not a bare 400.
+exec 8<>"/dev/tcp/127.0.0.1/$PORT"
+printf 'POST /api/drive?surge=0.5 HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n' >&8
+timeout 5 cat <&8 | tr -d '\r' > "$TMP/bare.txt"
+exec 8>&-
+check "a POST without a body or Content-Length: 400 with the reason" \
+    bash -c "grep -q '^HTTP/1.1 400' '$TMP/bare.txt' && grep -q 'a POST needs a body' '$TMP/bare.txt'" || cat "$TMP/bare.txt"
+check "a JSON body (not read): 415 with the reason, not a command of zeros" \
+    answered_ok "wait 5 (async () => { const r = await fetch('/api/drive', {method: 'POST', headers: {'Content-Type': 'application/json'}, body: '{\"surge\": 0.5}'}); return r.status === 415 && (await r.json()).message.includes('query string'); })()"
 check "a click on Arm arms" answered_ok "click #arm"
 check "  the page shows ARMED" answered_ok "wait 10 document.querySelector('#state').textContent === 'ARMED'"
 check "  and the tether as the topside sees it" answered_ok "wait 10 /^telemetry \\d+ ms ago, loss [0-9.]+ %/.test(document.querySelector('#tether').textContent)"
@@ -164,11 +191,27 @@ check "  drives the horizontal thrusters forward" awk -v e="$(echo "$efforts" | 
 check "  and releasing it brings them back to neutral" awk -v e="$(echo "$efforts" | tail -1)" 'BEGIN { exit !(e == 0) }'
 check "a NaN or out-of-range command from the page is refused with HTTP 400" \
     answered_ok "wait 5 (async () => (await fetch('/api/drive?surge=NaN', {method: 'POST'})).status === 400 && (await fetch('/api/drive?yaw=2', {method: 'POST'})).status === 400)()"
+check "key space disarms" answered_ok "key  "
+check "  the page shows disarmed" answered_ok "wait 10 document.querySelector('#state').textContent === 'disarmed'"
+check "key x arms" answered_ok "key x"
+check "  the page shows ARMED again" answered_ok "wait 10 document.querySelector('#state').textContent === 'ARMED'"
+check "  no alarm meanwhile" answered_ok "wait 3 document.querySelector('#alarm').hidden && window.tritonz.alarms.length === 0"
 # Measured, not asserted (the benchmark's job): the last 60 frames, well after the page loaded.
 lat=$(ask "eval (() => { const l = window.tritonz.latenciesMs.slice(-60).sort((a, b) => a - b); return l[l.length >> 1]; })()")
 echo "    capture to screen in the browser, median of the last 60 frames: ${lat#ok } ms"
 check "closing the page" answered_ok "close"
 check "  makes propulsion fail safe (pilot loss)" \
     bash -c "for i in \$(seq 15); do status | grep -q '\"failsafe_reason\":\"FAILSAFE_PILOT_LOSS\"' && exit 0; sleep 0.1; done; exit 1"
+# Propulsion frozen for 2.5 s (no status: stale after 1.5 s): a red band says so, with a sound,
+# and goes when propulsion is back.
+check "the page again" answered_ok "open http://127.0.0.1:$PORT/"
+check "  live, no alarm" answered_ok "wait 10 document.querySelector('#state').textContent !== 'connecting' && document.querySelector('#alarm').hidden"
+sounds=$(ask "eval window.tritonz.alarmSounds"); sounds=${sounds#ok }
+kill -STOP "$prop_pid"
+check "propulsion frozen: the alarm band shows PROPULSION LOST" \
+    answered_ok "wait 4 !document.querySelector('#alarm').hidden && document.querySelector('#alarm').textContent.includes('PROPULSION LOST')"
+kill -CONT "$prop_pid"
+check "  with a sound" answered_ok "wait 1 window.tritonz.alarmSounds > $sounds"
+check "  and the band goes when propulsion is back" answered_ok "wait 6 document.querySelector('#alarm').hidden"
 ask "quit" > /dev/null
 finish

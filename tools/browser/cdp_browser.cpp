@@ -259,6 +259,27 @@ bool CdpBrowser::click(const std::string& selector, std::chrono::milliseconds ho
     return true;
 }
 
+bool CdpBrowser::type_key(const std::string& key) {
+    for (const char* type : {"keyDown", "keyUp"}) {
+        std::string params = "{\"type\":\"" + std::string(type) + "\",\"key\":" + json_string(key);
+        if (std::string(type) == "keyDown" && key.size() == 1) {
+            params += ",\"text\":" + json_string(key);
+        }
+        if (!call("Input.dispatchKeyEvent", params + "}", true)) {
+            return false;
+        }
+    }
+    return true;
+}
+
+bool CdpBrowser::set_viewport(int width, int height) {
+    return call("Emulation.setDeviceMetricsOverride",
+                "{\"width\":" + std::to_string(width) + ",\"height\":" + std::to_string(height) +
+                    ",\"deviceScaleFactor\":1,\"mobile\":false}",
+                true)
+        .has_value();
+}
+
 void CdpBrowser::close_page() {
     if (!target_.empty()) {
         call("Target.closeTarget", "{\"targetId\":\"" + target_ + "\"}", false);

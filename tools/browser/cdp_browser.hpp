@@ -29,6 +29,10 @@ public:
     // A real click (mouse pressed and released) at the centre of the element `selector` names.
     // With `hold`, the button stays down that long before it is released (hold-to-move).
     bool click(const std::string& selector, std::chrono::milliseconds hold = std::chrono::milliseconds(0));
+    // A key typed on the page (keydown then keyup, as a keyboard sends them), e.g. "x", "+".
+    bool type_key(const std::string& key);
+    // The page's viewport, as a window of that size shows it (the 800x600 laptop of a pilot).
+    bool set_viewport(int width, int height);
     // Closes the page the way a pilot closes the tab.
     void close_page();
 

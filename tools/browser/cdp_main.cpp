@@ -1,7 +1,9 @@
 // tritonz-cdp: a headless Chromium a test script drives one line at a time on stdin, with one
 // answer line on stdout for each (for tests/system/web_test.sh; not installed):
-//   open URL | eval JS | wait SECONDS JS | click SELECTOR | hold SECONDS SELECTOR | close | quit
+//   open URL | eval JS | wait SECONDS JS | click SELECTOR | hold SECONDS SELECTOR | key KEY |
+//   viewport WIDTH HEIGHT | close | quit
 // Answers: "ok", "ok <json value>", "timeout", "error <why>".
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -39,6 +41,12 @@ int main(int argc, char** argv) {
                     const auto ms = std::chrono::milliseconds(static_cast<long>(std::atof(rest.substr(0, sp2).c_str()) * 1000));
                     const std::string sel = rest.substr(sp2 + 1);
                     std::cout << (browser.click(sel, ms) ? "ok" : "error no such element: " + sel) << std::endl;
+                } else if (verb == "key") {
+                    std::cout << (browser.type_key(rest) ? "ok" : "error the key was not delivered") << std::endl;
+                } else if (verb == "viewport") {
+                    int w = 0, h = 0;
+                    const bool ok = std::sscanf(rest.c_str(), "%d %d", &w, &h) == 2 && browser.set_viewport(w, h);
+                    std::cout << (ok ? "ok" : "error viewport takes WIDTH HEIGHT") << std::endl;
                 } else if (verb == "close") {
                     browser.close_page();
                     std::cout << "ok" << std::endl;

@@ -42,6 +42,18 @@ void reply_json(httplib::Response& res, int status, const std::string& body) {
     res.set_content(body, "application/json");
 }
 
+// The values come in the query string (or a form body): a JSON body would be read as no values
+// at all, and a command of zeros is not what its sender meant. True when refused, with a reply.
+bool refuse_other_body(const httplib::Request& req, httplib::Response& res) {
+    if (req.body.empty() || req.get_header_value("Content-Type").rfind("application/x-www-form-urlencoded", 0) == 0) {
+        return false;
+    }
+    reply_json(res, 415,
+               "{\"ok\":false,\"message\":\"the values go in the query string or a form body "
+               "(application/x-www-form-urlencoded), e.g. POST /api/drive?surge=0.5\"}");
+    return true;
+}
+
 std::string result_json(const RequestResult& r) {
     return fmt::format("{{\"ok\":{},\"message\":\"{}\"}}", r.ok() ? "true" : "false", codec_detail::json_escape(r.message));
 }
@@ -128,7 +140,10 @@ void add_web(CLI::App& app, Context& ctx) {
                     if (now >= next_telemetry) {
                         next_telemetry = now + std::chrono::milliseconds(200);
                         const auto snap = take(pilot.propulsion(), vehicle, health);
-                        out += "event: telemetry\ndata: " + render_json(ctx.dds.vehicle, ctx.dds.domain, snap) + "\n\n";
+                        std::string doc = render_json(ctx.dds.vehicle, ctx.dds.domain, snap);
+                        // The page's own ownership strength: a stronger writer in control outranks it.
+                        doc.insert(doc.size() - 1, fmt::format(",\"page_strength\":{}", pilot.strength()));
+                        out += "event: telemetry\ndata: " + doc + "\n\n";
                     }
                     if (!out.empty() && !sink.write(out.data(), out.size())) {
                         return false;
@@ -138,7 +153,24 @@ void add_web(CLI::App& app, Context& ctx) {
                 });
         });
 
+        // httplib answers a malformed request (a POST without a body or a Content-Length, as
+        // `curl -X POST` sends it) with a bare 400: the page and scripts get the reason instead.
+        svr.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
+            if (!res.body.empty()) {
+                return httplib::Server::HandlerResponse::Unhandled;  // ours, with its reason
+            }
+            const std::string why =
+                res.status == 400 ? "bad request: a POST needs a body or 'Content-Length: 0'; the values go in the query "
+                                    "string, e.g. POST /api/drive?surge=0.5"
+                : res.status == 404 ? "no such page: " + req.path
+                                    : "HTTP " + std::to_string(res.status);
+            reply_json(res, res.status, fmt::format("{{\"ok\":false,\"message\":\"{}\"}}", codec_detail::json_escape(why)));
+            return httplib::Server::HandlerResponse::Handled;
+        }));
         svr.Post("/api/drive", [&](const httplib::Request& req, httplib::Response& res) {
+            if (refuse_other_body(req, res)) {
+                return;
+            }
             float surge = 0, sway = 0, heave = 0, yaw = 0, gain = 0.5f;
             for (const auto& [key, lo, hi, value] : {std::tuple{"surge", -1.0, 1.0, &surge}, std::tuple{"sway", -1.0, 1.0, &sway},
                                                      std::tuple{"heave", -1.0, 1.0, &heave}, std::tuple{"yaw", -1.0, 1.0, &yaw},
@@ -158,6 +190,9 @@ void add_web(CLI::App& app, Context& ctx) {
             reply_json(res, 200, "{\"ok\":true}");
         });
         svr.Post("/api/gripper", [&](const httplib::Request& req, httplib::Response& res) {
+            if (refuse_other_body(req, res)) {
+                return;
+            }
             const std::string action = req.get_param_value("action");
             const msg::GripperAction a = action == "open"    ? msg::GRIPPER_ACTION_OPEN
                                          : action == "close" ? msg::GRIPPER_ACTION_CLOSE
@@ -170,7 +205,10 @@ void add_web(CLI::App& app, Context& ctx) {
             reply_json(res, 200, "{\"ok\":true}");
         });
         const auto request = [&](bool arm) {
-            return [&, arm](const httplib::Request&, httplib::Response& res) {
+            return [&, arm](const httplib::Request& req, httplib::Response& res) {
+                if (refuse_other_body(req, res)) {
+                    return;
+                }
                 const auto r = arm ? pilot.arm(std::chrono::seconds(2), ctx.shutdown) : pilot.disarm(std::chrono::seconds(2), ctx.shutdown);
                 reply_json(res, r.ok() ? 200 : 409, result_json(r));
             };

@@ -8,7 +8,8 @@ const $ = (id) => document.getElementById(id);
 const short = (name, prefix) => (name || "").replace(prefix, "");
 
 // What a test or the benchmark reads over the DevTools protocol.
-window.tritonz = { frames: 0, lastSeq: 0, latenciesMs: [], telemetry: null, detections: null, commandsSent: 0 };
+window.tritonz = { frames: 0, lastSeq: 0, latenciesMs: [], telemetry: null, detections: null, commandsSent: 0,
+                   alarms: [], alarmSounds: 0 };
 
 // ---- video --------------------------------------------------------------------------------
 const canvas = $("video");
@@ -136,7 +137,16 @@ function render(doc) {
     state.className = "badge " + (doc.propulsion_stale ? "warn" : p.armed ? "armed" : "ok");
     fs.textContent = p.failsafe_active ? "FAILSAFE " + short(p.failsafe_reason, "FAILSAFE_") : "no failsafe";
     fs.className = "badge " + (p.failsafe_active ? "warn" : "ok");
-    $("source").textContent = "in control: " + short(p.active_source, "PILOT_SOURCE_");
+    // Who drives as DDS ownership decided (the writer's process and strength), not what its
+    // samples claim; a writer stronger than this page's means the page is not followed.
+    const named = p.active_source !== "PILOT_SOURCE_NONE";
+    const who = !named && !p.in_control_strength && !p.in_control_by ? "NONE"
+      : (named ? short(p.active_source, "PILOT_SOURCE_") : "a writer") + (p.in_control_by ? ` '${p.in_control_by}'` : "") +
+        (p.in_control_strength ? ` (strength ${p.in_control_strength})` : "");
+    const outranked = p.in_control_strength > doc.page_strength;
+    $("source").textContent = (outranked ? "OUTRANKED: " : "in control: ") + who +
+      (p.armed_state_by && p.armed_state_by !== "tritonz-web" ? `, ${p.armed ? "armed" : "disarmed"} by ${p.armed_state_by}` : "");
+    $("source").className = "badge" + (outranked ? " warn" : "");
     const e = p.last_event;
     $("event").textContent = e && e.stamp_ns > 0 ? `${short(e.reason, "FAILSAFE_")}: ${e.detail}` : "-";
   }
@@ -167,8 +177,60 @@ function render(doc) {
   }).join("");
 }
 
+// ---- alarms -------------------------------------------------------------------------------
+// What a pilot must not miss, in a red band over the page, with a sound each time one starts.
+function alarmsOf(doc) {
+  const out = [], p = doc.propulsion, link = doc.tether || {};
+  if (doc.leak && doc.leak.detected) out.push(`LEAK (${doc.leak.location})`);
+  if (doc.battery && doc.battery.critical) out.push("BATTERY CRITICAL");
+  else if (doc.battery && doc.battery.low) out.push("BATTERY LOW");
+  if (link.lost) out.push("LINK LOST");
+  else if (!p) out.push("NO PROPULSION");
+  else if (doc.propulsion_stale || link.propulsion_silent) out.push("PROPULSION LOST");
+  else if (p.failsafe_active && p.failsafe_reason === "FAILSAFE_PILOT_LOSS") out.push("PILOT LINK LOST: thrusters neutral");
+  return out;
+}
+let audio = null;
+function beep() {
+  window.tritonz.alarmSounds++;
+  try {
+    audio = audio || new AudioContext();
+    for (const at of [0, 0.35]) {
+      const o = audio.createOscillator(), g = audio.createGain();
+      o.frequency.value = 880;
+      g.gain.value = 0.2;
+      o.connect(g).connect(audio.destination);
+      o.start(audio.currentTime + at);
+      o.stop(audio.currentTime + at + 0.25);
+    }
+  } catch (e) { /* no audio device: the band is still there */ }
+}
+// Browsers start sound only after a gesture on the page: the first key or click unlocks it.
+for (const ev of ["pointerdown", "keydown"]) window.addEventListener(ev, () => { if (audio) audio.resume(); else { try { audio = new AudioContext(); } catch (e) {} } });
+function showAlarms(list) {
+  const t = window.tritonz;
+  if (list.some((a) => !t.alarms.includes(a))) beep();
+  t.alarms = list;
+  $("alarm").hidden = list.length === 0;
+  $("alarm").textContent = list.join("  |  ");
+}
+
+// No telemetry for 1.5 s (the server frozen, the network gone): nothing on the page is live.
+let lastTelemetry = Date.now();
+setInterval(() => {
+  if (Date.now() - lastTelemetry <= 1500) return;
+  $("state").textContent = "NO TELEMETRY"; $("state").className = "badge warn";
+  showAlarms(["NO TELEMETRY from tritonz web for " + ((Date.now() - lastTelemetry) / 1000).toFixed(0) + " s"]);
+}, 250);
+
 const events = new EventSource("/events");
-events.addEventListener("telemetry", (ev) => { render(JSON.parse(ev.data)); $("conn").textContent = ""; });
+events.addEventListener("telemetry", (ev) => {
+  const doc = JSON.parse(ev.data);
+  lastTelemetry = Date.now();
+  render(doc);
+  showAlarms(alarmsOf(doc));
+  $("conn").textContent = "";
+});
 events.addEventListener("detections", (ev) => { detections = JSON.parse(ev.data); window.tritonz.detections = detections; });
 events.onerror = () => { $("conn").textContent = "server not answering"; $("state").textContent = "no link"; $("state").className = "badge warn"; };
 
@@ -213,11 +275,21 @@ for (const el of document.querySelectorAll("[data-grip]")) {
   el.addEventListener("pointerdown", () => gripHold(el.dataset.grip));
   for (const ev of ["pointerup", "pointerleave", "pointercancel"]) el.addEventListener(ev, () => gripHold(null));
 }
+// The gain in teleop's steps, on the slider the page sends.
+function stepGain(d) {
+  const g = $("gain");
+  g.value = Math.max(0, Math.min(1, Math.round((Number(g.value) + d) * 10) / 10));
+  $("gain-value").textContent = g.value;
+}
 window.addEventListener("keydown", (ev) => {
   const k = ev.key.toLowerCase();
   if (keys[k]) held.set(`${keys[k][0]}:${keys[k][1]}:key${k}`, keys[k][1]);
   else if (k === "o" || k === "c") gripHold(k === "o" ? "open" : "close");
+  else if (ev.repeat) return;  // the rest act once per press, as in teleop
   else if (k === " ") request("disarm");
+  else if (k === "x") request("arm");
+  else if (k === "+" || k === "=") stepGain(0.1);
+  else if (k === "-") stepGain(-0.1);
 });
 window.addEventListener("keyup", (ev) => {
   const k = ev.key.toLowerCase();
