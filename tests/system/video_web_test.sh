@@ -29,7 +29,9 @@ idle_pid=$!
 check "tritonz-video runs every thread under SCHED_IDLE (cpu_policy: idle)" bash -c "
     for _ in \$(seq 300); do [ \$(ls /proc/$idle_pid/task | wc -l) -gt 3 ] && break; sleep 0.1; done
     for t in /proc/$idle_pid/task/*; do chrt -p \${t##*/} | grep -q SCHED_IDLE || exit 1; done"
-kill $idle_pid; wait $idle_pid 2>/dev/null
+# SIGKILL, not SIGTERM: on a machine with no idle CPU (two busy loops on 2 cores) a SCHED_IDLE
+# process gets almost no time, and its orderly shutdown took minutes (a run timed out here).
+kill -9 $idle_pid; wait $idle_pid 2>/dev/null
 
 # A camera that is not there: one line, health degraded, the process keeps running and retrying.
 sed 's|^backend: sim .*|backend: v4l2|; s|^device: .*|device: /dev/video-not-plugged|; s|^cpu_policy: .*|cpu_policy: normal|' \
