@@ -114,9 +114,9 @@ set_tests_properties(system_firewall PROPERTIES LABELS system TIMEOUT 60)
 add_test(NAME system_clock COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/clock_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(system_clock PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=45" TIMEOUT 180)
 # Issue 13: the stack over two network namespaces at 20 % loss (own domain 7 inside the namespaces).
-# Serial: its gaps and ages are timings, which a neighbour's CPU load would stretch.
+# Its gaps and ages are timings; their limits hold beside two CPU hogs, so it runs beside others.
 add_test(NAME system_tether COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/tether_test.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(system_tether PROPERTIES LABELS system TIMEOUT 240 RUN_SERIAL TRUE)
+set_tests_properties(system_tether PROPERTIES LABELS system TIMEOUT 240)
 
 # Issue 10: restarts outside systemd (tools/supervise.sh, the demo's launcher) and a thaw after SIGSTOP.
 add_test(NAME system_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/restart_test.sh ${CMAKE_BINARY_DIR})
@@ -128,9 +128,9 @@ set_tests_properties(system_security PROPERTIES LABELS system ENVIRONMENT "TRITO
 
 # Issue 10: the Debian package into a clean Debian 12 root (debootstrap), its units verified, then
 # booted under systemd in namespaces of its own: kill -9 and SIGSTOP of services while flying.
-# Serial: it downloads ~200 MB and runs the whole stack; its restart times are timings.
+# It downloads ~200 MB and runs the whole stack in namespaces of its own, so it runs beside others.
 add_test(NAME system_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/package_test.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(system_package PROPERTIES LABELS system TIMEOUT 600 RUN_SERIAL TRUE)
+set_tests_properties(system_package PROPERTIES LABELS system TIMEOUT 600)
 
 # Throws mutated RTPS datagrams at running services (the guard's system test).
 add_executable(tritonz-rtps-flood system/rtps_flood.cpp)
@@ -151,11 +151,11 @@ option(TRITONZ_FUZZ "Run the libFuzzer targets in the test suite (needs clang++)
 if(TRITONZ_FUZZ)
   # The RTPS guard under libFuzzer, Fast DDS behind it, 60 s from the recorded corpus (clang build).
   add_test(NAME fuzz_rtps_guard COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh ${CMAKE_BINARY_DIR} 60 rtps_guard_fuzz)
-  # Alone: a core at 100 % for a minute would squeeze the timing windows of the system tests.
-  set_tests_properties(fuzz_rtps_guard PROPERTIES LABELS fuzz ENVIRONMENT "TRITONZ_DOMAIN=35" TIMEOUT 300 RUN_SERIAL TRUE)
+  # One core at 100 % for a minute: the system tests' windows hold beside two such hogs.
+  set_tests_properties(fuzz_rtps_guard PROPERTIES LABELS fuzz ENVIRONMENT "TRITONZ_DOMAIN=35" TIMEOUT 300)
   # The serial frame decoder (radio and I/O board links), 30 s from PROTOCOL.md's worked examples.
   add_test(NAME fuzz_serial_frame COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh ${CMAKE_BINARY_DIR} 30 serial_frame_fuzz)
-  set_tests_properties(fuzz_serial_frame PROPERTIES LABELS fuzz TIMEOUT 300 RUN_SERIAL TRUE)
+  set_tests_properties(fuzz_serial_frame PROPERTIES LABELS fuzz TIMEOUT 300)
 endif()
 
 # The benchmark runs end to end (figures are read from its output, not asserted here: exit 3
@@ -182,3 +182,16 @@ add_test(NAME unit_idl_strict COMMAND bash -c
   "out=$(mktemp -d) && for f in \"$0\"/*.idl; do \"$1\" -x final -o \"$out\" -I \"$0\" \"$f\" || exit 1; done; rm -rf \"$out\"; echo \"idlc accepts every file\""
   ${CMAKE_SOURCE_DIR}/idl ${IDLC})
 set_tests_properties(unit_idl_strict PROPERTIES LABELS unit)
+
+# A clean clone has no ctest timing history: the longest tests (seconds measured on a 2-core
+# machine) start first, so -j2 does not end with one long test running alone.
+foreach(_cost IN ITEMS system_package:150 system_tether:85 fuzz_rtps_guard:80 system_video_web:55
+    system_gateway:52 system_propulsion_loop:52 bench_video_smoke:46 system_safety_actions:43
+    fuzz_serial_frame:34 system_security:31)
+  string(REPLACE ":" ";" _cost "${_cost}")
+  list(GET _cost 0 _name)
+  list(GET _cost 1 _seconds)
+  if(TEST ${_name})
+    set_tests_properties(${_name} PROPERTIES COST ${_seconds})
+  endif()
+endforeach()
