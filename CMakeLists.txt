@@ -14,7 +14,9 @@ option(TRITONZ_BUILD_TESTS "Build the test suites" ON)
 # Debian's, uninstrumented). tools/test.sh --sanitize builds this into build-asan/.
 option(TRITONZ_SANITIZE "Build with ASan and UBSan" OFF)
 if(TRITONZ_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -O1 -g1 after the build type's -O2 -g: AddressSanitizer's advice, with line tables for its
+  # reports; it compiles in about 60 % of the time (participant.cpp 15 s instead of 23 s).
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -O1 -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -168,8 +168,10 @@ add_test(NAME bench_gateway_smoke COMMAND bash -c "\"$0\" gateway --samples 50; 
 set_tests_properties(bench_gateway_smoke PROPERTIES LABELS bench ENVIRONMENT "TRITONZ_DOMAIN=40" TIMEOUT 120)
 add_test(NAME bench_video_smoke COMMAND bash -c "\"$0\" video --seconds 2 --samples 50; rc=$?; test $rc -eq 0 -o $rc -eq 3"
   $<TARGET_FILE:tritonz-bench>)
-# Serial: two video services and a browser at once would load whatever ran beside it.
-set_tests_properties(bench_video_smoke PROPERTIES LABELS bench ENVIRONMENT "TRITONZ_DOMAIN=43" TIMEOUT 180 RUN_SERIAL TRUE)
+# Serial: two video services and a browser at once would load whatever ran beside it. "idle": it
+# measures only on idle CPUs (tritonz-video runs at SCHED_IDLE), so tools/test.sh runs it alone
+# after the sanitizer build, which compiles beside the other tests.
+set_tests_properties(bench_video_smoke PROPERTIES LABELS "bench;idle" ENVIRONMENT "TRITONZ_DOMAIN=43" TIMEOUT 180 RUN_SERIAL TRUE)
 
 add_test(NAME bench_secure_smoke COMMAND bash -c "\"$0\" secure --samples 50; rc=$?; test $rc -eq 0 -o $rc -eq 3"
   $<TARGET_FILE:tritonz-bench>)
@@ -186,7 +188,7 @@ set_tests_properties(unit_idl_strict PROPERTIES LABELS unit)
 # A clean clone has no ctest timing history: the longest tests (seconds measured on a 2-core
 # machine) start first, so -j2 does not end with one long test running alone.
 foreach(_cost IN ITEMS system_package:150 system_tether:85 fuzz_rtps_guard:80 system_video_web:55
-    system_gateway:52 system_propulsion_loop:52 bench_video_smoke:46 system_safety_actions:43
+    system_gateway:52 system_propulsion_loop:52 system_safety_actions:43
     fuzz_serial_frame:34 system_security:31)
   string(REPLACE ":" ";" _cost "${_cost}")
   list(GET _cost 0 _name)

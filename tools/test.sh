@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Set-up, build, and every test tier (unit, functional, system, fuzz, bench smoke) through ctest;
 # then the unit and functional test binaries again, built with AddressSanitizer and UBSan
-# (build-asan/: the libraries and those binaries only, compiled at low priority while ctest runs).
-# Prints each phase's time at the end.
+# (build-asan/: the libraries and those binaries only, compiled at low priority while ctest runs);
+# then the tests labelled "idle" (they measure only on idle CPUs), alone. Prints each phase's time.
 #   --no-sanitize   skip the sanitizer pass
 #   other arguments go to the first ctest run (e.g. -R unit_codec)
 set -euo pipefail
@@ -47,7 +47,7 @@ fi
 
 phase "ctest (every tier)"
 cd "$ROOT/build"
-ctest --output-on-failure -j 2 "${args[@]}"
+ctest --output-on-failure -j 2 -LE idle "${args[@]}"
 
 if [ "$sanitize" -eq 1 ]; then
   phase "ASan+UBSan build (rest after ctest)"
@@ -67,3 +67,8 @@ if [ "$sanitize" -eq 1 ]; then
   ASAN_OPTIONS=new_delete_type_mismatch=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --output-on-failure -j 2 -L gtest
 fi
+
+# Tests that measure only on idle CPUs (label "idle"), alone once nothing compiles.
+phase "ctest (idle-CPU tests, alone)"
+cd "$ROOT/build"
+ctest --output-on-failure -L idle "${args[@]}"
