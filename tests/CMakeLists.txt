@@ -18,7 +18,7 @@ endfunction()
 
 tritonz_test(unit_common 10 LABELS unit
   SOURCES unit/config_test.cpp unit/clock_test.cpp unit/frame_test.cpp unit/surge_trial_test.cpp
-    unit/rtps_guard_test.cpp unit/serial_frame_test.cpp unit/hedged_call_test.cpp
+    unit/rtps_guard_test.cpp unit/serial_frame_test.cpp unit/hedged_call_test.cpp unit/bring_up_copies_test.cpp
   LIBS tritonz_common)
 tritonz_test(unit_sim 11 LABELS unit
   SOURCES unit/sim_calibration_test.cpp unit/sim_model_test.cpp unit/sim_sensors_test.cpp

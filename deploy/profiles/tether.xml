@@ -53,6 +53,19 @@
             <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
           </initialPeersList>
         </builtin>
+        <!-- Bring-up copies (services/common/include/tritonz/common/bring_up_copies.hpp): for 10 s
+             after a participant starts, and after another one is first heard, datagrams up to
+             16 KiB between them go three times (at most 256 KiB of copies each), so a DDS Security
+             handshake and its token exchange do not wait on Fast DDS 2.9's fixed 1 s and 3 s
+             repairs at 20 % loss. Video frames are larger and go once. -->
+        <propertiesPolicy>
+          <properties>
+            <property><name>tritonz.bring_up.copies</name><value>3</value></property>
+            <property><name>tritonz.bring_up.window_s</name><value>10</value></property>
+            <property><name>tritonz.bring_up.budget_kb</name><value>256</value></property>
+            <property><name>tritonz.bring_up.max_datagram</name><value>16384</value></property>
+          </properties>
+        </propertiesPolicy>
       </rtps>
     </participant>
 

@@ -1,7 +1,7 @@
 # tritonz_common: plain C++ with no DDS (config, clock, logging, signals, frame), for logic libraries.
 add_library(tritonz_common STATIC
   src/config.cpp src/clock.cpp src/logging.cpp src/shutdown.cpp src/process_stats.cpp src/frame.cpp src/surge_trial.cpp
-  src/fatal.cpp src/yaml_strict.cpp src/rtps_guard.cpp src/battery_curve.cpp src/serial_frame.cpp src/serial_protocol.cpp
+  src/fatal.cpp src/yaml_strict.cpp src/rtps_guard.cpp src/bring_up_copies.cpp src/battery_curve.cpp src/serial_frame.cpp src/serial_protocol.cpp
   src/clock_offset.cpp src/link_quality.cpp)
 target_include_directories(tritonz_common PUBLIC include)
 target_link_libraries(tritonz_common

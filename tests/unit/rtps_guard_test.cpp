@@ -410,6 +410,52 @@ TEST(RtpsGuard, EveryRecordedDatagramPasses) {
     EXPECT_GE(files, 20);
 }
 
+TEST(RtpsGuard, AnAnnouncementGivesItsParticipantsPrefixAndUnicastLocators) {
+    Bytes pl;
+    Bytes locator;
+    put32(locator, 1);      // UDPv4
+    put32(locator, 7412);   // port
+    for (int i = 0; i < 12; ++i) locator.push_back(0);
+    for (int octet : {192, 168, 2, 2}) locator.push_back(static_cast<std::uint8_t>(octet));
+    param(pl, 0x0032, locator);  // metatraffic unicast
+    Bytes shm = locator;
+    shm[0] = 16;  // a shared-memory locator: not a UDP destination
+    param(pl, 0x0031, shm);
+    auto rest = spdp_like_list();
+    pl.insert(pl.end(), rest.begin(), rest.end());
+    Bytes d = header();
+    submessage(d, 0x15, 0x04, data_body(1, pl));
+    ASSERT_TRUE(check(d).ok());
+    const auto a = announced_participant(d.data(), d.size());
+    ASSERT_TRUE(a.has_value());
+    EXPECT_EQ(a->prefix[0], 0xa0);
+    EXPECT_EQ(a->prefix[11], 0xab);
+    ASSERT_EQ(a->unicast.size(), 1u);
+    EXPECT_EQ(a->unicast[0].first, (std::array<std::uint8_t, 4>{192, 168, 2, 2}));
+    EXPECT_EQ(a->unicast[0].second, 7412u);
+    // Not an announcement: nothing.
+    EXPECT_FALSE(announced_participant(header().data(), header().size()).has_value());
+}
+
+// Fast DDS's own announcements, as recorded: each gives a unicast locator on a DDS port.
+TEST(RtpsGuard, RecordedAnnouncementsGiveTheirUnicastLocators) {
+    const std::filesystem::path corpus = std::filesystem::path(TRITONZ_SOURCE_DIR) / "tests/fuzz/corpus";
+    int announcements = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(corpus)) {
+        std::ifstream in(entry.path(), std::ios::binary);
+        const Bytes d{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+        if (!check(d).ok() || !announces_participant(d.data(), d.size())) continue;
+        const auto a = announced_participant(d.data(), d.size());
+        if (!a) continue;  // fragmented
+        ++announcements;
+        EXPECT_FALSE(a->unicast.empty()) << entry.path().filename();
+        for (const auto& [address, port] : a->unicast) {
+            EXPECT_GE(port, 7400u) << entry.path().filename();
+        }
+    }
+    EXPECT_GE(announcements, 1);
+}
+
 }  // namespace
 }  // namespace tritonz
 

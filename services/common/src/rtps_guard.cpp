@@ -803,6 +803,43 @@ bool announces_participant(const std::uint8_t* data, std::size_t size) {
     return found;
 }
 
+std::optional<AnnouncedParticipant> announced_participant(const std::uint8_t* data, std::size_t size) {
+    constexpr std::uint16_t kPidSentinel = 0x0001, kPidDefaultUnicast = 0x0031, kPidMetatrafficUnicast = 0x0032;
+    constexpr std::uint32_t kLocatorKindUdpV4 = 1;
+    std::optional<AnnouncedParticipant> out;
+    for_each_writer_submessage(data, size, [&](const Guid& writer, const Submessage& m) -> RtpsVerdict {
+        if (out || m.id != kData || (m.flags & 0x04) == 0 || !is_participant_writer(m.body.p + 8)) {
+            return {};
+        }
+        // check_data passed it: the inline QoS and the payload's list fit the submessage.
+        const View& sub = m.body;
+        std::size_t pos = 4u + sub.u16(2);
+        if ((m.flags & 0x02) != 0 && check_parameter_list(sub, pos, &pos).defect != RtpsDefect::None) {
+            return {};
+        }
+        if (!sub.has(pos, 4) || (sub.p[pos + 1] != kEncapsulationPlCdrBe && sub.p[pos + 1] != kEncapsulationPlCdrLe)) {
+            return {};
+        }
+        const View pl{sub.p + pos + 4, sub.n - pos - 4, sub.p[pos + 1] == kEncapsulationPlCdrLe};
+        AnnouncedParticipant a;
+        std::copy(writer.begin(), writer.begin() + 12, a.prefix.begin());
+        for (std::size_t at = 0; pl.has(at, 4) && pl.u16(at) != kPidSentinel;) {
+            const std::uint16_t pid = pl.u16(at), len = pl.u16(at + 2);
+            // Locator_t: kind (int32), port (uint32), address (16 octets; IPv4 in the last 4).
+            if ((pid == kPidDefaultUnicast || pid == kPidMetatrafficUnicast) && len >= 24 && pl.has(at + 4, 24) &&
+                pl.u32(at + 4) == kLocatorKindUdpV4) {
+                std::array<std::uint8_t, 4> ip{};
+                std::copy(pl.p + at + 4 + 8 + 12, pl.p + at + 4 + 8 + 16, ip.begin());
+                a.unicast.emplace_back(ip, pl.u32(at + 8));
+            }
+            at = align4(at + 4 + len);
+        }
+        out = std::move(a);
+        return {};
+    });
+    return out;
+}
+
 std::size_t RtpsFragmentTracker::samples_known() {
     std::lock_guard lock(mutex_);
     return samples_.size();

@@ -1,16 +1,22 @@
 #include "tritonz/runtime/rtps_guard_transport.hpp"
 
+#include "tritonz/runtime/participant.hpp"
+
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/rtps/transport/TransportReceiverInterface.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastdds/rtps/common/LocatorList.hpp>
 #include <fastrtps/utils/IPLocator.h>
+#include <fastdds/rtps/attributes/PropertyPolicy.h>
 #include <spdlog/spdlog.h>
 
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 
 namespace tritonz {
@@ -67,23 +73,52 @@ std::shared_ptr<rtps::UDPv4TransportDescriptor> builtin_udp(const eprosima::fast
 std::uint64_t rtps_datagrams_dropped() { return g_dropped.load(); }
 
 RtpsGuardTransportDescriptor::RtpsGuardTransportDescriptor(
-    std::shared_ptr<rtps::TransportDescriptorInterface> low_level, bool secure)
-    : ChainingTransportDescriptor(std::move(low_level)), protected_only(secure) {}
+    std::shared_ptr<rtps::TransportDescriptorInterface> low_level, bool secure, BringUpParams bring_up_params)
+    : ChainingTransportDescriptor(std::move(low_level)), protected_only(secure), bring_up(bring_up_params) {}
 
 rtps::TransportInterface* RtpsGuardTransportDescriptor::create_transport() const {
     return new RtpsGuardTransport(*this);
 }
 
 RtpsGuardTransport::RtpsGuardTransport(const RtpsGuardTransportDescriptor& descriptor)
-    : ChainingTransport(descriptor), protected_only_(descriptor.protected_only) {}
+    : ChainingTransport(descriptor),
+      protected_only_(descriptor.protected_only),
+      copies_(descriptor.bring_up, std::chrono::steady_clock::now().time_since_epoch()) {}
 
 bool RtpsGuardTransport::send(eprosima::fastrtps::rtps::SenderResource* low_sender_resource, const octet* send_buffer,
                               std::uint32_t send_buffer_size,
                               eprosima::fastrtps::rtps::LocatorsIterator* destination_locators_begin,
                               eprosima::fastrtps::rtps::LocatorsIterator* destination_locators_end,
                               const std::chrono::steady_clock::time_point& timeout) {
-    return low_sender_resource->send(send_buffer, send_buffer_size, destination_locators_begin,
-                                     destination_locators_end, timeout);
+    if (copies_.params().copies <= 1) {
+        return low_sender_resource->send(send_buffer, send_buffer_size, destination_locators_begin,
+                                         destination_locators_end, timeout);
+    }
+    // The low-level send walks the iterators it is given: the destinations are kept so that each
+    // copy gets its own pair.
+    std::vector<Locator_t> destinations;
+    std::vector<Udp4Endpoint> endpoints;
+    for (auto& it = *destination_locators_begin; it != *destination_locators_end; ++it) {
+        destinations.push_back(*it);
+        if ((*it).kind == LOCATOR_KIND_UDPv4) {
+            Udp4Endpoint e;
+            std::copy((*it).address + 12, (*it).address + 16, e.address.begin());
+            e.port = (*it).port;
+            endpoints.push_back(e);
+        }
+    }
+    int copies = 1;
+    {
+        std::lock_guard lock(copies_mutex_);
+        copies = copies_.copies_for(send_buffer_size, endpoints, std::chrono::steady_clock::now().time_since_epoch());
+    }
+    bool sent = true;
+    for (int i = 0; i < copies; ++i) {
+        rtps::Locators begin(destinations.cbegin());
+        rtps::Locators end(destinations.cend());
+        sent = low_sender_resource->send(send_buffer, send_buffer_size, &begin, &end, timeout) && sent;
+    }
+    return sent;
 }
 
 void RtpsGuardTransport::receive(rtps::TransportReceiverInterface* next_receiver, const octet* receive_buffer,
@@ -99,18 +134,58 @@ void RtpsGuardTransport::receive(rtps::TransportReceiverInterface* next_receiver
         return;
     }
     std::unique_lock one_at_a_time(announcements_, std::defer_lock);
-    if (announces_participant(receive_buffer, receive_buffer_size)) one_at_a_time.lock();
+    if (announces_participant(receive_buffer, receive_buffer_size)) {
+        one_at_a_time.lock();
+        if (copies_.params().copies > 1) {
+            if (const auto a = announced_participant(receive_buffer, receive_buffer_size)) {
+                std::vector<Udp4Endpoint> unicast;
+                for (const auto& [address, port] : a->unicast) {
+                    unicast.push_back({address, port});
+                }
+                std::lock_guard lock(copies_mutex_);
+                copies_.on_announcement(a->prefix, unicast, std::chrono::steady_clock::now().time_since_epoch());
+            }
+        }
+    }
     next_receiver->OnDataReceived(receive_buffer, receive_buffer_size, local_locator, remote_locator);
 }
 
+BringUpParams bring_up_params(const eprosima::fastdds::dds::DomainParticipantQos& qos) {
+    BringUpParams p;
+    const auto number = [&](const std::string& name, long lo, long hi, long fallback) {
+        const std::string* value = eprosima::fastrtps::rtps::PropertyPolicyHelper::find_property(qos.properties(), name);
+        if (value == nullptr) {
+            return fallback;
+        }
+        std::size_t used = 0;
+        long v = 0;
+        try {
+            v = std::stol(*value, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        if (used == 0 || used != value->size() || v < lo || v > hi) {
+            throw DdsError(fmt::format("QoS profile property {}: must be a whole number from {} to {}, not '{}'",
+                                                    name, lo, hi, *value));
+        }
+        return v;
+    };
+    p.copies = static_cast<int>(number("tritonz.bring_up.copies", 1, 4, p.copies));
+    p.window = std::chrono::seconds(number("tritonz.bring_up.window_s", 1, 60, 10));
+    p.budget_bytes = static_cast<std::size_t>(number("tritonz.bring_up.budget_kb", 16, 16384, 256)) * 1024;
+    p.max_datagram = static_cast<std::size_t>(number("tritonz.bring_up.max_datagram", 576, 65500, 16384));
+    return p;
+}
+
 void guard_transports(eprosima::fastdds::dds::DomainParticipantQos& qos, bool secure) {
+    const BringUpParams bring_up = bring_up_params(qos);
     auto& transport = qos.transport();
     std::vector<std::shared_ptr<rtps::TransportDescriptorInterface>> guarded;
     for (auto& d : transport.user_transports) {
         if (is_shared_memory(d.get()) || dynamic_cast<RtpsGuardTransportDescriptor*>(d.get()) != nullptr) {
             guarded.push_back(d);
         } else {
-            guarded.push_back(std::make_shared<RtpsGuardTransportDescriptor>(d, secure));
+            guarded.push_back(std::make_shared<RtpsGuardTransportDescriptor>(d, secure, bring_up));
         }
     }
     if (transport.use_builtin_transports) {
@@ -121,7 +196,7 @@ void guard_transports(eprosima::fastdds::dds::DomainParticipantQos& qos, bool se
         shm->segment_size(2 * std::max(transport.send_socket_buffer_size, transport.listen_socket_buffer_size));
         shm->max_message_size(udp->max_message_size());
         guarded.insert(guarded.begin(), shm);
-        guarded.insert(guarded.begin(), std::make_shared<RtpsGuardTransportDescriptor>(udp, secure));
+        guarded.insert(guarded.begin(), std::make_shared<RtpsGuardTransportDescriptor>(udp, secure, bring_up));
         transport.use_builtin_transports = false;
     }
     transport.user_transports = std::move(guarded);

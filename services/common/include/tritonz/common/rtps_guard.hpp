@@ -17,9 +17,11 @@
 #include <cstdint>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 namespace tritonz {
 
@@ -139,6 +141,15 @@ RtpsVerdict check_protected_only(const std::uint8_t* data, std::size_t size);
 
 // Whether a datagram check_rtps_datagram accepted carries an SPDP announcement (DATA or DATA_FRAG).
 bool announces_participant(const std::uint8_t* data, std::size_t size);
+
+// What an SPDP announcement (an unfragmented DATA) in a datagram check_rtps_datagram accepted
+// says of its participant: its GUID prefix and the UDPv4 unicast locators it listens on
+// (metatraffic and default), as IPv4 address and port.
+struct AnnouncedParticipant {
+    std::array<std::uint8_t, 12> prefix{};
+    std::vector<std::pair<std::array<std::uint8_t, 4>, std::uint32_t>> unicast;
+};
+std::optional<AnnouncedParticipant> announced_participant(const std::uint8_t* data, std::size_t size);
 
 std::string_view defect_name(RtpsDefect defect);
 std::string_view submessage_name(std::uint8_t id);

@@ -11,6 +11,7 @@
 #include <memory>
 #include <mutex>
 
+#include "tritonz/common/bring_up_copies.hpp"
 #include "tritonz/common/rtps_guard.hpp"
 
 namespace eprosima::fastdds::dds {
@@ -27,9 +28,11 @@ class RtpsGuardTransportDescriptor : public eprosima::fastdds::rtps::ChainingTra
 public:
     // secure: the participant runs DDS Security, so only protected traffic and the handshake pass (check_protected_only).
     explicit RtpsGuardTransportDescriptor(
-        std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> low_level, bool secure = false);
+        std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> low_level, bool secure = false,
+        BringUpParams bring_up = {});
     eprosima::fastdds::rtps::TransportInterface* create_transport() const override;
     bool protected_only;
+    BringUpParams bring_up;  // copies of small datagrams while a participant comes up (bring_up_copies.hpp)
 };
 
 class RtpsGuardTransport : public eprosima::fastdds::rtps::ChainingTransport {
@@ -60,7 +63,14 @@ private:
     // #4220): an announcement of the same participant on another receive thread (multicast and
     // unicast each have one) rewrote it under that walk. Announcements are handed over one at a time.
     std::mutex announcements_;
+    std::mutex copies_mutex_;  // send() runs on every writer's thread, receive() on the receivers'
+    BringUpCopies copies_;
 };
+
+// The bring-up copies a participant profile asks for, from its <propertiesPolicy>:
+// tritonz.bring_up.copies (1-4; 1 is off), .window_s (1-60), .budget_kb (16-16384), .max_datagram
+// (576-65500). A value that is not a number in range is an error naming the property.
+BringUpParams bring_up_params(const eprosima::fastdds::dds::DomainParticipantQos& qos);
 
 // Replaces Fast DDS's built-in transports by the same pair (UDPv4, shared memory) with the guard
 // in front of UDP, and wraps every network transport a profile declares. `secure`: the
