@@ -74,5 +74,41 @@ TEST(PilotRequest, ARefusalIsTheAnswerEvenWhenTheStateSaysOtherwise) {
     EXPECT_EQ(r.message, "refused: pilot input is not centred");
 }
 
+// A propulsion heard by discovery but not matching (here: another vehicle's) is not reported as a
+// propulsion that is not running.
+TEST(PilotRequest, APropulsionHeardButNotMatchingIsNamedAsSuch) {
+    DdsOptions o = DdsOptions::from_environment();
+    o.vehicle = testing::unique_vehicle("request-other");
+    o.participant_name = "tritonz-propulsion";
+    Participant vehicle(o);
+    StandInPropulsion propulsion(vehicle, true, "", true);
+    o.vehicle = testing::unique_vehicle("request-mine");
+    o.participant_name = "tritonz-cli";
+    Participant topside(o);
+    PilotClient pilot(topside, msg::PILOT_SOURCE_TOPSIDE, "pilot-request-test");
+    const auto started = std::chrono::steady_clock::now();
+    // Reaching first (as a fresh CLI does): without DDS Security nothing extends the wait.
+    const auto r = pilot.request({msg::ARM_ACTION_ARM}, RequestWait{1500ms, 10s, {}}, [] { return false; });
+    const auto waited = std::chrono::steady_clock::now() - started;
+    EXPECT_EQ(r.outcome, RequestResult::Outcome::NoPropulsion) << r.message;
+    EXPECT_NE(r.message.find("no answer from the vehicle in 1."), std::string::npos) << r.message;
+    EXPECT_NE(r.message.find("tritonz-propulsion is heard on this link but its propulsion/arm does not match"),
+              std::string::npos)
+        << r.message;
+    EXPECT_NE(r.message.find("it is not vehicle '" + o.vehicle + "'"), std::string::npos) << r.message;
+    EXPECT_GE(waited, 1500ms);
+    EXPECT_LT(waited, 5s);
+}
+
+TEST(PilotRequest, NoPropulsionHeardSaysItMayNotBeRunning) {
+    DdsOptions o = DdsOptions::from_environment();
+    o.vehicle = testing::unique_vehicle("request-nobody");
+    Participant topside(o);
+    PilotClient pilot(topside, msg::PILOT_SOURCE_TOPSIDE, "pilot-request-test");
+    const auto r = pilot.arm(300ms);
+    EXPECT_EQ(r.outcome, RequestResult::Outcome::NoPropulsion) << r.message;
+    EXPECT_NE(r.message.find("tritonz-propulsion is not running or not reachable"), std::string::npos) << r.message;
+}
+
 }  // namespace
 }  // namespace tritonz

@@ -10,18 +10,20 @@
 # `tritonz-bench tether-pilot` (a pilot that stays up: 20 Hz stream, timed arm/disarm) and fresh
 # `tritonz arm` / `tritonz disarm` processes one after another.
 #
-# usage: tether.sh BUILD --loss PCT --seconds S [--profile tether|lan] [--video] [--no-fresh] [--two-addresses]
+# usage: tether.sh BUILD --loss PCT --seconds S [--profile tether|lan] [--video] [--no-fresh] [--two-addresses] [--keys]
 # --two-addresses: each side has a second address on the link and announces both for discovery
 # (TRITONZ_ADDRESSES, as a deployment sets it); Fast DDS sends to every unicast locator of a peer,
 # and the default unicast locators cover both addresses, so every datagram crosses twice and is
 # lost only when both copies are (twice the packets on the link).
+# --keys: DDS Security on both sides, keys from `tritonz keys` (node vehicle on rov, topside on
+# topside); then also a late-joining `tritonz status --once` half-way through (its time to a status).
 # --no-fresh: no fresh `tritonz arm` processes (each must discover the vehicle over the lossy link:
 # the slow part, and the part a bounded CI run need not repeat).
 # TETHER_KEEP_LOGS=DIR: the run's logs and tables are copied to DIR.
 # Prints "tether: key=value ..." lines; the last is the summary row. Exit 0 when it ran.
 set -uo pipefail
 BUILD=$(cd "$1" && pwd); shift
-loss=20 seconds=60 profile=tether video=0 fresh=1 two=0
+loss=20 seconds=60 profile=tether video=0 fresh=1 two=0 keys=0
 while [ $# -gt 0 ]; do
     case $1 in
         --loss) loss=$2; shift 2 ;;
@@ -30,6 +32,7 @@ while [ $# -gt 0 ]; do
         --video) video=1; shift ;;
         --no-fresh) fresh=0; shift ;;
         --two-addresses) two=1; shift ;;
+        --keys) keys=1; shift ;;
         *) echo "tether.sh: unknown option $1" >&2; exit 2 ;;
     esac
 done
@@ -92,6 +95,10 @@ on() {
         bash -c 'mount -t tmpfs tmpfs /dev/shm && exec "$@"' _ "$@"
 }
 common=(TRITONZ_DOMAIN=7 TRITONZ_VEHICLE=tether)
+if [ "$keys" = 1 ]; then
+    "$CLI" keys --out "$TMP/keys" > "$TMP/keys.log" 2>&1 || { cat "$TMP/keys.log" >&2; exit 1; }
+    common+=(TRITONZ_KEYS=$TMP/keys)
+fi
 if [ "$two" = 1 ]; then
     rov_env=("${common[@]}" TRITONZ_PROFILE=$profile TRITONZ_ADDRESSES=$rov_ip,$rov_ip2 TRITONZ_PEERS=$top_ip,$top_ip2 --)
     top_env=("${common[@]}" TRITONZ_PROFILE=$profile TRITONZ_ADDRESSES=$top_ip,$top_ip2 TRITONZ_PEERS=$rov_ip,$rov_ip2 --)
@@ -125,6 +132,17 @@ sleep 3
 fresh_until=$(( $(date +%s) + seconds - 6 ))
 verb=arm
 [ "$fresh" = 1 ] || fresh_until=0
+late_viewer() {  # a fresh `tritonz status --once`; its time to a status, or "failed"
+    local t0 r
+    t0=$(date +%s%N)
+    if on "$top" "${top_env[@]}" "$CLI" status --once > "$TMP/viewer_status.txt" 2>&1; then r=ok; else r=failed; fi
+    echo "$r $(( ($(date +%s%N) - t0) / 1000000 ))" > "$TMP/late_viewer.txt"
+}
+viewer=0
+if [ "$keys" = 1 ]; then
+    (sleep $(( seconds / 2 )); late_viewer) &
+    viewer=$!
+fi
 while [ "$(date +%s)" -lt "$fresh_until" ]; do
     t0=$(date +%s%N)
     if on "$top" "${top_env[@]}" "$CLI" "$verb" --timeout 5 >> "$TMP/fresh.log" 2>&1; then r=ok; else r=failed; fi
@@ -133,6 +151,7 @@ while [ "$(date +%s)" -lt "$fresh_until" ]; do
     sleep 1
 done
 wait "$pilot"
+[ "$viewer" != 0 ] && wait "$viewer"
 
 # Applied commands: each new command_seq of the pilot's stream that propulsion put on its outputs,
 # with the vehicle's stamp of the first output carrying it.
@@ -174,9 +193,11 @@ if [ "$video" = 1 ]; then
 fi
 grep "not done" "$TMP/pilot.out" | head -5 | sed 's/^/tether: /'
 echo "tether: packets rov dropped=$rov_dropped sent=$rov_sent second=$rov_second topside dropped=$top_dropped sent=$top_sent second=$top_second"
-echo "tether: profile=$profile two_addresses=$two loss=$loss seconds=$seconds applied=$applied offered=$offered gap_p99_ms=$gap_p99 gap_max_ms=$gap_max trips=$trips" \
+late=""
+[ -s "$TMP/late_viewer.txt" ] && late=" late_viewer=$(cut -d' ' -f1 "$TMP/late_viewer.txt") late_viewer_ms=$(cut -d' ' -f2 "$TMP/late_viewer.txt")"
+echo "tether: profile=$profile keys=$keys two_addresses=$two loss=$loss seconds=$seconds applied=$applied offered=$offered gap_p99_ms=$gap_p99 gap_max_ms=$gap_max trips=$trips" \
      "tool_arm=${ta_ok:-0}/${ta_n:-0} tool_arm_p50_ms=$(num p50 "$arm_line") tool_arm_p99_ms=$(num p99 "$arm_line") tool_arm_max_ms=$(num max "$arm_line")" \
      "tool_disarm=${td_ok:-0}/${td_n:-0} tool_disarm_p99_ms=$(num p99 "$disarm_line")" \
      "fresh_arm=$fa_ok/$fa_n fresh_arm_p50_ms=$fa_p50 fresh_arm_p99_ms=$fa_p99 fresh_disarm=$fd_ok/$fd_n fresh_disarm_p99_ms=$fd_p99" \
-     "telemetry_age_p50_ms=$(num p50 "$tele_line") telemetry_age_p99_ms=$(num p99 "$tele_line")${fps:+ video_fps=$fps}"
+     "telemetry_age_p50_ms=$(num p50 "$tele_line") telemetry_age_p99_ms=$(num p99 "$tele_line")${fps:+ video_fps=$fps}$late"
 if [ -n "${TETHER_KEEP_LOGS:-}" ]; then mkdir -p "$TETHER_KEEP_LOGS" && cp "$TMP"/*.log "$TMP"/*.txt "$TMP"/pilot.out "$TETHER_KEEP_LOGS"/; fi

@@ -5,7 +5,7 @@
 # over 0-30 % is tools/bench/tether_sweep.sh. Asserts what must hold at 20 %: loss really
 # happened on the veth, propulsion never tripped its failsafe, a running pilot tool's arm and
 # disarm requests were all answered within 0.5 s, telemetry reached the topside fresh, and (two
-# addresses) no fresh `tritonz arm` went unanswered.
+# addresses, and DDS Security with one) no fresh `tritonz arm` went unanswered.
 set -uo pipefail
 BUILD=$(cd "$1" && pwd)
 source "$(dirname "$0")/lib.sh"
@@ -58,4 +58,22 @@ fresh_arms=$(get fresh_arm "$row") fresh_disarms=$(get fresh_disarm "$row")
 check "  every fresh tritonz arm and disarm answered ($fresh_arms, $fresh_disarms; p99 $(get fresh_arm_p99_ms "$row") ms)" \
     awk -v a="$fresh_arms" -v d="$fresh_disarms" 'BEGIN { split(a, x, "/"); split(d, y, "/")
         exit !(x[2] >= 2 && x[1] == x[2] && y[1] == y[2]) }'
+
+# DDS Security on both sides (keys from `tritonz keys`), one address per side: each fresh `tritonz
+# arm` / `disarm` first authenticates over the lossy link, and none may be lost (their times are
+# the 10-minute run's to measure: README's tether table); nor the running tool's, nor a
+# late-joining `tritonz status --once`.
+out=$(bash "$(dirname "$0")/tether.sh" "$BUILD" --loss 20 --seconds 30 --profile tether --keys 2>&1)
+echo "$out" | grep '^tether:'
+row=$(grep 'tether: profile=' <<< "$out" | tail -1)
+check "secure: no failsafe trip (longest gap $(get gap_max_ms "$row") ms)" test "$(get trips "$row")" = 0
+arms=$(get tool_arm "$row")
+check "  the running pilot tool's arm requests all answered ($arms)" \
+    awk -v ok="${arms%/*}" -v n="${arms#*/}" 'BEGIN { exit !(n >= 3 && ok == n) }'
+fresh_arms=$(get fresh_arm "$row") fresh_disarms=$(get fresh_disarm "$row")
+check "  every fresh tritonz arm and disarm answered ($fresh_arms, $fresh_disarms; slowest arm $(get fresh_arm_p99_ms "$row") ms)" \
+    awk -v a="$fresh_arms" -v d="$fresh_disarms" 'BEGIN { split(a, x, "/"); split(d, y, "/")
+        exit !(x[2] >= 2 && x[1] == x[2] && y[1] == y[2]) }'
+check "  a late-joining tritonz status --once got the status ($(get late_viewer_ms "$row") ms)" \
+    test "$(get late_viewer "$row")" = ok
 finish

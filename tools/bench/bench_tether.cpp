@@ -49,8 +49,9 @@ int run_tether_pilot(double seconds, double request_every_s) {
             std::this_thread::sleep_until(next);
         }
     });
-    // A pilot tool arms once its own stream reaches propulsion, as teleop's operator would.
-    for (int i = 0; i < 200 && !shutdown.requested(); ++i) {
+    // A pilot tool arms once its own stream reaches propulsion, as teleop's operator would (with
+    // DDS Security over a lossy link that can take most of kSecureBringUp).
+    for (int i = 0; i < 600 && !shutdown.requested(); ++i) {
         const auto out = pilot.propulsion().outputs();
         if (out && out->command_seq() > 0 && pilot.propulsion().status()) break;
         std::this_thread::sleep_for(50ms);

@@ -21,29 +21,43 @@ bool settled(const RequestResult& r) {
     using Outcome = RequestResult::Outcome;
     return r.outcome != Outcome::NoPropulsion && r.outcome != Outcome::NoAnswer;
 }
+
+bool cancelled(const Context& ctx) { return ctx.shutdown != nullptr && ctx.shutdown->requested(); }
+
+RequestResult hedged_request(Context& ctx, const PilotRequest& req, Duration timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    return hedged_call<RequestResult>(
+        [&](int, const std::atomic<bool>& stop) {
+            Participant p(ctx.dds);
+            PilotClient pilot(p, msg::PILOT_SOURCE_TOPSIDE, "tritonz-cli");
+            const auto left = std::chrono::duration_cast<Duration>(deadline - std::chrono::steady_clock::now());
+            return pilot.request(req, std::max(Duration{0}, left), [&] { return stop.load() || cancelled(ctx); });
+        },
+        settled, kNextParticipantAfter, kParticipants);
+}
+
+RequestResult secure_request(Context& ctx, const std::string& verb, const PilotRequest& req, Duration timeout) {
+    Participant p(ctx.dds);
+    PilotClient pilot(p, msg::PILOT_SOURCE_TOPSIDE, "tritonz-cli");
+    const RequestWait wait{timeout, kSecureBringUp,
+                           [&](const std::string& what) { std::cerr << "tritonz: " << verb << ": " << what << "...\n"; }};
+    return pilot.request(req, wait, [&] { return cancelled(ctx); });
+}
 }  // namespace
 
 CLI::App* add_request_verb(CLI::App& app, Context& ctx, const std::string& name, const std::string& description,
                            std::function<PilotRequest()> request) {
     auto timeout_s = std::make_shared<double>(3.0);
     auto* cmd = app.add_subcommand(name, description);
-    cmd->add_option("--timeout", *timeout_s, "seconds to wait for propulsion's answer")
+    cmd->add_option("--timeout", *timeout_s,
+                    "seconds to wait for propulsion's answer (with DDS Security on, counted once the vehicle is reached)")
         ->check(checks::in_range(0.1, 600.0))
         ->capture_default_str();
     cmd->callback([&ctx, timeout_s, name, request] {
         PilotRequest req = request();
         req.id = new_request_id();
-        const auto deadline = std::chrono::steady_clock::now() + from_seconds(*timeout_s);
-        const auto r = hedged_call<RequestResult>(
-            [&](int, const std::atomic<bool>& stop) {
-                Participant p(ctx.dds);
-                PilotClient pilot(p, msg::PILOT_SOURCE_TOPSIDE, "tritonz-cli");
-                const auto left = std::chrono::duration_cast<Duration>(deadline - std::chrono::steady_clock::now());
-                return pilot.request(req, std::max(Duration{0}, left), [&] {
-                    return stop.load() || (ctx.shutdown != nullptr && ctx.shutdown->requested());
-                });
-            },
-            settled, kNextParticipantAfter, ctx.dds.keys_dir.empty() ? kParticipants : 1);
+        const auto r = ctx.dds.keys_dir.empty() ? hedged_request(ctx, req, from_seconds(*timeout_s))
+                                                : secure_request(ctx, name, req, from_seconds(*timeout_s));
         if (!r.ok()) {
             fail(ctx, name + ": " + r.message);
             return;

@@ -201,6 +201,26 @@ std::string render_text(const Context& ctx, const Snapshot& snap) {
     return out;
 }
 
+// With DDS Security on, over a lossy link the handshake and secure discovery outlast --once's
+// 1.5 s: wait on while propulsion is heard and its authentication has not failed.
+void wait_for_secure_bring_up(ShutdownSignal& shutdown, const Participant& p, const PropulsionView& view) {
+    const auto until = std::chrono::steady_clock::now() + kSecureBringUp;
+    bool told = false;
+    while (!view.status() && std::chrono::steady_clock::now() < until) {
+        const auto heard = heard_propulsion(p);
+        if (!heard || heard->authentication == RemoteParticipant::Authentication::Failed) {
+            return;
+        }
+        if (!told) {
+            std::cerr << "tritonz: status: authenticating with the vehicle...\n";
+            told = true;
+        }
+        if (shutdown.wait_for(std::chrono::milliseconds(100))) {
+            return;
+        }
+    }
+}
+
 }  // namespace
 
 void add_status(CLI::App& app, Context& ctx) {
@@ -221,6 +241,9 @@ void add_status(CLI::App& app, Context& ctx) {
         if (*once) {
             // 1.5 s for discovery; then up to 1.5 s more for 1 Hz topics whose writer matched late.
             ctx.shutdown->wait_for(std::chrono::milliseconds(1500));
+            if (!ctx.dds.keys_dir.empty()) {
+                wait_for_secure_bring_up(*ctx.shutdown, p, view);
+            }
             for (int i = 0; i < 15 && vehicle.pending() && !ctx.shutdown->wait_for(std::chrono::milliseconds(100)); ++i) {
             }
             const auto snap = take(view, vehicle, health);

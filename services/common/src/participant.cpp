@@ -227,7 +227,7 @@ namespace detail {
 // listener of its own (DiscoveryMonitor) gets every discovery callback passed on.
 class Directory : public DomainParticipantListener {
 public:
-    explicit Directory(DomainParticipantListener* user) : user_(user) {}
+    Directory(DomainParticipantListener* user, bool secure) : user_(user), secure_(secure) {}
 
     void on_participant_discovery(DomainParticipant* p, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
         using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
@@ -236,8 +236,12 @@ public:
             const auto& prefix = info.info.m_guid.guidPrefix;
             if (info.status == S::REMOVED_PARTICIPANT || info.status == S::DROPPED_PARTICIPANT) {
                 names_.erase(prefix);
+                authentication_.erase(prefix);
             } else {
                 names_[prefix] = info.info.m_participantName.to_string();
+                // Announced before the handshake starts: with security on, it runs from here.
+                authentication_.try_emplace(prefix, secure_ ? RemoteParticipant::Authentication::Running
+                                                            : RemoteParticipant::Authentication::NotNeeded);
             }
         }
         if (user_ != nullptr) {
@@ -260,6 +264,30 @@ public:
         if (user_ != nullptr) {
             user_->on_publisher_discovery(p, std::move(info));
         }
+    }
+
+    void onParticipantAuthentication(DomainParticipant* p,
+                                     eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+        using S = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo;
+        {
+            std::lock_guard lock(mutex_);
+            authentication_[info.guid.guidPrefix] = info.status == S::AUTHORIZED_PARTICIPANT
+                                                        ? RemoteParticipant::Authentication::Done
+                                                        : RemoteParticipant::Authentication::Failed;
+        }
+        if (user_ != nullptr) {
+            user_->onParticipantAuthentication(p, std::move(info));
+        }
+    }
+
+    std::vector<RemoteParticipant> participants() const {
+        std::lock_guard lock(mutex_);
+        std::vector<RemoteParticipant> out;
+        for (const auto& [prefix, name] : names_) {
+            const auto a = authentication_.find(prefix);
+            out.push_back({name, a == authentication_.end() ? RemoteParticipant::Authentication::NotNeeded : a->second});
+        }
+        return out;
     }
 
     void on_subscriber_discovery(DomainParticipant* p, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
@@ -285,8 +313,10 @@ private:
         std::string topic;
     };
     DomainParticipantListener* user_;
+    bool secure_;
     mutable std::mutex mutex_;
     std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> names_;
+    std::map<eprosima::fastrtps::rtps::GuidPrefix_t, RemoteParticipant::Authentication> authentication_;
     std::map<EntityId, Known> writers_;
 };
 
@@ -356,7 +386,7 @@ ParticipantCore::ParticipantCore(DdsOptions opts, DomainParticipantListener* lis
         apply_security(pqos, options.keys_dir, options.node);
     }
     pqos.name(options.participant_name);
-    impl_->directory = std::make_unique<Directory>(listener);
+    impl_->directory = std::make_unique<Directory>(listener, !options.keys_dir.empty());
     participant = factory->create_participant(static_cast<DomainId_t>(options.domain), pqos, impl_->directory.get(),
                                               StatusMask::none());
     if (participant == nullptr) {
@@ -481,6 +511,12 @@ std::optional<RemoteWriter> detail::ParticipantCore::remote_writer(const EntityI
 }
 
 std::optional<RemoteWriter> Participant::remote_writer(const EntityId& writer) const { return core_->remote_writer(writer); }
+
+std::vector<RemoteParticipant> detail::ParticipantCore::remote_participants() const {
+    return impl_->directory->participants();
+}
+
+std::vector<RemoteParticipant> Participant::remote_participants() const { return core_->remote_participants(); }
 
 const DdsOptions& Participant::options() const { return core_->options; }
 DomainParticipant* Participant::raw() const { return core_->participant; }

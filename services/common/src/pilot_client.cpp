@@ -1,6 +1,8 @@
 #include "tritonz/runtime/pilot_client.hpp"
 
+#include <cstdio>
 #include <random>
+#include <thread>
 
 #include "tritonz/runtime/message_fields.hpp"
 
@@ -140,7 +142,8 @@ WriterOptions with_strength(std::uint32_t strength) {
 
 PilotClient::PilotClient(Participant& p, msg::PilotSource source, std::string requester,
                          std::optional<std::uint32_t> strength)
-    : source_(source),
+    : participant_(p),
+      source_(source),
       requester_(std::move(requester)),
       strength_(strength.value_or(ownership_strength(source))),
       command_writer_(p.make_writer(topics::pilot_command, with_strength(strength_))),
@@ -182,20 +185,102 @@ RequestResult PilotClient::set_mode(msg::VehicleMode mode, Duration timeout, con
 }
 
 RequestResult PilotClient::request(PilotRequest request, Duration timeout, const std::function<bool()>& stop) {
+    return this->request(request, RequestWait{timeout, Duration{0}, {}}, stop);
+}
+
+std::optional<RemoteParticipant> heard_propulsion(const Participant& p) {
+    std::optional<RemoteParticipant> best;
+    for (auto& r : p.remote_participants()) {
+        if (r.name == "tritonz-propulsion" && (!best || r.authentication > best->authentication)) {
+            best = std::move(r);
+        }
+    }
+    return best;
+}
+
+namespace {
+
+std::string seconds_text(Duration d) {
+    char text[16];
+    std::snprintf(text, sizeof text, "%.1f", to_seconds(d));
+    return text;
+}
+}  // namespace
+
+std::string PilotClient::not_reached(Duration waited) const {
+    using A = RemoteParticipant::Authentication;
+    const auto heard = heard_propulsion(participant_);
+    const std::string vehicle = participant_.options().vehicle;
+    if (!heard) {
+        return "no propulsion service answers on propulsion/arm: tritonz-propulsion is not running or not reachable, or "
+               "the vehicle runs DDS Security and this side has no TRITONZ_KEYS";
+    }
+    const std::string no_answer = "no answer from the vehicle in " + seconds_text(waited) + " s";
+    switch (heard->authentication) {
+        case A::NotNeeded:
+            return no_answer + ": tritonz-propulsion is heard on this link but its propulsion/arm does not match: the "
+                               "vehicle runs DDS Security and this side has no TRITONZ_KEYS, or it is not vehicle '" +
+                   vehicle + "'";
+        case A::Failed:
+            return no_answer + ": DDS Security authentication with tritonz-propulsion failed (keys from another CA than "
+                               "TRITONZ_KEYS=" + participant_.options().keys_dir + "?)";
+        case A::Running:
+            return no_answer + "; with DDS Security on, authentication over this link may still be running "
+                               "(tritonz-propulsion is heard, its handshake has not finished)";
+        case A::Done:
+            break;
+    }
+    return no_answer + "; with DDS Security on, secure discovery over this link may still be running (authenticated "
+                       "with tritonz-propulsion, its propulsion/arm or propulsion/status not matched yet), or it is "
+                       "not vehicle '" + vehicle + "'";
+}
+
+RequestResult PilotClient::request(PilotRequest request, const RequestWait& wait, const std::function<bool()>& stop) {
     using Outcome = RequestResult::Outcome;
     std::lock_guard lock(request_mutex_);
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    const auto start = std::chrono::steady_clock::now();
+    auto deadline = start + wait.answer;
     const auto left = [&] {
         return std::max(Duration{0}, std::chrono::duration_cast<Duration>(deadline - std::chrono::steady_clock::now()));
     };
-    const bool matched =
-        detail::wait_until([&] { return arm_writer_.matched_readers() >= 1 || stop(); }, timeout, nullptr);
-    if (stop()) {
-        return {Outcome::Cancelled, "cancelled"};
+    const bool secure = !participant_.options().keys_dir.empty();
+    const bool reach_first = wait.reach > Duration{0};
+    // Reached: the request can go out, and (reach_first) its answer can come back.
+    const auto reached = [&] {
+        if (arm_writer_.matched_readers() < 1) {
+            return false;
+        }
+        if (!reach_first) {
+            return true;
+        }
+        const auto age = view_.status_age();
+        return age && *age < kLiveStatus;
+    };
+    bool told = false;
+    for (;;) {
+        if (stop()) {
+            return {Outcome::Cancelled, "cancelled"};
+        }
+        if (reached()) {
+            break;
+        }
+        const auto now = std::chrono::steady_clock::now();
+        const auto heard = secure && reach_first ? heard_propulsion(participant_) : std::nullopt;
+        const bool bringing_up = heard && heard->authentication != RemoteParticipant::Authentication::Failed;
+        const auto give_up = bringing_up ? start + std::max(wait.reach, wait.answer) : start + wait.answer;
+        if (now >= give_up) {
+            return {Outcome::NoPropulsion, not_reached(std::chrono::duration_cast<Duration>(now - start))};
+        }
+        if (secure && reach_first && !told && wait.on_progress && now - start > std::chrono::milliseconds(500)) {
+            told = true;
+            wait.on_progress(heard && heard->authentication == RemoteParticipant::Authentication::Done
+                                 ? "authenticated with the vehicle, matching its endpoints"
+                                 : "authenticating with the vehicle");
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    if (!matched) {
-        return {Outcome::NoPropulsion, "no propulsion service answers on propulsion/arm: tritonz-propulsion is not running or not "
-                                        "reachable, or the vehicle runs DDS Security and this side has no TRITONZ_KEYS"};
+    if (reach_first) {
+        deadline = std::chrono::steady_clock::now() + wait.answer;
     }
     const std::uint32_t id = request.id != 0 ? request.id : new_request_id();
     msg::ArmRequest req;

@@ -112,6 +112,14 @@ struct RemoteWriter {
     bool operator==(const RemoteWriter&) const = default;
 };
 
+// A remote participant whose announcement discovery heard (plaintext even with DDS Security on),
+// and how far this participant's authentication with it has gone.
+struct RemoteParticipant {
+    enum class Authentication { NotNeeded, Running, Done, Failed };
+    std::string name;  // "tritonz-propulsion"
+    Authentication authentication = Authentication::NotNeeded;
+};
+
 struct ReaderEvents {
     // alive / not-alive writer counts after the change, and the writer that changed.
     std::function<void(int alive, int not_alive, const EntityId& writer)> on_liveliness_changed;
@@ -218,6 +226,8 @@ public:
     eprosima::fastdds::dds::DomainParticipant* raw() const;
     // The writer a sample came from (SampleMeta::writer), once discovery announced it.
     std::optional<RemoteWriter> remote_writer(const EntityId& writer) const;
+    // Every remote participant heard and not yet gone.
+    std::vector<RemoteParticipant> remote_participants() const;
 
 private:
     std::shared_ptr<detail::ParticipantCore> core_;
@@ -240,6 +250,7 @@ public:
     void delete_writer(eprosima::fastdds::dds::DataWriter* writer);
     void delete_reader(eprosima::fastdds::dds::DataReader* reader);
     std::optional<RemoteWriter> remote_writer(const EntityId& writer) const;
+    std::vector<RemoteParticipant> remote_participants() const;
 
     DdsOptions options;
     eprosima::fastdds::dds::DomainParticipant* participant = nullptr;

@@ -74,6 +74,27 @@ struct PilotRequest {
 };
 std::uint32_t new_request_id();  // random, never 0 (the "no request yet" value)
 
+// The vehicle's propulsion participant as discovery heard it (its announcement), the one furthest
+// in authentication if a restart left two; nullopt when not heard.
+std::optional<RemoteParticipant> heard_propulsion(const Participant& p);
+// With DDS Security on, a fresh participant authenticates and then discovers the vehicle's
+// endpoints securely, each step repaired by Fast DDS 2.9's fixed 1 s and 3 s timers on a lossy
+// link. Fresh tools wait this long for it while tritonz-propulsion is heard and not refused.
+constexpr Duration kSecureBringUp = std::chrono::seconds(20);
+
+// How long a request waits. A fresh participant must reach propulsion first (discovery, and with
+// DDS Security on the handshake and secure discovery, which over a lossy link take seconds).
+struct RequestWait {
+    Duration answer{};
+    // 0: reaching propulsion and its answer share `answer`. Otherwise reaching it (its arm reader
+    // matched and its status heard) may take this long, but beyond `answer` only while DDS
+    // Security is on and tritonz-propulsion is heard with its authentication not failed; `answer`
+    // then counts from there.
+    Duration reach{};
+    // Told once, when reaching takes longer than 0.5 s under DDS Security.
+    std::function<void(const std::string&)> on_progress;
+};
+
 // A source's writer of manipulation/command, at the source's ownership strength: the same
 // ownership rules as pilot/command. Commands are press-and-hold: send them at 10-20 Hz for as
 // long as the gripper should move.
@@ -105,12 +126,17 @@ public:
     RequestResult set_mode(msg::VehicleMode mode, Duration timeout, const ShutdownSignal* shutdown = nullptr);
     // Any of the three; returns Cancelled as soon as `stop` turns true.
     RequestResult request(PilotRequest request, Duration timeout, const std::function<bool()>& stop);
+    RequestResult request(PilotRequest request, const RequestWait& wait, const std::function<bool()>& stop);
 
     const PropulsionView& propulsion() const { return view_; }
     std::uint32_t strength() const { return strength_; }
     msg::PilotSource source() const { return source_; }
 
 private:
+    // Why propulsion was not reached after `waited`, from what discovery heard.
+    std::string not_reached(Duration waited) const;
+
+    Participant& participant_;
     msg::PilotSource source_;
     std::string requester_;
     std::uint32_t strength_;
