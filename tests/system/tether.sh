@@ -15,6 +15,7 @@
 # (TRITONZ_ADDRESSES, as a deployment sets it); Fast DDS sends to every unicast locator of a peer,
 # and the default unicast locators cover both addresses, so every datagram crosses twice and is
 # lost only when both copies are (twice the packets on the link).
+# TETHER_TRACE=1: the fresh processes log at debug level (where their bring-up time went).
 # --keys: DDS Security on both sides, keys from `tritonz keys` (node vehicle on rov, topside on
 # topside); then also a late-joining `tritonz status --once` half-way through (its time to a status).
 # --no-fresh: no fresh `tritonz arm` processes (each must discover the vehicle over the lossy link:
@@ -145,7 +146,8 @@ if [ "$keys" = 1 ]; then
 fi
 while [ "$(date +%s)" -lt "$fresh_until" ]; do
     t0=$(date +%s%N)
-    if on "$top" "${top_env[@]}" "$CLI" "$verb" --timeout 5 >> "$TMP/fresh.log" 2>&1; then r=ok; else r=failed; fi
+    if on "$top" "${top_env[@]:0:${#top_env[@]}-1}" ${TETHER_TRACE:+TRITONZ_LOG_LEVEL=debug} -- "$CLI" "$verb" --timeout 5 \
+        >> "$TMP/fresh.log" 2>&1; then r=ok; else r=failed; fi
     echo "$verb $r $(( ($(date +%s%N) - t0) / 1000000 ))" >> "$TMP/fresh.txt"
     [ "$verb" = arm ] && verb=disarm || verb=arm
     sleep 1

@@ -21,47 +21,61 @@ BringUpParams three() {
     return p;
 }
 
+using Copied = std::vector<std::size_t>;
+
 TEST(BringUpCopies, OffSendsOnce) {
     BringUpCopies c(BringUpParams{}, TimePoint{0});
     c.on_announcement(kPrefixA, {kNewTool}, TimePoint{0});
-    EXPECT_EQ(c.copies_for(100, {kNewTool}, TimePoint{0}), 1);
+    EXPECT_EQ(c.copy_to(100, {kNewTool}, TimePoint{0}), Copied{});
 }
 
 TEST(BringUpCopies, ItsOwnFirstWindowWithinTheBudget) {
     BringUpCopies c(three(), TimePoint{0});
-    EXPECT_EQ(c.copies_for(1'000, {kTeleop}, TimePoint{1s}), 3);
-    EXPECT_EQ(c.copies_for(5'000, {kTeleop}, TimePoint{1s}), 1);  // larger than max_datagram: video
-    EXPECT_EQ(c.copies_for(1'000, {kTeleop}, TimePoint{10s}), 1);  // the window is over
+    EXPECT_EQ(c.copy_to(1'000, {kTeleop}, TimePoint{1s}), Copied{0});
+    EXPECT_EQ(c.copy_to(5'000, {kTeleop}, TimePoint{1s}), Copied{});   // larger than max_datagram: video
+    EXPECT_EQ(c.copy_to(1'000, {kTeleop}, TimePoint{10s}), Copied{});  // the window is over
 }
 
-TEST(BringUpCopies, TheBudgetCapsWhatIsCopied) {
+TEST(BringUpCopies, TheBudgetCapsWhatIsCopiedToEachDestination) {
     BringUpCopies c(three(), TimePoint{0});
-    // 2 extra copies of 2000 bytes: 4000 of 10000 each time.
-    EXPECT_EQ(c.copies_for(2'000, {}, TimePoint{1s}), 3);
-    EXPECT_EQ(c.copies_for(2'000, {}, TimePoint{1s}), 3);
-    EXPECT_EQ(c.copies_for(2'000, {}, TimePoint{1s}), 1);  // 2000 left, 4000 wanted
-    EXPECT_EQ(c.copies_for(500, {}, TimePoint{1s}), 3);    // 1000 of them
+    // 2 extra copies of 2000 bytes to each destination: 8000 of 10000 for two.
+    EXPECT_EQ(c.copy_to(2'000, {kTeleop, kNewTool}, TimePoint{1s}), (Copied{0, 1}));
+    EXPECT_EQ(c.copy_to(2'000, {kTeleop}, TimePoint{1s}), Copied{});  // 2000 left, 4000 wanted
+    EXPECT_EQ(c.copy_to(500, {kTeleop, kNewTool}, TimePoint{1s}), (Copied{0, 1}));  // 2000 of them
+    EXPECT_EQ(c.stats().copied, 4u);
+    EXPECT_EQ(c.stats().extra_bytes, 10'000u);
+    EXPECT_EQ(c.stats().over_budget, 1u);
 }
 
 TEST(BringUpCopies, ARemoteParticipantFromItsFirstAnnouncementToItsLocatorsOnly) {
     BringUpCopies c(three(), TimePoint{0});
     const TimePoint later{60s};  // this participant's own window long over
     c.on_announcement(kPrefixA, {kNewTool}, later);
-    EXPECT_EQ(c.copies_for(1'000, {kNewTool}, later + 1s), 3);
-    EXPECT_EQ(c.copies_for(1'000, {kTeleop}, later + 1s), 1);  // another participant on the same host
-    EXPECT_EQ(c.copies_for(1'000, {kTeleop, kNewTool}, later + 1s), 3);  // a datagram for both
+    EXPECT_EQ(c.copy_to(1'000, {kNewTool}, later + 1s), Copied{0});
+    EXPECT_EQ(c.copy_to(1'000, {kTeleop}, later + 1s), Copied{});  // another participant on the same host
+    EXPECT_EQ(c.copy_to(1'000, {kTeleop, kNewTool}, later + 1s), Copied{1});  // a datagram for both: the new one's copy
     // Announcing again every 0.5 s does not extend its window.
     c.on_announcement(kPrefixA, {kNewTool}, later + 9s);
-    EXPECT_EQ(c.copies_for(1'000, {kNewTool}, later + 10s), 1);
+    EXPECT_EQ(c.copy_to(1'000, {kNewTool}, later + 10s), Copied{});
+}
+
+TEST(BringUpCopies, ARemoteBringUpPaysFromItsOwnBudget) {
+    BringUpCopies c(three(), TimePoint{0});
+    c.on_announcement(kPrefixA, {kNewTool}, TimePoint{1s});
+    // Both in their windows: the new tool's copies come from its budget, teleop's from ours.
+    EXPECT_EQ(c.copy_to(2'000, {kNewTool, kTeleop}, TimePoint{2s}), (Copied{0, 1}));
+    EXPECT_EQ(c.copy_to(2'000, {kNewTool, kTeleop}, TimePoint{2s}), (Copied{0, 1}));
+    // Ours is spent (8000 of 10000); the new tool's (8000) too: then ours pays no more either.
+    EXPECT_EQ(c.copy_to(2'000, {kNewTool, kTeleop}, TimePoint{2s}), Copied{});
 }
 
 TEST(BringUpCopies, AFreshProcessOnTheSamePortIsANewBringUp) {
     BringUpCopies c(three(), TimePoint{0});
     c.on_announcement(kPrefixA, {kNewTool}, TimePoint{60s});
-    EXPECT_EQ(c.copies_for(1'000, {kNewTool}, TimePoint{75s}), 1);
+    EXPECT_EQ(c.copy_to(1'000, {kNewTool}, TimePoint{75s}), Copied{});
     // The tool exited; the next one gets the same port with a new GUID prefix.
     c.on_announcement(kPrefixB, {kNewTool}, TimePoint{76s});
-    EXPECT_EQ(c.copies_for(1'000, {kNewTool}, TimePoint{77s}), 3);
+    EXPECT_EQ(c.copy_to(1'000, {kNewTool}, TimePoint{77s}), Copied{0});
 }
 
 TEST(BringUpCopies, FollowsABoundedNumberOfParticipants) {
@@ -73,8 +87,8 @@ TEST(BringUpCopies, FollowsABoundedNumberOfParticipants) {
         c.on_announcement(prefix, {{{10, 0, 0, 1}, static_cast<std::uint32_t>(7400 + i)}}, TimePoint{60s} + std::chrono::milliseconds(i));
     }
     // The newest is still followed; the oldest made room.
-    EXPECT_EQ(c.copies_for(100, {{{10, 0, 0, 1}, static_cast<std::uint32_t>(7400 + BringUpCopies::kMaxPeers + 9)}}, TimePoint{61s}), 3);
-    EXPECT_EQ(c.copies_for(100, {{{10, 0, 0, 1}, 7400}}, TimePoint{61s}), 1);
+    EXPECT_EQ(c.copy_to(100, {{{10, 0, 0, 1}, static_cast<std::uint32_t>(7400 + BringUpCopies::kMaxPeers + 9)}}, TimePoint{61s}), Copied{0});
+    EXPECT_EQ(c.copy_to(100, {{{10, 0, 0, 1}, 7400}}, TimePoint{61s}), Copied{});
 }
 
 }  // namespace

@@ -1,5 +1,8 @@
 #include "cli_main.hpp"
 
+#include <cstdlib>
+
+#include "tritonz/common/logging.hpp"
 #include "tritonz/runtime/cli_options.hpp"
 #include "tritonz/runtime/message_codec.hpp"
 
@@ -31,6 +34,15 @@ int run_cli(int argc, char** argv, const std::function<void(CLI::App&, Context&)
     ctx.dds.participant_name = "tritonz-cli";
     // The CLI's output is for people; Fast DDS warnings about e.g. deadlines would clutter it.
     dds_log_errors_only();
+    // TRITONZ_LOG_LEVEL=debug shows the libraries' debug lines (e.g. where a request's time went).
+    if (const char* level = std::getenv("TRITONZ_LOG_LEVEL"); level != nullptr && *level != '\0') {
+        try {
+            init_logging("tritonz", level);
+        } catch (const std::exception& e) {
+            std::cerr << "tritonz: TRITONZ_LOG_LEVEL: " << e.what() << "\n";
+            return kExitUsage;
+        }
+    }
 
     CLI::App app{"tritonz: topside tools for the TritonZ ROV data space", "tritonz"};
     app.require_subcommand(1);

@@ -30,27 +30,35 @@ void BringUpCopies::on_announcement(const std::array<std::uint8_t, 12>& prefix, 
     }
 }
 
-int BringUpCopies::copies_for(std::size_t size, const std::vector<Udp4Endpoint>& destinations, TimePoint now) {
+std::vector<std::size_t> BringUpCopies::copy_to(std::size_t size, const std::vector<Udp4Endpoint>& destinations,
+                                                TimePoint now) {
+    std::vector<std::size_t> out;
     if (params_.copies <= 1 || size > params_.max_datagram) {
-        return 1;
+        return out;
     }
     const std::size_t extra = size * static_cast<std::size_t>(params_.copies - 1);
-    if (own_.wants(extra, now)) {
-        own_.left -= extra;
-        return params_.copies;
-    }
-    for (const auto& d : destinations) {
-        const auto owner = by_endpoint_.find(d);
-        if (owner == by_endpoint_.end()) {
-            continue;
-        }
-        const auto peer = peers_.find(owner->second);
-        if (peer != peers_.end() && peer->second.budget.wants(extra, now)) {
-            peer->second.budget.left -= extra;
-            return params_.copies;
+    for (std::size_t i = 0; i < destinations.size(); ++i) {
+        const auto owner = by_endpoint_.find(destinations[i]);
+        const auto peer = owner == by_endpoint_.end() ? peers_.end() : peers_.find(owner->second);
+        if ((peer != peers_.end() && spend(peer->second.budget, extra, now)) || spend(own_, extra, now)) {
+            out.push_back(i);
+            ++stats_.copied;
+            stats_.extra_bytes += extra;
         }
     }
-    return 1;
+    return out;
+}
+
+bool BringUpCopies::spend(Budget& budget, std::size_t extra, TimePoint now) {
+    if (!budget.open(now)) {
+        return false;
+    }
+    if (budget.left < extra) {
+        ++stats_.over_budget;
+        return false;
+    }
+    budget.left -= extra;
+    return true;
 }
 
 void BringUpCopies::forget_oldest() {

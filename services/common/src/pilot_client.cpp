@@ -1,6 +1,8 @@
 #include "tritonz/runtime/pilot_client.hpp"
 
 #include <cstdio>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <random>
 #include <thread>
 
@@ -200,6 +202,25 @@ std::optional<RemoteParticipant> heard_propulsion(const Participant& p) {
 
 namespace {
 
+// When each step of reaching propulsion was first seen (TRITONZ_LOG_LEVEL=debug): where a fresh
+// participant's time goes over a lossy link.
+struct ReachTrace {
+    explicit ReachTrace(std::chrono::steady_clock::time_point started) : start(started) {}
+    std::chrono::steady_clock::time_point start;
+    std::optional<double> announced, authenticated, arm_matched, status;
+
+    void note(std::optional<double>& step, bool seen, std::chrono::steady_clock::time_point now) {
+        if (seen && !step) {
+            step = std::chrono::duration<double>(now - start).count();
+        }
+    }
+    std::string describe() const {
+        const auto at = [](const std::optional<double>& t) { return t ? fmt::format("{:.2f} s", *t) : std::string("-"); };
+        return fmt::format("announced {}, authenticated {}, propulsion/arm matched {}, its status {}", at(announced),
+                           at(authenticated), at(arm_matched), at(status));
+    }
+};
+
 std::string seconds_text(Duration d) {
     char text[16];
     std::snprintf(text, sizeof text, "%.1f", to_seconds(d));
@@ -245,30 +266,33 @@ RequestResult PilotClient::request(PilotRequest request, const RequestWait& wait
     };
     const bool secure = !participant_.options().keys_dir.empty();
     const bool reach_first = wait.reach > Duration{0};
-    // Reached: the request can go out, and (reach_first) its answer can come back.
-    const auto reached = [&] {
-        if (arm_writer_.matched_readers() < 1) {
-            return false;
-        }
-        if (!reach_first) {
-            return true;
-        }
-        const auto age = view_.status_age();
-        return age && *age < kLiveStatus;
-    };
+    ReachTrace trace(start);
     bool told = false;
     for (;;) {
         if (stop()) {
             return {Outcome::Cancelled, "cancelled"};
         }
-        if (reached()) {
+        const auto now = std::chrono::steady_clock::now();
+        const bool matched = arm_writer_.matched_readers() >= 1;
+        const auto age = view_.status_age();
+        const bool status_live = age && *age < kLiveStatus;
+        // Reached: the request can go out, and (reach_first) its answer can come back.
+        if (matched && (!reach_first || status_live)) {
+            trace.note(trace.arm_matched, true, now);
+            trace.note(trace.status, status_live, now);
             break;
         }
-        const auto now = std::chrono::steady_clock::now();
-        const auto heard = secure && reach_first ? heard_propulsion(participant_) : std::nullopt;
-        const bool bringing_up = heard && heard->authentication != RemoteParticipant::Authentication::Failed;
+        const auto heard = reach_first ? heard_propulsion(participant_) : std::nullopt;
+        trace.note(trace.announced, heard.has_value(), now);
+        trace.note(trace.authenticated, heard && heard->authentication == RemoteParticipant::Authentication::Done, now);
+        trace.note(trace.arm_matched, matched, now);
+        trace.note(trace.status, status_live, now);
+        const bool bringing_up = secure && heard && heard->authentication != RemoteParticipant::Authentication::Failed;
         const auto give_up = bringing_up ? start + std::max(wait.reach, wait.answer) : start + wait.answer;
         if (now >= give_up) {
+            if (reach_first) {
+                spdlog::debug("request not sent: {}", trace.describe());
+            }
             return {Outcome::NoPropulsion, not_reached(std::chrono::duration_cast<Duration>(now - start))};
         }
         if (secure && reach_first && !told && wait.on_progress && now - start > std::chrono::milliseconds(500)) {
@@ -281,6 +305,7 @@ RequestResult PilotClient::request(PilotRequest request, const RequestWait& wait
     }
     if (reach_first) {
         deadline = std::chrono::steady_clock::now() + wait.answer;
+        spdlog::debug("reached tritonz-propulsion: {}", trace.describe());
     }
     const std::uint32_t id = request.id != 0 ? request.id : new_request_id();
     msg::ArmRequest req;
@@ -321,6 +346,10 @@ RequestResult PilotClient::request(PilotRequest request, const RequestWait& wait
         }
         return {Outcome::Conflict, std::to_string(all.size()) + " propulsion services answer for this vehicle (" +
                                        std::to_string(armed) + " armed); there must be one: stop the extra one"};
+    }
+    if (reach_first) {
+        spdlog::debug("request {:#x} answered {:.2f} s after the start", id,
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     }
     const bool done = answer->accepted();  // set: every live status answered
     if (done) {

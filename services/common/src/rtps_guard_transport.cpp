@@ -85,12 +85,23 @@ RtpsGuardTransport::RtpsGuardTransport(const RtpsGuardTransportDescriptor& descr
       protected_only_(descriptor.protected_only),
       copies_(descriptor.bring_up, std::chrono::steady_clock::now().time_since_epoch()) {}
 
+RtpsGuardTransport::~RtpsGuardTransport() {
+    if (copies_.params().copies > 1) {
+        const auto& s = copies_.stats();
+        spdlog::debug("bring-up copies: {} datagrams sent {} times ({} KiB extra), {} sent once for a spent budget",
+                      s.copied, copies_.params().copies, s.extra_bytes / 1024, s.over_budget);
+    }
+}
+
 bool RtpsGuardTransport::send(eprosima::fastrtps::rtps::SenderResource* low_sender_resource, const octet* send_buffer,
                               std::uint32_t send_buffer_size,
                               eprosima::fastrtps::rtps::LocatorsIterator* destination_locators_begin,
                               eprosima::fastrtps::rtps::LocatorsIterator* destination_locators_end,
                               const std::chrono::steady_clock::time_point& timeout) {
-    if (copies_.params().copies <= 1) {
+    // Announcements are not copied: SPDP repeats them anyway (20 in a new participant's first 2 s,
+    // then every 0.5 s), to every port a peer might use, which would spend a bring-up's budget
+    // before its handshake starts.
+    if (copies_.params().copies <= 1 || announces_participant(send_buffer, send_buffer_size)) {
         return low_sender_resource->send(send_buffer, send_buffer_size, destination_locators_begin,
                                          destination_locators_end, timeout);
     }
@@ -98,6 +109,7 @@ bool RtpsGuardTransport::send(eprosima::fastrtps::rtps::SenderResource* low_send
     // copy gets its own pair.
     std::vector<Locator_t> destinations;
     std::vector<Udp4Endpoint> endpoints;
+    std::vector<Locator_t> udp_destinations;  // endpoints' locators, index for index
     for (auto& it = *destination_locators_begin; it != *destination_locators_end; ++it) {
         destinations.push_back(*it);
         if ((*it).kind == LOCATOR_KIND_UDPv4) {
@@ -105,18 +117,28 @@ bool RtpsGuardTransport::send(eprosima::fastrtps::rtps::SenderResource* low_send
             std::copy((*it).address + 12, (*it).address + 16, e.address.begin());
             e.port = (*it).port;
             endpoints.push_back(e);
+            udp_destinations.push_back(*it);
         }
     }
-    int copies = 1;
+    std::vector<std::size_t> copied;
     {
         std::lock_guard lock(copies_mutex_);
-        copies = copies_.copies_for(send_buffer_size, endpoints, std::chrono::steady_clock::now().time_since_epoch());
+        copied = copies_.copy_to(send_buffer_size, endpoints, std::chrono::steady_clock::now().time_since_epoch());
     }
-    bool sent = true;
-    for (int i = 0; i < copies; ++i) {
-        rtps::Locators begin(destinations.cbegin());
-        rtps::Locators end(destinations.cend());
-        sent = low_sender_resource->send(send_buffer, send_buffer_size, &begin, &end, timeout) && sent;
+    rtps::Locators begin(destinations.cbegin());
+    rtps::Locators end(destinations.cend());
+    bool sent = low_sender_resource->send(send_buffer, send_buffer_size, &begin, &end, timeout);
+    if (copied.empty()) {
+        return sent;
+    }
+    std::vector<Locator_t> again;
+    for (const auto i : copied) {
+        again.push_back(udp_destinations[i]);
+    }
+    for (int i = 1; i < copies_.params().copies; ++i) {
+        rtps::Locators again_begin(again.cbegin());
+        rtps::Locators again_end(again.cend());
+        sent = low_sender_resource->send(send_buffer, send_buffer_size, &again_begin, &again_end, timeout) && sent;
     }
     return sent;
 }

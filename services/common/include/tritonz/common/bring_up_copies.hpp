@@ -49,17 +49,26 @@ public:
     void on_announcement(const std::array<std::uint8_t, 12>& prefix, const std::vector<Udp4Endpoint>& unicast,
                          TimePoint now);
 
-    // How many times to send a datagram of `size` bytes to `destinations` now (1: once); the
-    // extra bytes are counted against the budgets that asked for them.
-    int copies_for(std::size_t size, const std::vector<Udp4Endpoint>& destinations, TimePoint now);
+    // Which of `destinations` (their indices) get params().copies - 1 extra copies of a datagram
+    // of `size` bytes now: those in a bring-up window whose budget still pays for them (the
+    // destination's own bring-up first, then this participant's).
+    std::vector<std::size_t> copy_to(std::size_t size, const std::vector<Udp4Endpoint>& destinations, TimePoint now);
 
     const BringUpParams& params() const { return params_; }
+
+    // What the copies cost, for a debug line when the transport closes.
+    struct Stats {
+        std::size_t copied = 0;       // datagrams sent more than once, counted per destination
+        std::size_t extra_bytes = 0;  // of those extra copies
+        std::size_t over_budget = 0;  // sent once inside a window: its budget was spent
+    };
+    const Stats& stats() const { return stats_; }
 
 private:
     struct Budget {
         TimePoint until{0};
         std::size_t left = 0;
-        bool wants(std::size_t extra, TimePoint now) const { return now < until && left >= extra; }
+        bool open(TimePoint now) const { return now < until; }
     };
     struct Peer {
         TimePoint first_seen{0};
@@ -68,7 +77,11 @@ private:
     };
     void forget_oldest();
 
+    // Whether `budget` pays for `extra` bytes now; counts a window whose budget ran out.
+    bool spend(Budget& budget, std::size_t extra, TimePoint now);
+
     BringUpParams params_;
+    Stats stats_;
     Budget own_;
     std::map<std::array<std::uint8_t, 12>, Peer> peers_;
     std::map<Udp4Endpoint, std::array<std::uint8_t, 12>> by_endpoint_;  // the newest announcer of each

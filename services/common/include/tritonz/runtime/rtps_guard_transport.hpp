@@ -38,6 +38,7 @@ public:
 class RtpsGuardTransport : public eprosima::fastdds::rtps::ChainingTransport {
 public:
     explicit RtpsGuardTransport(const RtpsGuardTransportDescriptor& descriptor);
+    ~RtpsGuardTransport() override;
 
     // The wrapped transport's: whoever inspects it (buffer sizes, whitelists) sees what it wraps.
     eprosima::fastdds::rtps::TransportDescriptorInterface* get_configuration() override {
