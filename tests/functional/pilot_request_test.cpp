@@ -88,7 +88,10 @@ TEST(PilotRequest, APropulsionHeardButNotMatchingIsNamedAsSuch) {
     PilotClient pilot(topside, msg::PILOT_SOURCE_TOPSIDE, "pilot-request-test");
     const auto started = std::chrono::steady_clock::now();
     // Reaching first (as a fresh CLI does): without DDS Security nothing extends the wait.
-    const auto r = pilot.request({msg::ARM_ACTION_ARM}, RequestWait{1500ms, 10s, {}}, [] { return false; });
+    RequestWait wait;
+    wait.answer = 1500ms;
+    wait.reach = 10s;
+    const auto r = pilot.request({msg::ARM_ACTION_ARM}, wait, [] { return false; });
     const auto waited = std::chrono::steady_clock::now() - started;
     EXPECT_EQ(r.outcome, RequestResult::Outcome::NoPropulsion) << r.message;
     EXPECT_NE(r.message.find("no answer from the vehicle in 1."), std::string::npos) << r.message;

@@ -2,6 +2,8 @@
 
 #include <iostream>
 
+#include <spdlog/spdlog.h>
+
 #include "tritonz/common/hedged_call.hpp"
 
 namespace tritonz::cli {
@@ -36,12 +38,38 @@ RequestResult hedged_request(Context& ctx, const PilotRequest& req, Duration tim
         settled, kNextParticipantAfter, kParticipants);
 }
 
+// A secure bring-up that has not reached propulsion in this long (every one that did in the
+// 10-minute tether runs took under 3.5 s) is stuck: in 2 of 142 fresh processes secure endpoint
+// discovery never finished after authentication. A fresh participant, one at a time (parallel
+// secure participants tripped an assertion in Fast DDS 2.9, above), gets the rest of kSecureBringUp.
+constexpr auto kSecureAttempt = std::chrono::seconds(8);
+
 RequestResult secure_request(Context& ctx, const std::string& verb, const PilotRequest& req, Duration timeout) {
-    Participant p(ctx.dds);
-    PilotClient pilot(p, msg::PILOT_SOURCE_TOPSIDE, "tritonz-cli");
-    const RequestWait wait{timeout, kSecureBringUp,
-                           [&](const std::string& what) { std::cerr << "tritonz: " << verb << ": " << what << "...\n"; }};
-    return pilot.request(req, wait, [&] { return cancelled(ctx); });
+    const auto started = std::chrono::steady_clock::now();
+    const auto until = started + kSecureBringUp;
+    bool told = false;
+    const auto progress = [&](const std::string& what) {
+        if (!told) {
+            std::cerr << "tritonz: " << verb << ": " << what << "...\n";
+            told = true;
+        }
+    };
+    for (;;) {
+        Participant p(ctx.dds);
+        PilotClient pilot(p, msg::PILOT_SOURCE_TOPSIDE, "tritonz-cli");
+        const auto left = std::chrono::duration_cast<Duration>(until - std::chrono::steady_clock::now());
+        const bool last = left <= kSecureAttempt + kSecureAttempt / 2;
+        const RequestWait wait{timeout, last ? left : Duration(kSecureAttempt), progress, started};
+        auto r = pilot.request(req, wait, [&] { return cancelled(ctx); });
+        const auto heard = heard_propulsion(p);
+        const bool stuck = r.outcome == RequestResult::Outcome::NoPropulsion && heard &&
+                           heard->authentication != RemoteParticipant::Authentication::Failed;
+        if (!stuck || last || cancelled(ctx)) {
+            return r;
+        }
+        spdlog::debug("no match with tritonz-propulsion after {:.1f} s: a fresh participant tries",
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+    }
 }
 }  // namespace
 

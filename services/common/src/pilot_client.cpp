@@ -187,7 +187,9 @@ RequestResult PilotClient::set_mode(msg::VehicleMode mode, Duration timeout, con
 }
 
 RequestResult PilotClient::request(PilotRequest request, Duration timeout, const std::function<bool()>& stop) {
-    return this->request(request, RequestWait{timeout, Duration{0}, {}}, stop);
+    RequestWait wait;
+    wait.answer = timeout;
+    return this->request(request, wait, stop);
 }
 
 std::optional<RemoteParticipant> heard_propulsion(const Participant& p) {
@@ -293,7 +295,7 @@ RequestResult PilotClient::request(PilotRequest request, const RequestWait& wait
             if (reach_first) {
                 spdlog::debug("request not sent: {}", trace.describe());
             }
-            return {Outcome::NoPropulsion, not_reached(std::chrono::duration_cast<Duration>(now - start))};
+            return {Outcome::NoPropulsion, not_reached(std::chrono::duration_cast<Duration>(now - wait.since.value_or(start)))};
         }
         if (secure && reach_first && !told && wait.on_progress && now - start > std::chrono::milliseconds(500)) {
             told = true;

@@ -93,6 +93,8 @@ struct RequestWait {
     Duration reach{};
     // Told once, when reaching takes longer than 0.5 s under DDS Security.
     std::function<void(const std::string&)> on_progress;
+    // When the caller started waiting, if before this request (a retry): what a failure reports.
+    std::optional<std::chrono::steady_clock::time_point> since;
 };
 
 // A source's writer of manipulation/command, at the source's ownership strength: the same
