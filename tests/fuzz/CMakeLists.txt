@@ -10,7 +10,8 @@ set(COMMON ${CMAKE_CURRENT_SOURCE_DIR}/../../services/common)
 set(FUZZ_FLAGS -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
 
 # The RTPS guard, with a real Fast DDS participant behind it.
-add_executable(rtps_guard_fuzz rtps_guard_fuzz.cpp ${COMMON}/src/rtps_guard.cpp ${COMMON}/src/rtps_guard_transport.cpp)
+add_executable(rtps_guard_fuzz rtps_guard_fuzz.cpp ${COMMON}/src/rtps_guard.cpp ${COMMON}/src/rtps_guard_transport.cpp
+  ${COMMON}/src/bring_up_copies.cpp)
 target_include_directories(rtps_guard_fuzz PRIVATE ${COMMON}/include)
 target_compile_options(rtps_guard_fuzz PRIVATE ${FUZZ_FLAGS})
 target_link_options(rtps_guard_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -154,7 +154,11 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     if (size > 65500) return 0;  // larger than any UDP datagram
     // What a secure participant's guard adds (the harness's participant runs without keys).
-    if (tritonz::check_rtps_datagram(data, size).ok()) (void)tritonz::check_protected_only(data, size);
+    // And the tether profile's: the announcement parser behind its bring-up copies.
+    if (tritonz::check_rtps_datagram(data, size).ok()) {
+        (void)tritonz::check_protected_only(data, size);
+        if (tritonz::announces_participant(data, size)) (void)tritonz::announced_participant(data, size);
+    }
     g_transport->RtpsGuardTransport::receive(g_receiver.load(), data, static_cast<std::uint32_t>(size), g_local,
                                              g_remote);
     return 0;

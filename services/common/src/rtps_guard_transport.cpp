@@ -1,7 +1,5 @@
 #include "tritonz/runtime/rtps_guard_transport.hpp"
 
-#include "tritonz/runtime/participant.hpp"
-
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/rtps/transport/TransportReceiverInterface.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -9,6 +7,7 @@
 #include <fastdds/rtps/common/LocatorList.hpp>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/rtps/attributes/PropertyPolicy.h>
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <array>
@@ -187,7 +186,7 @@ BringUpParams bring_up_params(const eprosima::fastdds::dds::DomainParticipantQos
             used = 0;
         }
         if (used == 0 || used != value->size() || v < lo || v > hi) {
-            throw DdsError(fmt::format("QoS profile property {}: must be a whole number from {} to {}, not '{}'",
+            throw std::invalid_argument(fmt::format("QoS profile property {}: must be a whole number from {} to {}, not '{}'",
                                                     name, lo, hi, *value));
         }
         return v;
