@@ -53,7 +53,7 @@ tritonz_test(unit_systemd 22 LABELS unit
   LIBS tritonz_runtime)
 tritonz_test(functional_dds 20 LABELS functional
   SOURCES functional/roundtrip_test.cpp functional/qos_profiles_test.cpp functional/ownership_failover_test.cpp
-          functional/pilot_request_test.cpp
+          functional/pilot_request_test.cpp functional/reader_deletion_test.cpp
   LIBS tritonz_runtime)
 # Own main: the binary re-runs itself as the child that gets killed.
 tritonz_test(functional_health 21 OWN_MAIN LABELS functional

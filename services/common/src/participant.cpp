@@ -446,7 +446,7 @@ DataReader* ParticipantCore::create_reader(std::string_view topic_name, TopicDat
         throw DdsError("QoS profiles file '" + options.profiles_file + "' has no data_reader profile '" + profile + "'");
     }
     StatusMask mask = StatusMask::data_available() << StatusMask::liveliness_changed()
-                      << StatusMask::requested_deadline_missed();
+                      << StatusMask::requested_deadline_missed() << StatusMask::subscription_matched();
     DataReader* reader = impl_->subscriber->create_datareader(topic, rqos, listener, mask);
     if (reader == nullptr) {
         throw DdsError("cannot create reader on '" + std::string(topic_name) + "' with profile " + profile);
@@ -463,6 +463,41 @@ void ParticipantCore::delete_reader(DataReader* reader) {
     std::lock_guard lock(impl_->mutex);
     reader->set_listener(nullptr);
     impl_->subscriber->delete_datareader(reader);
+}
+
+void MatchSettling::heard_from(const EntityId& writer) {
+    std::lock_guard lock(mutex_);
+    if (announced_.try_emplace(writer, false).second) {
+        ++unannounced_;
+    }
+}
+
+void MatchSettling::matched(const EntityId& writer) {
+    {
+        std::lock_guard lock(mutex_);
+        auto [it, added] = announced_.try_emplace(writer, true);
+        if (!added && !it->second) {
+            it->second = true;
+            --unannounced_;
+        }
+    }
+    changed_.notify_all();
+}
+
+void MatchSettling::unmatched(const EntityId& writer) {
+    std::lock_guard lock(mutex_);
+    auto it = announced_.find(writer);
+    if (it != announced_.end()) {
+        if (!it->second) {
+            --unannounced_;
+        }
+        announced_.erase(it);
+    }
+}
+
+bool MatchSettling::wait_settled(Duration timeout) {
+    std::unique_lock lock(mutex_);
+    return changed_.wait_for(lock, timeout, [this] { return unannounced_ == 0; });
 }
 
 bool wait_until(const std::function<bool()>& done, Duration timeout, const ShutdownSignal* shutdown) {

@@ -14,6 +14,7 @@
 #include <array>
 #include <atomic>
 #include <compare>
+#include <condition_variable>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -129,7 +130,29 @@ struct ReaderEvents {
 
 namespace detail {
 class ParticipantCore;
-}
+
+// Fast DDS 2.9 tells a reader's listener of a new match in two calls, fetching the listener
+// afresh for each, and deleting the reader sets it to null; the writer's first sample can arrive
+// on another thread between the two. A reader deleted on its first sample (status --once, every
+// wait-for-one-sample verb) then crashed the process in
+// EDP::pairing_remote_writer_with_local_reader_after_security. A reader waits, before it is
+// deleted, until every writer it heard from has been announced as matched: the second call is
+// what announces it, so after that Fast DDS no longer reads the listener for that match.
+class MatchSettling {
+public:
+    void heard_from(const EntityId& writer);
+    void matched(const EntityId& writer);
+    void unmatched(const EntityId& writer);
+    // False if a writer heard from was still unannounced after `timeout`.
+    bool wait_settled(Duration timeout);
+
+private:
+    std::mutex mutex_;
+    std::condition_variable changed_;
+    std::map<EntityId, bool> announced_;  // writers matched or heard from, and whether announced
+    int unannounced_ = 0;
+};
+}  // namespace detail
 
 template <class T>
 class Writer {
@@ -189,7 +212,10 @@ private:
         std::chrono::steady_clock::duration deadline{std::chrono::steady_clock::duration::max()};
         std::mutex arrivals_mutex;
         std::map<EntityId, std::chrono::steady_clock::time_point> last_arrival;
+        detail::MatchSettling matches;
         void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
+        void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                                     const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override;
         void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
                                    const eprosima::fastdds::dds::LivelinessChangedStatus& status) override;
         void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
@@ -331,6 +357,7 @@ bool Writer<T>::wait_acknowledged(Duration timeout) const {
 template <class T>
 void Reader<T>::reset() {
     if (core_ && reader_ != nullptr) {
+        listener_->matches.wait_settled(std::chrono::seconds(1));
         core_->delete_reader(reader_);  // first: no callback after this
     }
     reader_ = nullptr;
@@ -368,6 +395,7 @@ void Reader<T>::Listener::on_data_available(eprosima::fastdds::dds::DataReader* 
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
         if (info.valid_data) {
             count.fetch_add(1);
+            matches.heard_from(detail::entity_id(info.publication_handle));
             if (events.on_deadline_missed) {
                 std::lock_guard lock(arrivals_mutex);
                 last_arrival[detail::entity_id(info.instance_handle)] = std::chrono::steady_clock::now();
@@ -379,6 +407,17 @@ void Reader<T>::Listener::on_data_available(eprosima::fastdds::dds::DataReader* 
                                             detail::to_ns(info.reception_timestamp)});
             }
         }
+    }
+}
+
+template <class T>
+void Reader<T>::Listener::on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                                                  const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) {
+    const EntityId writer = detail::entity_id(status.last_publication_handle);
+    if (status.current_count_change > 0) {
+        matches.matched(writer);
+    } else if (status.current_count_change < 0) {
+        matches.unmatched(writer);
     }
 }
 
