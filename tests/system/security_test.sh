@@ -25,7 +25,10 @@ export TRITONZ_KEYS=$K
 pids+=($!)
 "$PROP" > "$TMP/prop.log" 2>&1 &
 pids+=($!)
-"$CLI" topic echo propulsion/thrusters --json > "$TMP/thrusters.json" 2>&1 &
+# Its stderr apart: Fast DDS logs an error every 70 ms for seconds after a secure peer leaves
+# (one per unacknowledged builtin writer), and those lines had pushed every sample out of the
+# last five that `flying` reads.
+"$CLI" topic echo propulsion/thrusters --json > "$TMP/thrusters.json" 2> "$TMP/thrusters_echo.log" &
 pids+=($!)
 "$CLI" topic pub pilot/command '{gain: 1, source: TOPSIDE}' --rate 20 --strength 40 --quiet &
 centred=$!
@@ -35,7 +38,7 @@ check "secure: the topside arms propulsion (node topside)" arm_when_ready 20
 # can take seconds to authenticate on a loaded machine, and propulsion disarms after 3 s of silence.
 "$CLI" topic pub pilot/command '{surge: 0.5, gain: 1, source: TOPSIDE}' --rate 20 --strength 41 --quiet &
 pids+=($!)
-flying() { tail -n 5 "$TMP/thrusters.json" | grep -q '"name":"h_port","effort":0.5,'; }
+flying() { grep '^{' "$TMP/thrusters.json" | tail -n 5 | grep -q '"name":"h_port","effort":0.5,'; }
 check "  and flies it: surge 0.5 on the thrusters" eventually 20 flying
 kill $centred
 # A new secure participant authenticates before its first sample: seconds on a loaded machine
