@@ -61,9 +61,7 @@ RequestResult secure_request(Context& ctx, const std::string& verb, const PilotR
         const bool last = left <= kSecureAttempt + kSecureAttempt / 2;
         const RequestWait wait{timeout, last ? left : Duration(kSecureAttempt), progress, started};
         auto r = pilot.request(req, wait, [&] { return cancelled(ctx); });
-        const auto heard = heard_propulsion(p);
-        const bool stuck = r.outcome == RequestResult::Outcome::NoPropulsion && heard &&
-                           heard->authentication != RemoteParticipant::Authentication::Failed;
+        const bool stuck = r.outcome == RequestResult::Outcome::NoPropulsion && still_bringing_up(heard_propulsion(p));
         if (!stuck || last || cancelled(ctx)) {
             return r;
         }

@@ -207,8 +207,7 @@ void wait_for_secure_bring_up(ShutdownSignal& shutdown, const Participant& p, co
     const auto until = std::chrono::steady_clock::now() + kSecureBringUp;
     bool told = false;
     while (!view.status() && std::chrono::steady_clock::now() < until) {
-        const auto heard = heard_propulsion(p);
-        if (!heard || heard->authentication == RemoteParticipant::Authentication::Failed) {
+        if (!still_bringing_up(heard_propulsion(p))) {
             return;
         }
         if (!told) {

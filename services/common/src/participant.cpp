@@ -280,10 +280,13 @@ public:
         }
     }
 
-    std::vector<RemoteParticipant> participants() const {
+    std::vector<RemoteParticipant> participants(std::string_view only) const {
         std::lock_guard lock(mutex_);
         std::vector<RemoteParticipant> out;
         for (const auto& [prefix, name] : names_) {
+            if (!only.empty() && name != only) {
+                continue;
+            }
             const auto a = authentication_.find(prefix);
             out.push_back({name, a == authentication_.end() ? RemoteParticipant::Authentication::NotNeeded : a->second});
         }
@@ -547,11 +550,13 @@ std::optional<RemoteWriter> detail::ParticipantCore::remote_writer(const EntityI
 
 std::optional<RemoteWriter> Participant::remote_writer(const EntityId& writer) const { return core_->remote_writer(writer); }
 
-std::vector<RemoteParticipant> detail::ParticipantCore::remote_participants() const {
-    return impl_->directory->participants();
+std::vector<RemoteParticipant> detail::ParticipantCore::remote_participants(std::string_view name) const {
+    return impl_->directory->participants(name);
 }
 
-std::vector<RemoteParticipant> Participant::remote_participants() const { return core_->remote_participants(); }
+std::vector<RemoteParticipant> Participant::remote_participants(std::string_view name) const {
+    return core_->remote_participants(name);
+}
 
 const DdsOptions& Participant::options() const { return core_->options; }
 DomainParticipant* Participant::raw() const { return core_->participant; }

@@ -1,6 +1,5 @@
 #include "tritonz/runtime/pilot_client.hpp"
 
-#include <cstdio>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <random>
@@ -24,19 +23,23 @@ std::uint32_t ownership_strength(msg::PilotSource source) {
 
 std::string source_name(msg::PilotSource source) { return msg::enum_short_name(source); }
 
-std::string describe_in_control(const msg::PropulsionStatus& s) {
-    const bool named = s.active_source() != msg::PILOT_SOURCE_NONE;
-    if (!named && s.in_control_strength() == 0 && s.in_control_by().to_string().empty()) {
+std::string describe_in_control(msg::PilotSource source, const std::string& by, std::uint32_t strength) {
+    const bool named = source != msg::PILOT_SOURCE_NONE;
+    if (!named && strength == 0 && by.empty()) {
         return "NONE";
     }
-    std::string out = named ? source_name(s.active_source()) : "a writer";  // its samples name no source
-    if (!s.in_control_by().to_string().empty()) {
-        out += " '" + s.in_control_by().to_string() + "'";
+    std::string out = named ? source_name(source) : "a writer";  // its samples name no source
+    if (!by.empty()) {
+        out += " '" + by + "'";
     }
-    if (s.in_control_strength() > 0) {
-        out += " (strength " + std::to_string(s.in_control_strength()) + ")";
+    if (strength > 0) {
+        out += " (strength " + std::to_string(strength) + ")";
     }
     return out;
+}
+
+std::string describe_in_control(const msg::PropulsionStatus& s) {
+    return describe_in_control(s.active_source(), s.in_control_by().to_string(), s.in_control_strength());
 }
 
 std::optional<std::string> outranked_by(const msg::PropulsionStatus& s, std::uint32_t strength) {
@@ -194,12 +197,16 @@ RequestResult PilotClient::request(PilotRequest request, Duration timeout, const
 
 std::optional<RemoteParticipant> heard_propulsion(const Participant& p) {
     std::optional<RemoteParticipant> best;
-    for (auto& r : p.remote_participants()) {
-        if (r.name == "tritonz-propulsion" && (!best || r.authentication > best->authentication)) {
+    for (auto& r : p.remote_participants("tritonz-propulsion")) {
+        if (!best || r.authentication > best->authentication) {
             best = std::move(r);
         }
     }
     return best;
+}
+
+bool still_bringing_up(const std::optional<RemoteParticipant>& propulsion) {
+    return propulsion && propulsion->authentication != RemoteParticipant::Authentication::Failed;
 }
 
 namespace {
@@ -223,11 +230,7 @@ struct ReachTrace {
     }
 };
 
-std::string seconds_text(Duration d) {
-    char text[16];
-    std::snprintf(text, sizeof text, "%.1f", to_seconds(d));
-    return text;
-}
+std::string seconds_text(Duration d) { return fmt::format("{:.1f}", to_seconds(d)); }
 }  // namespace
 
 std::string PilotClient::not_reached(Duration waited) const {
@@ -289,7 +292,7 @@ RequestResult PilotClient::request(PilotRequest request, const RequestWait& wait
         trace.note(trace.authenticated, heard && heard->authentication == RemoteParticipant::Authentication::Done, now);
         trace.note(trace.arm_matched, matched, now);
         trace.note(trace.status, status_live, now);
-        const bool bringing_up = secure && heard && heard->authentication != RemoteParticipant::Authentication::Failed;
+        const bool bringing_up = secure && still_bringing_up(heard);
         const auto give_up = bringing_up ? start + std::max(wait.reach, wait.answer) : start + wait.answer;
         if (now >= give_up) {
             if (reach_first) {

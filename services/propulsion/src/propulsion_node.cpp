@@ -215,11 +215,7 @@ Requester PropulsionNode::requester_of(const msg::ArmRequest& req, const SampleM
     Requester r;
     r.in_control = same_participant(meta.writer, in_control_writer_) ||
                    (active != Source::None && mirror<Source>(req.source()) == active);
-    msg::PropulsionStatus who;
-    who.active_source(mirror<msg::PilotSource>(active));
-    who.in_control_by(in_control_.participant);
-    who.in_control_strength(in_control_.strength);
-    r.in_control_is = describe_in_control(who);
+    r.in_control_is = describe_in_control(mirror<msg::PilotSource>(active), in_control_.participant, in_control_.strength);
     return r;
 }
 

@@ -252,8 +252,8 @@ public:
     eprosima::fastdds::dds::DomainParticipant* raw() const;
     // The writer a sample came from (SampleMeta::writer), once discovery announced it.
     std::optional<RemoteWriter> remote_writer(const EntityId& writer) const;
-    // Every remote participant heard and not yet gone.
-    std::vector<RemoteParticipant> remote_participants() const;
+    // Every remote participant heard and not yet gone; with a name, only those of that name.
+    std::vector<RemoteParticipant> remote_participants(std::string_view name = {}) const;
 
 private:
     std::shared_ptr<detail::ParticipantCore> core_;
@@ -276,7 +276,7 @@ public:
     void delete_writer(eprosima::fastdds::dds::DataWriter* writer);
     void delete_reader(eprosima::fastdds::dds::DataReader* reader);
     std::optional<RemoteWriter> remote_writer(const EntityId& writer) const;
-    std::vector<RemoteParticipant> remote_participants() const;
+    std::vector<RemoteParticipant> remote_participants(std::string_view name) const;
 
     DdsOptions options;
     eprosima::fastdds::dds::DomainParticipant* participant = nullptr;

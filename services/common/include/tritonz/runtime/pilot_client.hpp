@@ -24,6 +24,7 @@ std::string source_name(msg::PilotSource source);  // "TOPSIDE"
 // Who drives, as ownership decided and discovery named it: "TOPSIDE 'tritonz-teleop' (strength
 // 40)", "NONE". The source is what that writer's samples claim; the name and strength are DDS's.
 std::string describe_in_control(const msg::PropulsionStatus& s);
+std::string describe_in_control(msg::PilotSource source, const std::string& by, std::uint32_t strength);
 // When a writer stronger than `strength` drives: the line for the pilot it outranks.
 std::optional<std::string> outranked_by(const msg::PropulsionStatus& s, std::uint32_t strength);
 
@@ -77,6 +78,8 @@ std::uint32_t new_request_id();  // random, never 0 (the "no request yet" value)
 // The vehicle's propulsion participant as discovery heard it (its announcement), the one furthest
 // in authentication if a restart left two; nullopt when not heard.
 std::optional<RemoteParticipant> heard_propulsion(const Participant& p);
+// Propulsion heard and its authentication not refused: a secure bring-up still worth waiting for.
+bool still_bringing_up(const std::optional<RemoteParticipant>& propulsion);
 // With DDS Security on, a fresh participant authenticates and then discovers the vehicle's
 // endpoints securely, each step repaired by Fast DDS 2.9's fixed 1 s and 3 s timers on a lossy
 // link. Fresh tools wait this long for it while tritonz-propulsion is heard and not refused.
