@@ -158,6 +158,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (tritonz::check_rtps_datagram(data, size).ok()) {
         (void)tritonz::check_protected_only(data, size);
         if (tritonz::announces_participant(data, size)) (void)tritonz::announced_participant(data, size);
+        (void)tritonz::handshake_addressee(data, size);  // a handshake message's route, on the way out
     }
     g_transport->RtpsGuardTransport::receive(g_receiver.load(), data, static_cast<std::uint32_t>(size), g_local,
                                              g_remote);

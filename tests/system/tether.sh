@@ -177,6 +177,9 @@ counters() {  # counters NS: "dropped sent second" UDP packets on its veth (seco
 }
 read -r rov_dropped rov_sent rov_second < <(counters "$rov")
 read -r top_dropped top_sent top_second < <(counters "$top")
+# Packets the 10 Mbit/s queue itself dropped (over its 100 ms): bursts, not the random loss.
+queue_dropped() { ip netns exec "$1" tc -s qdisc show dev "$2" | grep -oE 'dropped [0-9]+' | head -1 | cut -d' ' -f2; }
+rov_queue=$(queue_dropped "$rov" "$vr"); top_queue=$(queue_dropped "$top" "$vt")
 fresh_stats() {  # fresh_stats VERB: "ok asked p50 p99"
     grep "^$1 ok " "$TMP/fresh.txt" | cut -d' ' -f3 | sort -n > "$TMP/fresh_$1.txt"
     echo "$(wc -l < "$TMP/fresh_$1.txt") $(grep -c "^$1 " "$TMP/fresh.txt") $(pct "$TMP/fresh_$1.txt" 0.5) $(pct "$TMP/fresh_$1.txt" 0.99)"
@@ -194,7 +197,7 @@ if [ "$video" = 1 ]; then
     fps=$(awk -v f="$frames" -v s="$seconds" 'BEGIN { printf "%.1f", f / (s + 3) }')
 fi
 grep "not done" "$TMP/pilot.out" | head -5 | sed 's/^/tether: /'
-echo "tether: packets rov dropped=$rov_dropped sent=$rov_sent second=$rov_second topside dropped=$top_dropped sent=$top_sent second=$top_second"
+echo "tether: packets rov dropped=$rov_dropped sent=$rov_sent second=$rov_second topside dropped=$top_dropped sent=$top_sent second=$top_second queue_dropped rov=$rov_queue topside=$top_queue"
 late=""
 [ -s "$TMP/late_viewer.txt" ] && late=" late_viewer=$(cut -d' ' -f1 "$TMP/late_viewer.txt") late_viewer_ms=$(cut -d' ' -f2 "$TMP/late_viewer.txt")"
 echo "tether: profile=$profile keys=$keys two_addresses=$two loss=$loss seconds=$seconds applied=$applied offered=$offered gap_p99_ms=$gap_p99 gap_max_ms=$gap_max trips=$trips" \

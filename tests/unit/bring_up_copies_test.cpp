@@ -91,5 +91,20 @@ TEST(BringUpCopies, FollowsABoundedNumberOfParticipants) {
     EXPECT_EQ(c.copy_to(100, {{{10, 0, 0, 1}, 7400}}, TimePoint{61s}), Copied{});
 }
 
+// A handshake message names the participant it is for; the transport sends it only where that
+// participant listens (and wherever nobody announced: a multicast group, a peer not heard yet).
+TEST(BringUpCopies, AParticipantIsReachedAtTheLocatorsItAnnounced) {
+    BringUpCopies c(BringUpParams{}, TimePoint{0});  // copies off: announcements are still learnt
+    const Udp4Endpoint multicast{{239, 255, 0, 1}, 7400};
+    const Udp4Endpoint second_address{{192, 168, 3, 1}, 7412};
+    c.on_announcement(kPrefixA, {kNewTool, second_address}, TimePoint{0});
+    c.on_announcement(kPrefixB, {kTeleop}, TimePoint{0});
+    EXPECT_EQ(c.reaching(kPrefixA, {kTeleop, kNewTool, multicast, second_address}), (Copied{1, 2, 3}));
+    EXPECT_EQ(c.reaching(kPrefixB, {kTeleop, kNewTool}), Copied{0});
+    EXPECT_EQ(c.reaching(kPrefixB, {kNewTool}), Copied{});  // sent there, B would not get it
+    const std::array<std::uint8_t, 12> unheard{3};
+    EXPECT_EQ(c.reaching(unheard, {kTeleop, kNewTool}), (Copied{0, 1}));
+}
+
 }  // namespace
 }  // namespace tritonz

@@ -783,6 +783,34 @@ Bytes stateless_data(const Bytes& sample, std::uint32_t writer = 0x000201c3) {
     return d;
 }
 
+// The destination_participant_guid of a handshake message: what the transport routes it by.
+TEST(RtpsGuard, NamesTheParticipantAHandshakeMessageIsFor) {
+    const auto addressed = [](std::uint8_t id) {
+        Bytes b = handshake_sample(1, 5);
+        std::fill(b.begin() + 4 + 48, b.begin() + 4 + 64, std::uint8_t{0});
+        if (id != 0) std::fill(b.begin() + 4 + 48, b.begin() + 4 + 60, id);
+        return b;
+    };
+    const Bytes to_b = stateless_data(addressed(0xbb));
+    ASSERT_TRUE(check(to_b).ok());
+    GuidPrefix b_prefix;
+    b_prefix.fill(0xbb);
+    EXPECT_EQ(handshake_addressee(to_b.data(), to_b.size()), b_prefix);
+    const Bytes to_all = stateless_data(addressed(0));  // GUID_UNKNOWN: for every participant
+    EXPECT_EQ(handshake_addressee(to_all.data(), to_all.size()), std::nullopt);
+    // Two messages for two participants in one datagram: neither alone.
+    Bytes two = to_b;
+    const Bytes to_c = stateless_data(addressed(0xcc));
+    two.insert(two.end(), to_c.begin() + 20, to_c.end());
+    ASSERT_TRUE(check(two).ok());
+    EXPECT_EQ(handshake_addressee(two.data(), two.size()), std::nullopt);
+    const Bytes sample = addressed(0xbb);
+    const Bytes frag = discovery_frag(0x000201c3, 1, 1, 1, static_cast<std::uint16_t>(sample.size()), sample);
+    EXPECT_EQ(handshake_addressee(frag.data(), frag.size()), std::nullopt);
+    const Bytes user = data_datagram(0x102, 5);
+    EXPECT_EQ(handshake_addressee(user.data(), user.size()), std::nullopt);
+}
+
 // CVE-2025-62599/-62600/-62601 by the handshake's path: DataHolder counts and lengths that Fast
 // DDS 2.9.1 reads unchecked, reachable from any peer that announced an identity token.
 TEST(RtpsGuard, ChecksTheAuthenticationHandshakesCountsAndStrings) {

@@ -11,9 +11,6 @@ BringUpCopies::BringUpCopies(BringUpParams params, TimePoint created) : params_(
 
 void BringUpCopies::on_announcement(const std::array<std::uint8_t, 12>& prefix, const std::vector<Udp4Endpoint>& unicast,
                                     TimePoint now) {
-    if (params_.copies <= 1) {
-        return;
-    }
     auto it = peers_.find(prefix);
     if (it == peers_.end()) {
         if (peers_.size() >= kMaxPeers) {
@@ -28,6 +25,19 @@ void BringUpCopies::on_announcement(const std::array<std::uint8_t, 12>& prefix, 
         // A port a participant that exited used before: the new announcer owns it now.
         by_endpoint_[e] = prefix;
     }
+}
+
+std::vector<std::size_t> BringUpCopies::reaching(const std::array<std::uint8_t, 12>& prefix,
+                                                 const std::vector<Udp4Endpoint>& destinations) const {
+    std::vector<std::size_t> out;
+    const bool heard = peers_.count(prefix) != 0;
+    for (std::size_t i = 0; i < destinations.size(); ++i) {
+        const auto owner = by_endpoint_.find(destinations[i]);
+        if (!heard || owner == by_endpoint_.end() || owner->second == prefix) {
+            out.push_back(i);
+        }
+    }
+    return out;
 }
 
 std::vector<std::size_t> BringUpCopies::copy_to(std::size_t size, const std::vector<Udp4Endpoint>& destinations,

@@ -335,9 +335,34 @@ RequestResult PilotClient::request(PilotRequest request, const RequestWait& wait
         }
         return false;
     };
-    if (!view_.wait_every_status(answered, propulsions, left(), stop)) {
+    // Under DDS Security propulsion's reader may not have matched our writer yet when ours
+    // matched its reader (its side needs our writer's crypto tokens, a lost one repaired by a 3 s
+    // heartbeat): until propulsion acknowledges the request, a fresh participant is still coming
+    // up, and the answer's timeout counts from the acknowledgment.
+    bool acknowledged = !(secure && reach_first);
+    const auto bring_up_until = start + std::max(wait.reach, wait.answer);
+    for (;;) {
+        const auto slice = acknowledged ? left() : std::clamp(left(), Duration{0}, Duration{std::chrono::milliseconds(100)});
+        if (view_.wait_every_status(answered, propulsions, std::max(slice, Duration{std::chrono::milliseconds(1)}), stop)) {
+            break;
+        }
         if (stop()) {
             return {Outcome::Cancelled, "cancelled"};
+        }
+        const auto now = std::chrono::steady_clock::now();
+        if (!acknowledged && arm_writer_.wait_acknowledged(Duration{0})) {
+            acknowledged = true;
+            deadline = std::max(deadline, now + wait.answer);
+            continue;
+        }
+        if (now < deadline || (!acknowledged && now < bring_up_until)) {
+            continue;
+        }
+        if (!acknowledged) {
+            return {Outcome::NoPropulsion, "the request did not reach propulsion in " +
+                                           seconds_text(std::chrono::duration_cast<Duration>(now - wait.since.value_or(start))) +
+                                           " s: with DDS Security on, secure discovery over this link may still be running "
+                                           "(propulsion/arm matched, the request not acknowledged)"};
         }
         return {Outcome::NoAnswer, propulsions > 1 ? "not every one of the " + std::to_string(propulsions) +
                                                          " propulsion services on this vehicle answered within the timeout"

@@ -840,6 +840,40 @@ std::optional<AnnouncedParticipant> announced_participant(const std::uint8_t* da
     return out;
 }
 
+std::optional<GuidPrefix> handshake_addressee(const std::uint8_t* data, std::size_t size) {
+    std::optional<GuidPrefix> to;
+    bool unclear = false;
+    for_each_writer_submessage(data, size, [&](const Guid&, const Submessage& m) -> RtpsVerdict {
+        if ((m.id != kData && m.id != kDataFrag) || carried_by(m.body.p + 8) != Carried::StatelessMessage) {
+            return {};
+        }
+        const View& sub = m.body;
+        std::size_t pos = 4u + sub.u16(2);
+        if (m.id != kData || (m.flags & 0x04) == 0 ||
+            ((m.flags & 0x02) != 0 && check_parameter_list(sub, pos, &pos).defect != RtpsDefect::None)) {
+            unclear = true;  // a fragment or no payload: the addressee is not in this datagram
+            return {};
+        }
+        // After the encapsulation: message_identity and related_message_identity (a GUID and an
+        // int64 each), then destination_participant_guid.
+        constexpr std::size_t kDestination = 4 + 24 + 24;
+        if (!sub.has(pos, kDestination + 16)) {
+            unclear = true;
+            return {};
+        }
+        GuidPrefix addressee;
+        std::copy(sub.p + pos + kDestination, sub.p + pos + kDestination + 12, addressee.begin());
+        if (std::all_of(addressee.begin(), addressee.end(), [](std::uint8_t b) { return b == 0; }) ||
+            (to && *to != addressee)) {
+            unclear = true;  // to every participant, or to two
+            return {};
+        }
+        to = addressee;
+        return {};
+    });
+    return unclear ? std::nullopt : to;
+}
+
 std::size_t RtpsFragmentTracker::samples_known() {
     std::lock_guard lock(mutex_);
     return samples_.size();

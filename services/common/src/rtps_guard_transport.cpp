@@ -100,7 +100,8 @@ bool RtpsGuardTransport::send(eprosima::fastrtps::rtps::SenderResource* low_send
     // Announcements are not copied: SPDP repeats them anyway (20 in a new participant's first 2 s,
     // then every 0.5 s), to every port a peer might use, which would spend a bring-up's budget
     // before its handshake starts.
-    if (copies_.params().copies <= 1 || announces_participant(send_buffer, send_buffer_size)) {
+    const auto addressee = protected_only_ ? handshake_addressee(send_buffer, send_buffer_size) : std::nullopt;
+    if (!addressee && (copies_.params().copies <= 1 || announces_participant(send_buffer, send_buffer_size))) {
         return low_sender_resource->send(send_buffer, send_buffer_size, destination_locators_begin,
                                          destination_locators_end, timeout);
     }
@@ -122,6 +123,31 @@ bool RtpsGuardTransport::send(eprosima::fastrtps::rtps::SenderResource* low_send
     std::vector<std::size_t> copied;
     {
         std::lock_guard lock(copies_mutex_);
+        if (addressee) {
+            // A handshake message goes to its addressee only: the 5 KB request or reply to every
+            // participant on the link (2 addresses each, 3 copies in a bring-up) had filled the
+            // tether's queue, and the addressee's copy was lost with the rest.
+            const auto to = copies_.reaching(*addressee, endpoints);
+            if (to.size() < endpoints.size()) {
+                std::vector<Locator_t> kept;
+                for (const auto& d : destinations) {
+                    if (d.kind != LOCATOR_KIND_UDPv4) kept.push_back(d);
+                }
+                std::vector<Udp4Endpoint> kept_endpoints;
+                std::vector<Locator_t> kept_udp;
+                for (const auto i : to) {
+                    kept.push_back(udp_destinations[i]);
+                    kept_endpoints.push_back(endpoints[i]);
+                    kept_udp.push_back(udp_destinations[i]);
+                }
+                destinations = std::move(kept);
+                endpoints = std::move(kept_endpoints);
+                udp_destinations = std::move(kept_udp);
+            }
+            if (destinations.empty()) {
+                return true;  // sent to another participant: it would have dropped it
+            }
+        }
         copied = copies_.copy_to(send_buffer_size, endpoints, std::chrono::steady_clock::now().time_since_epoch());
     }
     rtps::Locators begin(destinations.cbegin());
@@ -157,7 +183,9 @@ void RtpsGuardTransport::receive(rtps::TransportReceiverInterface* next_receiver
     std::unique_lock one_at_a_time(announcements_, std::defer_lock);
     if (announces_participant(receive_buffer, receive_buffer_size)) {
         one_at_a_time.lock();
-        if (copies_.params().copies > 1) {
+        // Also without copies under DDS Security: where each participant listens routes its
+        // handshake messages (send).
+        if (copies_.params().copies > 1 || protected_only_) {
             if (const auto a = announced_participant(receive_buffer, receive_buffer_size)) {
                 std::vector<Udp4Endpoint> unicast;
                 for (const auto& [address, port] : a->unicast) {

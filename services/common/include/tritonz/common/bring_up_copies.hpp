@@ -12,6 +12,10 @@
 // window), and a remote one's, from its first SPDP announcement on (datagrams to the unicast
 // locators it announced). Each is capped by a byte budget, so whatever starts flowing once they
 // match (video to a new viewer) is not multiplied for long.
+//
+// What it learns from announcements also says which participant listens where: Fast DDS sends
+// each handshake message, addressed to one participant, to every participant it knows, and the
+// others drop it; `reaching` picks the addressee's locators.
 
 #include <array>
 #include <compare>
@@ -45,7 +49,7 @@ public:
     BringUpCopies(BringUpParams params, TimePoint created);
 
     // An SPDP announcement of participant `prefix` with its unicast locators. Its first one
-    // starts its window; later ones add locators to it but do not extend it.
+    // starts its window (with copies on); later ones add locators to it but do not extend it.
     void on_announcement(const std::array<std::uint8_t, 12>& prefix, const std::vector<Udp4Endpoint>& unicast,
                          TimePoint now);
 
@@ -53,6 +57,12 @@ public:
     // of `size` bytes now: those in a bring-up window whose budget still pays for them (the
     // destination's own bring-up first, then this participant's).
     std::vector<std::size_t> copy_to(std::size_t size, const std::vector<Udp4Endpoint>& destinations, TimePoint now);
+
+    // Which of `destinations` (their indices) may reach participant `prefix`: those it
+    // announced, and those no other participant announced (a multicast group, a peer not heard);
+    // all of them while `prefix` has not been heard.
+    std::vector<std::size_t> reaching(const std::array<std::uint8_t, 12>& prefix,
+                                      const std::vector<Udp4Endpoint>& destinations) const;
 
     const BringUpParams& params() const { return params_; }
 

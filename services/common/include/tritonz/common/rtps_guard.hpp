@@ -139,8 +139,14 @@ private:
 // check_rtps_datagram accepted.
 RtpsVerdict check_protected_only(const std::uint8_t* data, std::size_t size);
 
+using GuidPrefix = std::array<std::uint8_t, 12>;
+
 // Whether a datagram check_rtps_datagram accepted carries an SPDP announcement (DATA or DATA_FRAG).
 bool announces_participant(const std::uint8_t* data, std::size_t size);
+// The one participant the handshake messages of a datagram check_rtps_datagram accepted are
+// addressed to (their destination_participant_guid); nullopt when it carries none, a fragment of
+// one, or messages to every participant or to several.
+std::optional<GuidPrefix> handshake_addressee(const std::uint8_t* data, std::size_t size);
 
 // What an SPDP announcement (an unfragmented DATA) in a datagram check_rtps_datagram accepted
 // says of its participant: its GUID prefix and the UDPv4 unicast locators it listens on
