@@ -357,7 +357,7 @@ bool Writer<T>::wait_acknowledged(Duration timeout) const {
 template <class T>
 void Reader<T>::reset() {
     if (core_ && reader_ != nullptr) {
-        listener_->matches.wait_settled(std::chrono::seconds(1));
+        listener_->matches.wait_settled(std::chrono::milliseconds(200));  // the race lasts microseconds
         core_->delete_reader(reader_);  // first: no callback after this
     }
     reader_ = nullptr;
