@@ -39,10 +39,10 @@ RequestResult hedged_request(Context& ctx, const PilotRequest& req, Duration tim
 }
 
 // A secure bring-up that has not reached propulsion in this long is most likely stuck: over ten
-// minutes at 20 % loss, one address, 277 of 284 attempts reached it within 3.9 s, 2 in 5.0 and 6.1 s, and
-// 5 not in 8 s (authenticated, then propulsion/arm never matched). A fresh participant, one at
-// a time (parallel secure participants tripped an assertion in Fast DDS 2.9, above), gets the
-// rest of kSecureBringUp.
+// minutes at 20 % loss, one address, 277 of 284 attempts reached it within 3.9 s, 2 in 5.0 and
+// 6.1 s, and 5 not in 8 s (authenticated, then propulsion/arm never matched). A fresh
+// participant, one at a time (parallel secure participants tripped an assertion in Fast DDS 2.9,
+// above), gets the rest of kSecureBringUp.
 constexpr auto kSecureAttempt = std::chrono::seconds(4);
 
 RequestResult secure_request(Context& ctx, const std::string& verb, const PilotRequest& req, Duration timeout) {

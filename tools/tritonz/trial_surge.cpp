@@ -108,8 +108,8 @@ int run_trial(Context& ctx, TrialOptions o) {
         const auto s = view.status();
         return s ? outranked_by(*s, pilot.strength()) : std::nullopt;
     };
-    if (const auto o = outranked()) {
-        return fail(ctx, fmt::format("trial cannot start: {}; the trial drives at strength {} (stop that pilot first)", *o,
+    if (const auto stronger = outranked()) {
+        return fail(ctx, fmt::format("trial cannot start: {}; the trial drives at strength {} (stop that pilot first)", *stronger,
                                      pilot.strength()));
     }
     std::thread keepalive([&] { send_for(4.0); });  // pilot input stays live while the request is answered

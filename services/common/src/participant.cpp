@@ -470,37 +470,27 @@ void ParticipantCore::delete_reader(DataReader* reader) {
 
 void MatchSettling::heard_from(const EntityId& writer) {
     std::lock_guard lock(mutex_);
-    if (announced_.try_emplace(writer, false).second) {
-        ++unannounced_;
-    }
+    announced_.try_emplace(writer, false);
 }
 
 void MatchSettling::matched(const EntityId& writer) {
     {
         std::lock_guard lock(mutex_);
-        auto [it, added] = announced_.try_emplace(writer, true);
-        if (!added && !it->second) {
-            it->second = true;
-            --unannounced_;
-        }
+        announced_[writer] = true;
     }
     changed_.notify_all();
 }
 
 void MatchSettling::unmatched(const EntityId& writer) {
     std::lock_guard lock(mutex_);
-    auto it = announced_.find(writer);
-    if (it != announced_.end()) {
-        if (!it->second) {
-            --unannounced_;
-        }
-        announced_.erase(it);
-    }
+    announced_.erase(writer);
 }
 
 bool MatchSettling::wait_settled(Duration timeout) {
     std::unique_lock lock(mutex_);
-    return changed_.wait_for(lock, timeout, [this] { return unannounced_ == 0; });
+    return changed_.wait_for(lock, timeout, [this] {
+        return std::all_of(announced_.begin(), announced_.end(), [](const auto& w) { return w.second; });
+    });
 }
 
 bool wait_until(const std::function<bool()>& done, Duration timeout, const ShutdownSignal* shutdown) {

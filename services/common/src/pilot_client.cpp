@@ -266,6 +266,8 @@ RequestResult PilotClient::request(PilotRequest request, const RequestWait& wait
     std::lock_guard lock(request_mutex_);
     const auto start = std::chrono::steady_clock::now();
     auto deadline = start + wait.answer;
+    // While a secure participant is still coming up it has the longer of the two waits.
+    const auto bring_up_until = start + std::max(wait.reach, wait.answer);
     const auto left = [&] {
         return std::max(Duration{0}, std::chrono::duration_cast<Duration>(deadline - std::chrono::steady_clock::now()));
     };
@@ -293,7 +295,7 @@ RequestResult PilotClient::request(PilotRequest request, const RequestWait& wait
         trace.note(trace.arm_matched, matched, now);
         trace.note(trace.status, status_live, now);
         const bool bringing_up = secure && still_bringing_up(heard);
-        const auto give_up = bringing_up ? start + std::max(wait.reach, wait.answer) : start + wait.answer;
+        const auto give_up = bringing_up ? bring_up_until : start + wait.answer;
         if (now >= give_up) {
             if (reach_first) {
                 spdlog::debug("request not sent: {}", trace.describe());
@@ -340,9 +342,8 @@ RequestResult PilotClient::request(PilotRequest request, const RequestWait& wait
     // heartbeat): until propulsion acknowledges the request, a fresh participant is still coming
     // up, and the answer's timeout counts from the acknowledgment.
     bool acknowledged = !(secure && reach_first);
-    const auto bring_up_until = start + std::max(wait.reach, wait.answer);
     for (;;) {
-        const auto slice = acknowledged ? left() : std::clamp(left(), Duration{0}, Duration{std::chrono::milliseconds(100)});
+        const auto slice = acknowledged ? left() : std::min(left(), Duration{std::chrono::milliseconds(100)});
         if (view_.wait_every_status(answered, propulsions, std::max(slice, Duration{std::chrono::milliseconds(1)}), stop)) {
             break;
         }

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -108,18 +109,25 @@ bool RtpsGuardTransport::send(eprosima::fastrtps::rtps::SenderResource* low_send
     // The low-level send walks the iterators it is given: the destinations are kept so that each
     // copy gets its own pair.
     std::vector<Locator_t> destinations;
-    std::vector<Udp4Endpoint> endpoints;
-    std::vector<Locator_t> udp_destinations;  // endpoints' locators, index for index
     for (auto& it = *destination_locators_begin; it != *destination_locators_end; ++it) {
         destinations.push_back(*it);
-        if ((*it).kind == LOCATOR_KIND_UDPv4) {
-            Udp4Endpoint e;
-            std::copy((*it).address + 12, (*it).address + 16, e.address.begin());
-            e.port = (*it).port;
-            endpoints.push_back(e);
-            udp_destinations.push_back(*it);
-        }
     }
+    std::vector<Locator_t> udp_destinations;  // index for index with `endpoints`
+    std::vector<Udp4Endpoint> endpoints;
+    const auto find_endpoints = [&] {
+        udp_destinations.clear();
+        endpoints.clear();
+        for (const auto& d : destinations) {
+            if (d.kind == LOCATOR_KIND_UDPv4) {
+                Udp4Endpoint e;
+                std::copy(d.address + 12, d.address + 16, e.address.begin());
+                e.port = d.port;
+                endpoints.push_back(e);
+                udp_destinations.push_back(d);
+            }
+        }
+    };
+    find_endpoints();
     std::vector<std::size_t> copied;
     {
         std::lock_guard lock(copies_mutex_);
@@ -129,20 +137,11 @@ bool RtpsGuardTransport::send(eprosima::fastrtps::rtps::SenderResource* low_send
             // tether's queue, and the addressee's copy was lost with the rest.
             const auto to = copies_.reaching(*addressee, endpoints);
             if (to.size() < endpoints.size()) {
-                std::vector<Locator_t> kept;
-                for (const auto& d : destinations) {
-                    if (d.kind != LOCATOR_KIND_UDPv4) kept.push_back(d);
-                }
-                std::vector<Udp4Endpoint> kept_endpoints;
-                std::vector<Locator_t> kept_udp;
-                for (const auto i : to) {
-                    kept.push_back(udp_destinations[i]);
-                    kept_endpoints.push_back(endpoints[i]);
-                    kept_udp.push_back(udp_destinations[i]);
-                }
-                destinations = std::move(kept);
-                endpoints = std::move(kept_endpoints);
-                udp_destinations = std::move(kept_udp);
+                std::size_t udp = 0;
+                std::erase_if(destinations, [&](const Locator_t& d) {
+                    return d.kind == LOCATOR_KIND_UDPv4 && !std::binary_search(to.begin(), to.end(), udp++);
+                });
+                find_endpoints();
             }
             if (destinations.empty()) {
                 return true;  // sent to another participant: it would have dropped it

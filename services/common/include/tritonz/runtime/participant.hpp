@@ -150,7 +150,6 @@ private:
     std::mutex mutex_;
     std::condition_variable changed_;
     std::map<EntityId, bool> announced_;  // writers matched or heard from, and whether announced
-    int unannounced_ = 0;
 };
 }  // namespace detail
 
