@@ -91,6 +91,20 @@ TEST(BringUpCopies, FollowsABoundedNumberOfParticipants) {
     EXPECT_EQ(c.copy_to(100, {{{10, 0, 0, 1}, 7400}}, TimePoint{61s}), Copied{});
 }
 
+// A participant with two addresses gets every datagram at both: its copies go to one, the
+// address it was heard from, else the first it announced.
+TEST(BringUpCopies, ATwoAddressParticipantGetsItsCopiesAtTheAddressItWasHeardFrom) {
+    BringUpCopies c(three(), TimePoint{0});
+    const Udp4Endpoint first{{192, 168, 2, 1}, 7412}, second{{192, 168, 3, 1}, 7412};
+    c.on_announcement(kPrefixA, {first, second}, TimePoint{60s}, second.address);
+    EXPECT_EQ(c.copy_to(1'000, {first, second, kTeleop}, TimePoint{61s}), Copied{1});
+    EXPECT_EQ(c.copy_to(1'000, {second, first}, TimePoint{61s}), Copied{0});
+    EXPECT_EQ(c.stats().extra_bytes, 4'000u);  // 2 copies of 2 datagrams, not of 4
+    // Heard from neither of them (a relay): the first destination gets them.
+    c.on_announcement(kPrefixB, {kTeleop, {{10, 0, 0, 9}, 7410}}, TimePoint{60s}, {10, 0, 0, 7});
+    EXPECT_EQ(c.copy_to(1'000, {{{10, 0, 0, 9}, 7410}, kTeleop}, TimePoint{61s}), Copied{0});
+}
+
 // A handshake message names the participant it is for; the transport sends it only where that
 // participant listens (and wherever nobody announced: a multicast group, a peer not heard yet).
 TEST(BringUpCopies, AParticipantIsReachedAtTheLocatorsItAnnounced) {

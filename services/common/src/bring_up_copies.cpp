@@ -10,13 +10,16 @@ BringUpCopies::BringUpCopies(BringUpParams params, TimePoint created) : params_(
 }
 
 void BringUpCopies::on_announcement(const std::array<std::uint8_t, 12>& prefix, const std::vector<Udp4Endpoint>& unicast,
-                                    TimePoint now) {
+                                    TimePoint now, std::array<std::uint8_t, 4> from) {
     auto it = peers_.find(prefix);
     if (it == peers_.end()) {
         if (peers_.size() >= kMaxPeers) {
             forget_oldest();
         }
-        it = peers_.emplace(prefix, Peer{now, {now + params_.window, params_.budget_bytes}, {}}).first;
+        it = peers_.emplace(prefix, Peer{now, {now + params_.window, params_.budget_bytes}, {}, {}}).first;
+    }
+    if (from != std::array<std::uint8_t, 4>{}) {
+        it->second.heard_from = from;
     }
     for (const auto& e : unicast) {
         if (std::find(it->second.unicast.begin(), it->second.unicast.end(), e) == it->second.unicast.end()) {
@@ -47,10 +50,28 @@ std::vector<std::size_t> BringUpCopies::copy_to(std::size_t size, const std::vec
         return out;
     }
     const std::size_t extra = size * static_cast<std::size_t>(params_.copies - 1);
+    // Each destination's participant, and which one of its destinations gets the copies.
+    std::vector<Peer*> owners(destinations.size(), nullptr);
+    std::map<const Peer*, std::size_t> copied_at;
     for (std::size_t i = 0; i < destinations.size(); ++i) {
         const auto owner = by_endpoint_.find(destinations[i]);
         const auto peer = owner == by_endpoint_.end() ? peers_.end() : peers_.find(owner->second);
-        if ((peer != peers_.end() && spend(peer->second.budget, extra, now)) || spend(own_, extra, now)) {
+        if (peer == peers_.end()) {
+            continue;
+        }
+        owners[i] = &peer->second;
+        const auto [at, first] = copied_at.try_emplace(owners[i], i);
+        const auto& heard = peer->second.heard_from;
+        if (!first && destinations[at->second].address != heard && destinations[i].address == heard) {
+            at->second = i;
+        }
+    }
+    for (std::size_t i = 0; i < destinations.size(); ++i) {
+        Peer* peer = owners[i];
+        if (peer != nullptr && copied_at[peer] != i) {
+            continue;  // its other address gets them
+        }
+        if ((peer != nullptr && spend(peer->budget, extra, now)) || spend(own_, extra, now)) {
             out.push_back(i);
             ++stats_.copied;
             stats_.extra_bytes += extra;

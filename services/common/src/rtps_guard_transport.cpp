@@ -190,8 +190,12 @@ void RtpsGuardTransport::receive(rtps::TransportReceiverInterface* next_receiver
                 for (const auto& [address, port] : a->unicast) {
                     unicast.push_back({address, port});
                 }
+                std::array<std::uint8_t, 4> from{};
+                if (remote_locator.kind == LOCATOR_KIND_UDPv4) {
+                    std::copy(remote_locator.address + 12, remote_locator.address + 16, from.begin());
+                }
                 std::lock_guard lock(copies_mutex_);
-                copies_.on_announcement(a->prefix, unicast, std::chrono::steady_clock::now().time_since_epoch());
+                copies_.on_announcement(a->prefix, unicast, std::chrono::steady_clock::now().time_since_epoch(), from);
             }
         }
     }

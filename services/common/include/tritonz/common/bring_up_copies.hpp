@@ -16,6 +16,11 @@
 // What it learns from announcements also says which participant listens where: Fast DDS sends
 // each handshake message, addressed to one participant, to every participant it knows, and the
 // others drop it; `reaching` picks the addressee's locators.
+//
+// A participant that announces several addresses gets every datagram at each of them already
+// (Fast DDS sends to all): its copies go to one, the address its announcements came from, so a
+// bring-up does not fill the link's queue with copies of copies (with two addresses each at 20 %
+// loss, the queue of a 10 Mbit/s tether dropped 9 % of topside's packets, 0.8 % with one).
 
 #include <array>
 #include <compare>
@@ -48,14 +53,16 @@ public:
 
     BringUpCopies(BringUpParams params, TimePoint created);
 
-    // An SPDP announcement of participant `prefix` with its unicast locators. Its first one
-    // starts its window (with copies on); later ones add locators to it but do not extend it.
+    // An SPDP announcement of participant `prefix` with its unicast locators, received from
+    // address `from` (unknown: all zero). Its first one starts its window (with copies on);
+    // later ones add locators to it but do not extend it.
     void on_announcement(const std::array<std::uint8_t, 12>& prefix, const std::vector<Udp4Endpoint>& unicast,
-                         TimePoint now);
+                         TimePoint now, std::array<std::uint8_t, 4> from = {});
 
     // Which of `destinations` (their indices) get params().copies - 1 extra copies of a datagram
     // of `size` bytes now: those in a bring-up window whose budget still pays for them (the
-    // destination's own bring-up first, then this participant's).
+    // destination's own bring-up first, then this participant's), one per participant (the
+    // address it was heard from, else its first).
     std::vector<std::size_t> copy_to(std::size_t size, const std::vector<Udp4Endpoint>& destinations, TimePoint now);
 
     // Which of `destinations` (their indices) may reach participant `prefix`: those it
@@ -84,6 +91,7 @@ private:
         TimePoint first_seen{0};
         Budget budget;
         std::vector<Udp4Endpoint> unicast;
+        std::array<std::uint8_t, 4> heard_from{};
     };
     void forget_oldest();
 
