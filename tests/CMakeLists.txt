@@ -34,7 +34,7 @@ tritonz_test(unit_sensing 17 LABELS unit
   SOURCES unit/sensing_test.cpp
   LIBS tritonz_sensing)
 tritonz_test(unit_hardware 15 LABELS unit
-  SOURCES unit/pca9685_sharing_test.cpp
+  SOURCES unit/pca9685_sharing_test.cpp unit/ms5837_test.cpp unit/bno055_test.cpp
   LIBS tritonz_hardware)
 tritonz_test(unit_gateway 18 LABELS unit
   SOURCES unit/gateway_test.cpp
