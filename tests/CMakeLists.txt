@@ -26,6 +26,7 @@ tritonz_test(unit_sim 11 LABELS unit
 tritonz_test(unit_propulsion 13 LABELS unit
   SOURCES unit/propulsion_allocation_test.cpp unit/propulsion_controller_test.cpp unit/propulsion_backends_test.cpp
     unit/safety_actions_test.cpp unit/propulsion_run_record_test.cpp
+    unit/hold_control_test.cpp
   LIBS tritonz_propulsion)
 tritonz_test(unit_manipulation 16 LABELS unit
   SOURCES unit/gripper_controller_test.cpp
