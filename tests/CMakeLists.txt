@@ -32,7 +32,7 @@ tritonz_test(unit_manipulation 16 LABELS unit
   SOURCES unit/gripper_controller_test.cpp
   LIBS tritonz_manipulation)
 tritonz_test(unit_sensing 17 LABELS unit
-  SOURCES unit/sensing_test.cpp
+  SOURCES unit/sensing_test.cpp unit/navigation_test.cpp
   LIBS tritonz_sensing)
 tritonz_test(unit_hardware 15 LABELS unit
   SOURCES unit/pca9685_sharing_test.cpp unit/ms5837_test.cpp unit/bno055_test.cpp
