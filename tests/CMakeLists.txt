@@ -21,7 +21,7 @@ tritonz_test(unit_common 10 LABELS unit
     unit/rtps_guard_test.cpp unit/serial_frame_test.cpp unit/hedged_call_test.cpp unit/bring_up_copies_test.cpp
   LIBS tritonz_common)
 tritonz_test(unit_sim 11 LABELS unit
-  SOURCES unit/sim_calibration_test.cpp unit/sim_model_test.cpp unit/sim_sensors_test.cpp
+  SOURCES unit/sim_calibration_test.cpp unit/sim_model_test.cpp unit/sim_sensors_test.cpp unit/sim_navigation_test.cpp
   LIBS tritonz_sim_model)
 tritonz_test(unit_propulsion 13 LABELS unit
   SOURCES unit/propulsion_allocation_test.cpp unit/propulsion_controller_test.cpp unit/propulsion_backends_test.cpp

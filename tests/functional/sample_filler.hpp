@@ -12,7 +12,16 @@ namespace tritonz::testing {
 struct SampleFiller {
     int counter = 1;
 
-    template <class F> void operator()(std::string_view, F& value, Range = {}) { fill(value); }
+    template <class F> void operator()(std::string_view, F& value) { fill(value); }
+    // A ranged integer (a calibration level 0..3) gets a distinct value inside its range.
+    template <class F> void operator()(std::string_view, F& value, Range range) {
+        if constexpr (std::is_integral_v<F> && !std::is_same_v<F, bool>) {
+            const auto span = static_cast<long long>(range.max - range.min) + 1;
+            value = static_cast<F>(static_cast<long long>(range.min) + counter++ % span);
+        } else {
+            fill(value);
+        }
+    }
 
     template <class F> void fill(F& value) {
         using namespace codec_detail;

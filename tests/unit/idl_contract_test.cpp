@@ -22,8 +22,8 @@ namespace {
 // first test; once here, it needs a visit_fields to compile.
 #define TRITONZ_IDL_STRUCTS(X)                                                                                   \
     X(Header) X(PilotCommand) X(ArmRequest) X(ThrusterOutput) X(ThrusterOutputs) X(SafetyEvent) X(RequestAnswer)                  \
-    X(PropulsionStatus) X(GripperCommand) X(GripperState) X(Environment) X(Battery) X(Leak) X(VehicleState)      \
-    X(SimControl) X(SimSensors) X(VideoFrame) X(Detection) X(Detections) X(VideoFeedback) X(VideoSetting) X(LinkStatus) \
+    X(PropulsionStatus) X(GripperCommand) X(GripperState) X(Environment) X(Battery) X(Leak) X(Depth) X(Attitude) X(VehicleState)      \
+    X(SimControl) X(SimSensors) X(SimNavigation) X(VideoFrame) X(Detection) X(Detections) X(VideoFeedback) X(VideoSetting) X(LinkStatus) \
     X(Health)
 #define TRITONZ_IDL_ENUMS(X) \
     X(PilotSource) X(VehicleMode) X(ArmAction) X(FailsafeReason) X(Dof) X(GripperAction) X(SimLeak) X(VideoEncoding) X(HealthState)

@@ -17,6 +17,7 @@ SimConfig load_sim_config(const std::string& path, const std::string& scenario_o
     c.start_depth_m = root.number("start_depth_m", c.start_depth_m, 0.0, 100.0);
     const std::string scenario = root.file_path("scenario_file", "");
     c.sensors = load_sensor_model_params(root);
+    c.navigation = load_navigation_sensor_params(root);
     root.reject_unknown_keys();
 
     const std::string scenario_path = !scenario_override.empty() ? scenario_override
@@ -43,7 +44,8 @@ Simulator::Simulator(SimConfig config)
       wrench_matrix_(config_.frame.wrench_matrix()),
       thrusters_(config_.frame.thrusters.size(), ThrusterModel(config_.thruster)),
       efforts_(config_.frame.thrusters.size(), 0.0),
-      sensors_(config_.sensors) {
+      sensors_(config_.sensors),
+      navigation_(config_.navigation) {
     VehicleState s;
     s.depth_m = config_.start_depth_m;
     model_.set_state(s);
@@ -68,6 +70,8 @@ void Simulator::step() {
     sensors_.step(dt, efforts_);
     ++steps_;
     time_s_ = static_cast<double>(steps_) * dt;  // no drift from summing dt
+    const auto& st = model_.state();
+    navigation_.step(time_s_, {st.depth_m, st.heading_rad, st.r});
 }
 
 void Simulator::reset() {

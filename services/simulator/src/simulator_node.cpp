@@ -13,7 +13,8 @@ SimulatorNode::SimulatorNode(Participant& participant, Simulator& simulator, Clo
       efforts_(simulator.config().frame.thrusters.size(), 0.0),
       health_(participant, "simulator"),
       state_writer_(participant.make_writer(topics::sim_ground_truth)),
-      sensors_writer_(participant.make_writer(topics::sim_sensors)) {
+      sensors_writer_(participant.make_writer(topics::sim_sensors)),
+      navigation_writer_(participant.make_writer(topics::sim_navigation)) {
     health_.yield_to_older(participant, "two simulators would interleave two worlds on sim/ground_truth");
     outputs_reader_ = participant.make_reader(
         topics::propulsion_thrusters, [this](const msg::ThrusterOutputs& o) { on_outputs(o); });
@@ -107,6 +108,7 @@ void SimulatorNode::run(const ShutdownSignal& shutdown, Heartbeat& heartbeat, do
 
     msg::VehicleState out;
     msg::SimSensors sensed;
+    msg::SimNavigation navigation;
     const Duration sensors_period = std::chrono::milliseconds(50);  // 20 Hz
     TimePoint last_sensors{0};
     while (!shutdown.requested()) {
@@ -148,10 +150,22 @@ void SimulatorNode::run(const ShutdownSignal& shutdown, Heartbeat& heartbeat, do
             sensed.gripper_contact(m.gripper_contact());
             last_sensors = now;
         }
+        const auto nav = sim_.navigation().reading();
+        if (nav) {
+            navigation.pressure_pa(nav->pressure_pa);
+            navigation.water_temperature_c(static_cast<float>(sim_.config().sensors.water_temperature_c));
+            navigation.heading_deg(nav->heading_deg);
+            navigation.roll_deg(nav->roll_deg);
+            navigation.pitch_deg(nav->pitch_deg);
+            navigation.yaw_rate_dps(nav->yaw_rate_dps);
+        }
         sim_lock.unlock();
         state_writer_.publish(out);
         if (sensors_due) {
             sensors_writer_.publish(sensed);
+        }
+        if (nav) {
+            navigation_writer_.publish(navigation);
         }
 
         ticker.wait_next();

@@ -1,5 +1,6 @@
 #pragma once
-// Wires the simulator to the data space: propulsion/thrusters in, sim/ground_truth out, in real time.
+// Wires the simulator to the data space: propulsion/thrusters in, sim/ground_truth out, in real
+// time; sim/sensors at 20 Hz and sim/navigation at the ground truth's rate for the sim backends.
 
 #include <mutex>
 #include <vector>
@@ -38,6 +39,7 @@ private:
     HealthReporter health_;
     Writer<msg::VehicleState> state_writer_;
     Writer<msg::SimSensors> sensors_writer_;
+    Writer<msg::SimNavigation> navigation_writer_;
     // Readers last: created after, and destroyed before, everything their callbacks touch.
     Reader<msg::ThrusterOutputs> outputs_reader_;
     Reader<msg::SimControl> control_reader_;

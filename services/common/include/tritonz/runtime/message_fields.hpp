@@ -231,6 +231,29 @@ template <class V> void visit_fields(V& v, SimControl& m) {
     v("gripper_object", m.gripper_object(), Range{-1, 1});
 }
 
+template <class V> void visit_fields(V& v, Depth& m) {
+    v("hdr", m.hdr());
+    v("depth_m", m.depth_m(), Range{-10, 300});
+    v("pressure_pa", m.pressure_pa(), Range{0, 3100000});
+    v("water_temperature_c", m.water_temperature_c(), Range{-5, 45});
+    v("valid", m.valid());
+    v("read_errors", m.read_errors());
+}
+
+template <class V> void visit_fields(V& v, Attitude& m) {
+    v("hdr", m.hdr());
+    v("roll_rad", m.roll_rad(), Range{-3.15, 3.15});
+    v("pitch_rad", m.pitch_rad(), Range{-3.15, 3.15});
+    v("heading_rad", m.heading_rad(), Range{0, 6.29});
+    v("yaw_rate_radps", m.yaw_rate_radps(), Range{-35, 35});
+    v("calibration_system", m.calibration_system(), Range{0, 3});
+    v("calibration_gyro", m.calibration_gyro(), Range{0, 3});
+    v("calibration_accel", m.calibration_accel(), Range{0, 3});
+    v("calibration_mag", m.calibration_mag(), Range{0, 3});
+    v("valid", m.valid());
+    v("read_errors", m.read_errors());
+}
+
 template <class V> void visit_fields(V& v, SimSensors& m) {
     v("hdr", m.hdr());
     v("battery_v", m.battery_v(), Range{0, 60});
@@ -240,6 +263,16 @@ template <class V> void visit_fields(V& v, SimSensors& m) {
     v("leak_probe_wet", m.leak_probe_wet());
     v("gripper_position", m.gripper_position(), kFraction);
     v("gripper_contact", m.gripper_contact());
+}
+
+template <class V> void visit_fields(V& v, SimNavigation& m) {
+    v("hdr", m.hdr());
+    v("pressure_pa", m.pressure_pa(), Range{0, 3100000});
+    v("water_temperature_c", m.water_temperature_c(), Range{-5, 45});
+    v("heading_deg", m.heading_deg(), Range{0, 360});
+    v("roll_deg", m.roll_deg(), Range{-180, 180});
+    v("pitch_deg", m.pitch_deg(), Range{-180, 180});
+    v("yaw_rate_dps", m.yaw_rate_dps(), Range{-2000, 2000});
 }
 
 template <class V> void visit_fields(V& v, VideoFrame& m) {

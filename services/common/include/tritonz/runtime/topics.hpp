@@ -45,6 +45,8 @@ struct TopicSpec {
     X(sensing_environment, "sensing/environment", Environment, Telemetry, Vehicle)          \
     X(sensing_battery, "sensing/battery", Battery, Telemetry, Vehicle)                      \
     X(sensing_leak, "sensing/leak", Leak, State, Vehicle)                                   \
+    X(sensing_depth, "sensing/depth", Depth, Telemetry, Vehicle)                            \
+    X(sensing_attitude, "sensing/attitude", Attitude, Telemetry, Vehicle)                   \
     X(video_frame, "video/frame", VideoFrame, Video, Vehicle)                               \
     X(video_detections, "video/detections", Detections, Telemetry, Vehicle)                 \
     X(video_feedback, "video/feedback", VideoFeedback, Telemetry, Pilot)                    \
@@ -53,7 +55,8 @@ struct TopicSpec {
     X(system_health, "system/health", Health, Health, Vehicle)                              \
     X(sim_ground_truth, "sim/ground_truth", VehicleState, Telemetry, Vehicle)               \
     X(sim_control, "sim/control", SimControl, Request, Pilot)                               \
-    X(sim_sensors, "sim/sensors", SimSensors, Telemetry, Vehicle)
+    X(sim_sensors, "sim/sensors", SimSensors, Telemetry, Vehicle)                           \
+    X(sim_navigation, "sim/navigation", SimNavigation, Telemetry, Vehicle)
 
 namespace topics {
 #define TRITONZ_DECLARE_TOPIC(id, topic_name, type, qos, writers) \

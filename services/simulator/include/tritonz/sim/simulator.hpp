@@ -8,6 +8,7 @@
 
 #include "tritonz/common/frame.hpp"
 #include "tritonz/sim/disturbances.hpp"
+#include "tritonz/sim/navigation_sensors.hpp"
 #include "tritonz/sim/sensor_model.hpp"
 #include "tritonz/sim/thruster_model.hpp"
 #include "tritonz/sim/vehicle_model.hpp"
@@ -26,6 +27,7 @@ struct SimConfig {
     std::string scenario_dir;        // where sim/control finds scenarios by name
     std::string scenario_name;       // the active scenario's file stem, e.g. "still"
     SensorModelParams sensors;
+    NavigationSensorParams navigation;
 };
 
 // Reads the simulator config; `frame_file` and `scenario_file` inside it are relative to its
@@ -54,6 +56,7 @@ public:
     const SimConfig& config() const { return config_; }
     BodyWrench wrench() const { return wrench_; }
     SensorModel& sensors() { return sensors_; }
+    const NavigationSensors& navigation() const { return navigation_; }
 
 private:
     SimConfig config_;
@@ -62,6 +65,7 @@ private:
     std::vector<ThrusterModel> thrusters_;
     std::vector<double> efforts_;
     SensorModel sensors_;
+    NavigationSensors navigation_;
     BodyWrench wrench_;
     long steps_ = 0;
     double disturbance_start_s_ = 0.0;  // scenario times (wave onset) count from here
