@@ -36,3 +36,18 @@ mcu:                     # mcu backend: the I/O board's Sensors frames (gateway/
   device: /dev/ttyACM0
   baud: 115200
   stale_after_s: 3       # readings older than this are missing
+
+navigation:              # depth and attitude; backend defaults to the one above (none beside mcu)
+  # backend: sim         # sim (sim/navigation) | linux (the chips on I2C) | none
+  i2c_device: /dev/i2c-1
+  pressure:              # MS5837-30BA (Bar30) at 0x76
+    osr: 4096            # 256 .. 8192: 4096 reads in 2 x 9 ms, 0.28 mbar (3 mm) RMS
+  imu:                   # BNO055
+    address: 0x28        # 0x28 with COM3 low (most breakouts), 0x29 high
+    mode: ndof           # ndof (magnetometer: heading from north) | imu (heading from where it started)
+    placement: 1         # the datasheet's P0..P7 mounting (section 3.4); 1 is the chip's default
+depth:
+  water_density_kgpm3: 997   # fresh; sea water 1029
+  # surface_pressure_pa: 101325  # fixed; otherwise the mean of the first reads at start (the sim backend: 101325)
+attitude:
+  heading_offset_deg: 0  # added to the IMU's heading (its mounting, magnetic declination)

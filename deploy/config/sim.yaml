@@ -57,3 +57,12 @@ gripper_servo:           # the simulated servo: what its pulse means, how fast i
   closed_us: 1100
   open_us: 1900
   travel_s: 0.6
+
+navigation_sensors:      # sim/navigation: what sensing's sim backend reads as the MS5837 and BNO055
+  air_pressure_pa: 101325
+  water_density_kgpm3: 997
+  pressure_pa: {rate_hz: 50, lag_s: 0.02, noise: 20, bias: 0}   # 20 Pa of noise: 2 mm of water
+  heading_deg: {rate_hz: 100, lag_s: 0.01, noise: 0.1, bias: 0}
+  roll_pitch_deg: {rate_hz: 100, lag_s: 0.01, noise: 0.1, bias: 0}
+  yaw_rate_dps: {rate_hz: 100, lag_s: 0.01, noise: 0.1, bias: 0}
+  seed: 1

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "tritonz/hardware/fake_ms5837.hpp"
 #include "tritonz/sensing/navigation.hpp"
+#include "tritonz/sensing/navigation_backend.hpp"
 
 namespace tritonz::sensing {
 namespace {
@@ -129,6 +131,66 @@ TEST(NavigationConfig, DepthAndAttitudeSectionsAreReadAndChecked) {
     EXPECT_DOUBLE_EQ(a.heading_offset_deg, -12.5);
     EXPECT_DOUBLE_EQ(a.yaw_rate_sign, 1.0);
     EXPECT_THROW(load_depth_params(ConfigSection::from_string("{water_density_kgpm3: 2000}")), std::exception);
+}
+
+}  // namespace
+}  // namespace tritonz::sensing
+
+namespace tritonz::sensing {
+namespace {
+
+TEST(NavigationBackend, TheSimBackendReadsTheLatestSampleAndGoesStale) {
+    FakeClock clock;
+    SimNavigationBackend sim(clock, std::chrono::milliseconds(500));
+    EXPECT_FALSE(sim.read_pressure().value);
+    sim.feed({105'000, 14.0, 90.0, 1.0, -2.0, 30.0});
+    const auto p = sim.read_pressure();
+    ASSERT_TRUE(p.value);
+    EXPECT_DOUBLE_EQ(p.value->pressure_pa, 105'000);
+    EXPECT_DOUBLE_EQ(p.value->temperature_c, 14.0);
+    // Read as a BNO055 at its default placement reads it: the clockwise rate on -z.
+    AttitudeEstimate attitude({});
+    attitude.on_read(sim.read_imu(), clock.now());
+    EXPECT_NEAR(attitude.reading().yaw_rate_radps, 30.0 * std::numbers::pi / 180, 1e-12);
+    EXPECT_NEAR(attitude.reading().heading_rad, std::numbers::pi / 2, 1e-12);
+    clock.advance(std::chrono::milliseconds(600));
+    const auto stale = sim.read_imu();
+    EXPECT_FALSE(stale.value);
+    EXPECT_NE(stale.error.find("no sim/navigation sample"), std::string::npos) << stale.error;
+}
+
+TEST(NavigationBackend, TheChipsReadingsAndFailuresReachTheLogicAsRawReads) {
+    FakeClock clock;
+    hardware::FakeMs5837Bus bus(clock);
+    bus.prom = {0x9340, 34982, 36352, 20328, 22354, 26646, 26146};  // the datasheet's example
+    bus.d1 = 4958179;
+    bus.d2 = 6815414;
+    hardware::Ms5837 chip(bus, clock, hardware::Ms5837::Osr::R4096);
+    chip.start();
+    const auto r = read_pressure_chip(chip);
+    ASSERT_TRUE(r.value);
+    EXPECT_DOUBLE_EQ(r.value->pressure_pa, 399'980);
+    bus.present = false;
+    const auto failed = read_pressure_chip(chip);
+    EXPECT_FALSE(failed.value);
+    EXPECT_NE(failed.error.find("no device answers at 0x76"), std::string::npos) << failed.error;
+}
+
+TEST(NavigationBackend, ConfigFollowsTheSensingBackendAndChecksTheChipsSettings) {
+    const auto empty = ConfigSection::from_string("{}");
+    EXPECT_EQ(load_navigation_config(empty, "sim").backend, "sim");
+    EXPECT_EQ(load_navigation_config(empty, "linux").backend, "linux");
+    EXPECT_EQ(load_navigation_config(empty, "mcu").backend, "none");  // the I/O board has neither chip
+    const auto c = load_navigation_config(
+        ConfigSection::from_string("navigation: {backend: linux, pressure: {osr: 1024}, imu: {placement: 6, mode: imu}}"),
+        "sim");
+    EXPECT_EQ(c.pressure_osr, hardware::Ms5837::Osr::R1024);
+    EXPECT_EQ(c.imu.axis_map_config, 0x21);
+    EXPECT_EQ(c.imu.axis_map_sign, 0x07);
+    EXPECT_EQ(c.imu.mode, hardware::Bno055::Mode::Imu);
+    EXPECT_THROW(load_navigation_config(ConfigSection::from_string("navigation: {pressure: {osr: 1000}}"), "sim"),
+                 ConfigError);
+    EXPECT_EQ(make_navigation_backend(load_navigation_config(empty, "mcu"), FakeClock()), nullptr);
 }
 
 }  // namespace

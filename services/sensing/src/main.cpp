@@ -1,4 +1,5 @@
-// tritonz-sensing: hull temperature and humidity (DHT11), battery (ADS1115), the leak probe.
+// tritonz-sensing: hull temperature and humidity (DHT11), battery (ADS1115), the leak probe,
+// depth (MS5837-30BA) and attitude (BNO055).
 #include <spdlog/spdlog.h>
 
 #include "sensing_node.hpp"
@@ -20,21 +21,40 @@ public:
         : monitors_{EnvironmentMonitor(load_environment_params(env.config().section("environment"))),
                     BatteryMonitor(load_battery_params(env.config().section("battery"))),
                     LeakMonitor(load_leak_params(env.config().section("leak"))),
-                    env.config().section("leak").text("location", "hull")} {
+                    env.config().section("leak").text("location", "hull"),
+                    DepthEstimate(depth_params(env.config(), o)),
+                    AttitudeEstimate(load_attitude_params(env.config().section("attitude")))} {
         auto c = load_backend_config(env.config());
         if (!o.backend.empty()) {
             c.backend = o.backend;
         }
         backend_ = make_backend(c, env.clock());
-        node_.emplace(env.participant(), monitors_, *backend_, dynamic_cast<SimSensorBackend*>(backend_.get()), env.clock());
-        spdlog::info("backend {}", backend_->name());
+        navigation_ = make_navigation_backend(navigation_config(env.config(), o), env.clock());
+        node_.emplace(env.participant(), monitors_, *backend_, dynamic_cast<SimSensorBackend*>(backend_.get()),
+                      navigation_.get(), env.clock());
+        spdlog::info("backend {}, navigation {}", backend_->name(), navigation_ ? navigation_->name() : "none");
     }
 
     void run(const ShutdownSignal& shutdown, Heartbeat& heartbeat) { node_->run(shutdown, heartbeat); }
 
 private:
+    static NavigationConfig navigation_config(const ConfigSection& root, const Options& o) {
+        const auto sensing = o.backend.empty() ? load_backend_config(root).backend : o.backend;
+        return load_navigation_config(root, sensing);
+    }
+    // The simulated vehicle starts underwater: its surface is the simulator's air pressure, the
+    // standard atmosphere, unless the config fixes another.
+    static DepthParams depth_params(const ConfigSection& root, const Options& o) {
+        auto p = load_depth_params(root.section("depth"));
+        if (!p.surface_pressure_pa && navigation_config(root, o).backend == "sim") {
+            p.surface_pressure_pa = DepthEstimate::kStandardAtmospherePa;
+        }
+        return p;
+    }
+
     SensingMonitors monitors_;
     std::unique_ptr<SensorBackend> backend_;
+    std::unique_ptr<NavigationBackend> navigation_;
     std::optional<SensingNode> node_;
 };
 

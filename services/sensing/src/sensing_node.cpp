@@ -2,17 +2,22 @@
 
 #include <spdlog/spdlog.h>
 
+#include <thread>
+
 namespace tritonz::sensing {
 
 namespace {
 constexpr Duration kTick = std::chrono::milliseconds(100);
+constexpr Duration kDepthTick = std::chrono::milliseconds(40);     // 25 Hz
+constexpr Duration kAttitudeTick = std::chrono::milliseconds(20);  // 50 Hz
 }
 
 SensingNode::SensingNode(Participant& participant, SensingMonitors& monitors, SensorBackend& backend,
-                         SimSensorBackend* sim, Clock& clock)
+                         SimSensorBackend* sim, NavigationBackend* navigation, Clock& clock)
     : m_(monitors),
       backend_(backend),
       sim_(sim),
+      navigation_(navigation),
       clock_(clock),
       health_(participant, "sensing"),
       environment_writer_(participant.make_writer(topics::sensing_environment)),
@@ -24,6 +29,64 @@ SensingNode::SensingNode(Participant& participant, SensingMonitors& monitors, Se
         sim_reader_ = participant.make_reader(topics::sim_sensors, [this](const msg::SimSensors& s) {
             sim_->feed({s.battery_v(), s.battery_current_a(), s.hull_temperature_c(), s.hull_humidity_pct(), s.leak_probe_wet()});
         });
+    }
+    if (navigation_ != nullptr) {
+        depth_writer_ = participant.make_writer(topics::sensing_depth);
+        attitude_writer_ = participant.make_writer(topics::sensing_attitude);
+        if (auto* sim_navigation = dynamic_cast<SimNavigationBackend*>(navigation_)) {
+            sim_navigation_reader_ =
+                participant.make_reader(topics::sim_navigation, [sim_navigation](const msg::SimNavigation& n) {
+                    sim_navigation->feed({n.pressure_pa(), n.water_temperature_c(), n.heading_deg(), n.roll_deg(),
+                                          n.pitch_deg(), n.yaw_rate_dps()});
+                });
+        }
+    }
+}
+
+void SensingNode::depth_loop(const ShutdownSignal& shutdown, const std::stop_token& stop) {
+    Ticker ticker(clock_, kDepthTick);
+    msg::Depth out;
+    while (!shutdown.requested() && !stop.stop_requested()) {
+        const TimePoint now = clock_.now();
+        const auto line = m_.depth.on_read(navigation_->read_pressure(), now);
+        if (!line.empty()) {
+            spdlog::warn("{}", line);
+        }
+        const auto& r = m_.depth.reading();
+        out.depth_m(r.depth_m);
+        out.pressure_pa(r.pressure_pa);
+        out.water_temperature_c(static_cast<float>(r.water_temperature_c));
+        out.valid(r.valid);
+        out.read_errors(m_.depth.errors());
+        depth_valid_ = r.valid;
+        depth_writer_.publish(out);
+        ticker.wait_next();
+    }
+}
+
+void SensingNode::attitude_loop(const ShutdownSignal& shutdown, const std::stop_token& stop) {
+    Ticker ticker(clock_, kAttitudeTick);
+    msg::Attitude out;
+    while (!shutdown.requested() && !stop.stop_requested()) {
+        const TimePoint now = clock_.now();
+        const auto line = m_.attitude.on_read(navigation_->read_imu(), now);
+        if (!line.empty()) {
+            spdlog::warn("{}", line);
+        }
+        const auto& r = m_.attitude.reading();
+        out.roll_rad(r.roll_rad);
+        out.pitch_rad(r.pitch_rad);
+        out.heading_rad(r.heading_rad);
+        out.yaw_rate_radps(r.yaw_rate_radps);
+        out.calibration_system(static_cast<std::uint8_t>(r.calibration_system));
+        out.calibration_gyro(static_cast<std::uint8_t>(r.calibration_gyro));
+        out.calibration_accel(static_cast<std::uint8_t>(r.calibration_accel));
+        out.calibration_mag(static_cast<std::uint8_t>(r.calibration_mag));
+        out.valid(r.valid);
+        out.read_errors(m_.attitude.errors());
+        attitude_valid_ = r.valid;
+        attitude_writer_.publish(out);
+        ticker.wait_next();
     }
 }
 
@@ -51,6 +114,12 @@ void SensingNode::publish_leak(bool force) {
 
 void SensingNode::run(const ShutdownSignal& shutdown, Heartbeat& heartbeat) {
     health_.set(msg::HEALTH_OK, "backend " + backend_.name());
+    // Stopped and joined on every way out of this loop, a yield's exception included.
+    std::jthread depth_thread, attitude_thread;
+    if (navigation_ != nullptr) {
+        depth_thread = std::jthread([&](std::stop_token stop) { depth_loop(shutdown, stop); });
+        attitude_thread = std::jthread([&](std::stop_token stop) { attitude_loop(shutdown, stop); });
+    }
     Ticker ticker(clock_, kTick);
     long tick = 0;
     bool degraded = false;
@@ -92,12 +161,14 @@ void SensingNode::run(const ShutdownSignal& shutdown, Heartbeat& heartbeat) {
             environment_writer_.publish(environment_msg_);
         }
         publish_leak(tick % 10 == 0);
-        const bool bad = !m_.environment.valid() || !m_.battery.valid() || !m_.leak.valid();
+        const bool bad = !m_.environment.valid() || !m_.battery.valid() || !m_.leak.valid() || !depth_valid_ ||
+                         !attitude_valid_;
         if (bad != degraded && tick > 20) {  // after 2 s: the first reads have had their chance
             degraded = bad;
             health_.set(bad ? msg::HEALTH_DEGRADED : msg::HEALTH_OK,
-                        bad ? fmt::format("invalid:{}{}{}", m_.environment.valid() ? "" : " environment",
-                                          m_.battery.valid() ? "" : " battery", m_.leak.valid() ? "" : " leak probe")
+                        bad ? fmt::format("invalid:{}{}{}{}{}", m_.environment.valid() ? "" : " environment",
+                                          m_.battery.valid() ? "" : " battery", m_.leak.valid() ? "" : " leak probe",
+                                          depth_valid_ ? "" : " depth", attitude_valid_ ? "" : " attitude")
                             : "backend " + backend_.name());
         }
         ++tick;
