@@ -2,7 +2,8 @@
 # System tier, in sim: tritonz-sim, -propulsion, -sensing and -manipulation. Inject a leak and
 # see propulsion surface within its debounce; drain the battery and see the low, then the
 # critical action; close the gripper on an object and see it stall and hold after the commands
-# stop. Missing devices and broken config: one line naming them, exit 1.
+# stop. Missing devices and broken config: one line naming them, exit 1. Sensing's depth and
+# heading against the simulator's truth, and their rates.
 set -uo pipefail
 BUILD=$(cd "$1" && pwd)
 DEPLOY=$(cd "$2" && pwd)
@@ -66,6 +67,38 @@ check "armed" arm_when_ready
 check "status carries battery, leak, environment and gripper" \
     bash -c "grep -q '\"battery\":{' '$TMP/status.json' && grep -q '\"leak\":{' '$TMP/status.json' && grep -q '\"environment\":{' '$TMP/status.json' && grep -q '\"gripper\":{' '$TMP/status.json'"
 check "the battery reads full and valid" bash -c "grep -qE '\"remaining_pct\":(9[5-9]|100)' '$TMP/status.json' && grep -q '\"valid\":true' '$TMP/status.json'"
+
+# Depth and attitude (issue 24): sensing's readings of the simulated MS5837 and BNO055 against
+# the simulator's truth at the same source time (noise 2 mm and 0.1 degrees, lags 20 and 10 ms;
+# the idle vehicle drifts up at up to 7 cm/s).
+"$CLI" topic echo sensing/depth --json --count 25 --timeout 5 > "$TMP/depth.jsonl" &
+depth_echo=$!
+"$CLI" topic echo sensing/attitude --json --count 50 --timeout 5 > "$TMP/attitude.jsonl" &
+attitude_echo=$!
+"$CLI" topic echo sim/ground_truth --json --count 60 --timeout 5 > "$TMP/truth.jsonl"
+wait "$depth_echo" "$attitude_echo"
+# stamp_ns and FIELD of each sample, one pair a line.
+stamped() { sed -nE "s/.*\"stamp_ns\":([0-9]+).*\"$2\":([-0-9.e]+).*/\1 \2/p" "$1"; }
+# The largest |reading - truth| over the readings, each against the truth sample nearest in
+# time; WRAP 1 takes angle differences the short way round.
+worst_error() {
+    awk -v wrap="$3" 'NR == FNR { ts[NR] = $1; tv[NR] = $2; n = NR; next }
+        { best = -1; for (i = 1; i <= n; i++) { d = ts[i] - $1; if (d < 0) d = -d; if (best < 0 || d < best) { best = d; v = tv[i] } }
+          e = $2 - v; if (wrap) { pi = atan2(0, -1); while (e > pi) e -= 2 * pi; while (e < -pi) e += 2 * pi }
+          if (e < 0) e = -e; if (e > worst) worst = e; m++ }
+        END { if (m < 10) exit 1; printf "%.4f", worst }' <(stamped "$TMP/truth.jsonl" "$2") <(stamped "$1" "$2")
+}
+depth_err=$(worst_error "$TMP/depth.jsonl" depth_m 0)
+heading_err=$(worst_error "$TMP/attitude.jsonl" heading_rad 1)
+check "sensing/depth reads the simulator's depth within 2 cm (worst ${depth_err:-none} m of $(wc -l < "$TMP/depth.jsonl") samples)" \
+    awk -v e="${depth_err:-1}" 'BEGIN { exit !(e < 0.02) }'
+check "sensing/attitude reads its heading within 0.5 degrees (worst ${heading_err:-none} rad)" \
+    awk -v e="${heading_err:-1}" 'BEGIN { exit !(e < 0.0087) }'
+check "both valid in every sample" bash -c "! grep -q '\"valid\":false' '$TMP/depth.jsonl' '$TMP/attitude.jsonl'"
+rate_hz() { timeout 4 "$CLI" topic hz "$1" 2>/dev/null | tail -1 | grep -oE 'rate: [0-9.]+' | cut -d' ' -f2; }
+depth_hz=$(rate_hz sensing/depth); attitude_hz=$(rate_hz sensing/attitude)
+check "sensing/depth at ${depth_hz:-?} Hz (25 Hz, at least 20), sensing/attitude at ${attitude_hz:-?} Hz (50, at least 45)" \
+    awk -v d="${depth_hz:-0}" -v a="${attitude_hz:-0}" 'BEGIN { exit !(d >= 20 && a >= 45) }'
 
 # Leak: sensing's probe debounce 0.5 s, then propulsion's 1 s; sensing polls at 10 Hz.
 sim '{leak: SIM_LEAK_FLOODING}'
