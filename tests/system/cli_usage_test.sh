@@ -22,7 +22,7 @@ usage() {
 usage "tritonz topic pub: --count: must be a whole number of at least 1, not '0'" topic pub pilot/command '{}' --rate 10 --count 0
 usage "tritonz status: --domain: must be a whole number from 0 to 232, not 'abc'" --domain abc status --once
 usage "tritonz status: --domain: must be a whole number from 0 to 232, not '233'" status --once --domain 233
-usage "tritonz mode: must be one of manual, depth-hold, heading-hold, not 'stabilize'" mode stabilize
+usage "tritonz mode: must be one of manual, depth-hold, heading-hold, stabilize, not 'hover'" mode hover
 usage "tritonz topic echo: topic: '-1' is an unknown option" topic echo -1 sensing/leak
 usage "tritonz status: unknown option '--bogus'" status --bogus
 usage "tritonz gripper: action is required" gripper

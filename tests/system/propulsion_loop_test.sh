@@ -170,7 +170,7 @@ check "status shows depth and heading (the simulator's ground truth), as JSON an
 check "status shows both services alive and OK" bash -c "grep -q '{\"service\":\"propulsion\",\"lost\":false,\"processes\":1,\"sample\":{[^}]*}[^}]*\"state\":\"HEALTH_OK\"' '$TMP/status.json' && grep -q '{\"service\":\"simulator\",\"lost\":false,\"processes\":1,\"sample\":{[^}]*}[^}]*\"state\":\"HEALTH_OK\"' '$TMP/status.json'"
 check "the trial's arm cleared the last safety event" grep -q '"last_event":{"stamp_ns":0,' "$TMP/status.json"
 "$CLI" mode depth-hold 2> "$TMP/mode.err"; rc=$?
-check "depth hold is refused with the reason" bash -c "test $rc -eq 1 && grep -q 'tritonz: mode: refused: depth hold needs a depth sensor' '$TMP/mode.err'"
+check "depth hold without tritonz-sensing is refused with the reason" bash -c "test $rc -eq 1 && grep -q 'tritonz: mode: refused: depth hold needs a fresh, valid depth: no sensing/depth yet' '$TMP/mode.err'"
 check "manual mode is granted" "$CLI" mode manual
 # A process killed outright shows as LOST on the status screen within about a second.
 "$CLI" status > "$TMP/screen.txt" &

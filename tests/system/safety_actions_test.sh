@@ -55,7 +55,8 @@ pids+=($!)
 "$PROP" > "$TMP/prop.log" 2>&1 &
 pids+=($!)
 "$SENS" --config "$TMP/sensing.yaml" > "$TMP/sensing.log" 2>&1 &
-pids+=($!)
+sens_pid=$!
+pids+=($sens_pid)
 "$MANI" > "$TMP/manipulation.log" 2>&1 &
 mani_pid=$!
 pids+=($mani_pid)
@@ -99,6 +100,26 @@ rate_hz() { timeout 4 "$CLI" topic hz "$1" 2>/dev/null | tail -1 | grep -oE 'rat
 depth_hz=$(rate_hz sensing/depth); attitude_hz=$(rate_hz sensing/attitude)
 check "sensing/depth at ${depth_hz:-?} Hz (25 Hz, at least 20), sensing/attitude at ${attitude_hz:-?} Hz (50, at least 45)" \
     awk -v d="${depth_hz:-0}" -v a="${attitude_hz:-0}" 'BEGIN { exit !(d >= 20 && a >= 45) }'
+
+# Depth hold (issue 24) on sensing's depth: granted, then holding within 5 cm (every status
+# sample of about 2 s); sensing stopped, its depth goes stale and propulsion drops to MANUAL with
+# a safety event, still armed.
+"$CLI" mode depth-hold --timeout 3 > "$TMP/mode.txt" 2>&1; rc=$?
+check "depth hold granted ($(cat "$TMP/mode.txt"))" test $rc -eq 0
+held() {
+    "$CLI" topic echo propulsion/status --json --count 20 --timeout 3 > "$TMP/held.jsonl" || return 1
+    ! grep -qv '"mode":"VEHICLE_MODE_DEPTH_HOLD"' "$TMP/held.jsonl" &&
+        grep -oE '"depth_error_m":[-0-9.e]+' "$TMP/held.jsonl" | cut -d: -f2 | awk '{ if ($1 > 0.05 || $1 < -0.05) bad = 1 } END { exit bad }'
+}
+t=$(wait_for 40 held)
+check "  holding its target within 5 cm (${t:-not within 40 s} after it started)" test -n "$t"
+kill -STOP "$sens_pid"
+mode_manual() { status | grep -q '"mode":"VEHICLE_MODE_MANUAL"'; }
+t=$(wait_for 3 mode_manual)
+kill -CONT "$sens_pid"
+check "  sensing stopped: MANUAL (${t:-not within 3 s}), armed, the event says why" \
+    bash -c "test -n '$t' && '$CLI' topic echo propulsion/status --json --once --timeout 3 |
+             grep -q '\"armed\":true.*\"reason\":\"FAILSAFE_SENSING_LOST\",\"disarmed\":false,\"detail\":\"sensing/depth 0.[5-9] s old: DEPTH_HOLD to MANUAL'"
 
 # Leak: sensing's probe debounce 0.5 s, then propulsion's 1 s; sensing polls at 10 Hz.
 sim '{leak: SIM_LEAK_FLOODING}'

@@ -161,15 +161,136 @@ TEST_F(ControllerTest, OutputFaultDisarmsAndEveryLaterArmSaysWhy) {
     EXPECT_EQ(c.status().last_refusal, c.arm(TimePoint{2s}).value_or(""));
 }
 
-TEST_F(ControllerTest, ModesWithoutTheirSensorAreRefusedWithTheReason) {
+TEST_F(ControllerTest, HoldModesNeedAFreshValidReadingOfTheirSensor) {
     auto c = make();
-    EXPECT_EQ(c.request_mode(Mode::DepthHold, TimePoint{0}).value_or(""), "depth hold needs a depth sensor, and this vehicle has none");
+    EXPECT_EQ(c.request_mode(Mode::DepthHold, TimePoint{0}).value_or(""),
+              "depth hold needs a fresh, valid depth: no sensing/depth yet");
     EXPECT_EQ(c.status().mode, Mode::Manual);
-    EXPECT_EQ(c.status().last_refusal, "depth hold needs a depth sensor, and this vehicle has none");
-    EXPECT_THAT(c.request_mode(Mode::HeadingHold, TimePoint{0}).value_or(""), ::testing::HasSubstr("heading sensor"));
-    EXPECT_THAT(c.request_mode(static_cast<Mode>(7), TimePoint{0}).value_or(""), ::testing::HasSubstr("unknown mode 7"));
-    EXPECT_FALSE(c.request_mode(Mode::Manual, TimePoint{0}).has_value());
+    EXPECT_EQ(c.status().last_refusal, "depth hold needs a fresh, valid depth: no sensing/depth yet");
+    c.on_depth({1.0, false}, TimePoint{0});
+    EXPECT_EQ(c.request_mode(Mode::DepthHold, TimePoint{0}).value_or(""), "depth hold needs a fresh, valid depth: sensing/depth invalid");
+    c.on_depth({1.0, true}, TimePoint{0});
+    EXPECT_EQ(c.request_mode(Mode::DepthHold, TimePoint{600ms}).value_or(""),
+              "depth hold needs a fresh, valid depth: sensing/depth 0.6 s old");
+    c.on_depth({std::nan(""), true}, TimePoint{1s});  // NaN is no reading, whatever its flag says
+    EXPECT_TRUE(c.request_mode(Mode::DepthHold, TimePoint{1s}).has_value());
+    c.on_depth({1.0, true}, TimePoint{1s});
+    EXPECT_FALSE(c.request_mode(Mode::DepthHold, TimePoint{1s}).has_value());
+    EXPECT_EQ(c.status().mode, Mode::DepthHold);
+    // Stabilize holds both: the heading is missing.
+    EXPECT_EQ(c.request_mode(Mode::Stabilize, TimePoint{1s}).value_or(""),
+              "heading hold needs a fresh, valid heading: no sensing/attitude yet");
+    EXPECT_EQ(c.status().mode, Mode::DepthHold);
+    c.on_heading({0.5, 0, true}, TimePoint{1s});
+    EXPECT_FALSE(c.request_mode(Mode::Stabilize, TimePoint{1s}).has_value());
+    EXPECT_THAT(c.request_mode(static_cast<Mode>(7), TimePoint{1s}).value_or(""), ::testing::HasSubstr("unknown mode 7"));
+    EXPECT_FALSE(c.request_mode(Mode::Manual, TimePoint{1s}).has_value());
     EXPECT_EQ(c.status().last_refusal, "");
+}
+
+// Heave effort on the four vertical thrusters (frame order 2..5), as the allocator gave it.
+double vertical(const Outputs& o) { return (o.efforts[2] + o.efforts[3] + o.efforts[4] + o.efforts[5]) / 4; }
+
+TEST_F(ControllerTest, InDepthHoldTheHeaveStickMovesTheTargetNotTheThrust) {
+    auto c = armed_at(TimePoint{0});
+    c.on_depth({1.0, true}, TimePoint{0});
+    ASSERT_FALSE(c.request_mode(Mode::DepthHold, TimePoint{0}).has_value());
+    EXPECT_EQ(c.status().depth_target_m, 1.0);
+    TimePoint t{0};
+    Outputs o;
+    for (int i = 0; i < 50; ++i) {  // one second of half heave stick down, the vehicle still at 1 m
+        t += period_;
+        c.on_pilot_input(PilotInput{0, 0, 0.5, 0, 1.0, Source::Topside, static_cast<std::uint32_t>(i + 2)}, t);
+        c.on_depth({1.0, true}, t);
+        o = c.update(t);
+    }
+    EXPECT_NEAR(*c.status().depth_target_m, 1.25, 1e-6);  // half of 0.5 m/s for 1 s
+    EXPECT_NEAR(*c.status().depth_error_m, 0.25, 1e-6);
+    EXPECT_GT(vertical(o), 0.0);  // pushing down toward the target ...
+    EXPECT_NE(vertical(o), 0.5);  // ... by the hold, not the stick
+    // In MANUAL the same stick is the thrust.
+    ASSERT_FALSE(c.request_mode(Mode::Manual, t).has_value());
+    t += period_;
+    c.on_pilot_input(PilotInput{0, 0, 0.5, 0, 1.0, Source::Topside, 100}, t);
+    EXPECT_NEAR(vertical(c.update(t)), 0.5, 1e-9);
+    EXPECT_FALSE(c.status().depth_target_m.has_value());
+}
+
+TEST_F(ControllerTest, LosingTheDepthWhileHoldingDropsToManualAtOnceWithASafetyEvent) {
+    auto c = armed_at(TimePoint{0});
+    c.on_depth({1.0, true}, TimePoint{0});
+    ASSERT_FALSE(c.request_mode(Mode::DepthHold, TimePoint{0}).has_value());
+    TimePoint t{0};
+    for (int i = 0; i < 10; ++i) {  // sensing/depth stops after 0.2 s; the pilot keeps flying
+        t += period_;
+        c.on_pilot_input(PilotInput{0, 0, 0, 0, 1.0, Source::Topside, static_cast<std::uint32_t>(i + 2)}, t);
+        c.update(t);
+    }
+    EXPECT_EQ(c.status().mode, Mode::DepthHold);
+    Mode mode = Mode::DepthHold;
+    TimePoint dropped{0};
+    for (int i = 0; i < 30 && mode == Mode::DepthHold; ++i) {
+        t += period_;
+        c.on_pilot_input(PilotInput{0, 0, 0, 0, 1.0, Source::Topside, static_cast<std::uint32_t>(i + 20)}, t);
+        c.update(t);
+        mode = c.status().mode;
+        dropped = t;
+    }
+    EXPECT_EQ(mode, Mode::Manual);
+    EXPECT_EQ(dropped, TimePoint{520ms});  // the first cycle past 0.5 s without a reading
+    ASSERT_TRUE(c.status().last_event.has_value());
+    EXPECT_EQ(c.status().last_event->reason, FailsafeReason::SensingLost);
+    EXPECT_FALSE(c.status().last_event->disarmed);
+    EXPECT_EQ(c.status().last_event->detail, "sensing/depth 0.5 s old: DEPTH_HOLD to MANUAL");
+    EXPECT_TRUE(c.status().armed);
+    // An invalid reading drops a heading hold the same way.
+    c.on_heading({1.0, 0, true}, t);
+    ASSERT_FALSE(c.request_mode(Mode::HeadingHold, t).has_value());
+    c.on_heading({1.0, 0, false}, t + period_);
+    c.update(t + period_);
+    EXPECT_EQ(c.status().mode, Mode::Manual);
+    EXPECT_EQ(c.status().last_event->detail, "sensing/attitude invalid: HEADING_HOLD to MANUAL");
+}
+
+TEST_F(ControllerTest, PilotLossInAHoldIsNeutralThenDisarmUnlessConfigHoldsTheDepth) {
+    for (const bool hold_on_loss : {false, true}) {
+        SCOPED_TRACE(hold_on_loss ? "hold_depth_on_pilot_loss" : "default");
+        params_.hold.hold_depth_on_pilot_loss = hold_on_loss;
+        auto c = armed_at(TimePoint{0});
+        c.on_depth({1.0, true}, TimePoint{0});
+        ASSERT_FALSE(c.request_mode(Mode::DepthHold, TimePoint{0}).has_value());
+        TimePoint t{0};
+        Outputs at_1s;
+        Outputs at_3s;
+        for (int i = 1; i <= 160; ++i) {  // the pilot is silent from 0; the vehicle sinks to 1.2 m
+            t += period_;
+            c.on_depth({1.2, true}, t);
+            const auto o = c.update(t);
+            if (t == TimePoint{1s}) at_1s = o;
+            if (t == TimePoint{3200ms}) at_3s = o;
+        }
+        if (hold_on_loss) {
+            EXPECT_LT(vertical(at_1s), 0.0);  // still holding 1 m: pushing up
+            EXPECT_THAT(c.status().last_event->detail, ::testing::HasSubstr("disarmed"));
+        } else {
+            EXPECT_TRUE(all_neutral(at_1s));
+        }
+        EXPECT_FALSE(at_3s.armed);  // the disarm at 3 s keeps its priority
+        EXPECT_TRUE(all_neutral(at_3s));
+    }
+}
+
+TEST_F(ControllerTest, HoldingDepthOnPilotLossIsShownInStatus) {
+    params_.hold.hold_depth_on_pilot_loss = true;
+    auto c = armed_at(TimePoint{0});
+    c.on_depth({1.0, true}, TimePoint{0});
+    ASSERT_FALSE(c.request_mode(Mode::DepthHold, TimePoint{0}).has_value());
+    for (TimePoint t = period_; t <= TimePoint{1s}; t += period_) {  // the pilot silent from 0
+        c.on_depth({1.0, true}, t);
+        c.update(t);
+    }
+    EXPECT_TRUE(c.status().holding_depth_on_pilot_loss);
+    EXPECT_EQ(c.status().last_event->detail, "pilot input lost for 0.5 s: holding depth, the other axes neutral");
 }
 
 TEST_F(ControllerTest, OnlyThePilotInControlArmsOrChangesTheModeAndAnyoneDisarms) {

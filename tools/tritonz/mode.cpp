@@ -10,13 +10,14 @@ namespace tritonz::cli {
 
 void add_mode(CLI::App& app, Context& ctx) {
     auto name = std::make_shared<std::string>();
-    auto* cmd = add_request_verb(app, ctx, "mode", "request a control mode: manual, depth-hold or heading-hold", [name] {
+    auto* cmd = add_request_verb(app, ctx, "mode", "request a control mode: manual, depth-hold, heading-hold or stabilize (both holds)", [name] {
         const msg::VehicleMode mode = *name == "depth-hold"     ? msg::VEHICLE_MODE_DEPTH_HOLD
                                       : *name == "heading-hold" ? msg::VEHICLE_MODE_HEADING_HOLD
+                                      : *name == "stabilize"    ? msg::VEHICLE_MODE_STABILIZE
                                                                 : msg::VEHICLE_MODE_MANUAL;
         return PilotRequest{msg::ARM_ACTION_SET_MODE, mode};
     });
-    cmd->add_option("mode", *name, "manual, depth-hold or heading-hold")
+    cmd->add_option("mode", *name, "manual, depth-hold, heading-hold or stabilize")
         ->required()
         ->transform(CLI::Validator(
             [](std::string& text) {
@@ -24,7 +25,7 @@ void add_mode(CLI::App& app, Context& ctx) {
                 return std::string{};
             },
             ""))
-        ->check(checks::one_of({"manual", "depth-hold", "heading-hold"}));
+        ->check(checks::one_of({"manual", "depth-hold", "heading-hold", "stabilize"}));
 }
 
 }  // namespace tritonz::cli

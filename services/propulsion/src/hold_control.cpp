@@ -6,6 +6,15 @@
 
 namespace tritonz::propulsion {
 
+namespace {
+// A hold not updated for a while (the pilot's input was lost, the loop stalled) resumes as if one
+// step had passed: a stick held meanwhile must not move the target by seconds' worth at once.
+constexpr Duration kLongestStep = std::chrono::milliseconds(100);
+Duration step_since(const std::optional<TimePoint>& last, TimePoint now) {
+    return last && now > *last ? std::min(now - *last, kLongestStep) : Duration{0};
+}
+}  // namespace
+
 double wrap_pi(double angle) {
     const double two_pi = 2 * std::numbers::pi;
     double a = std::fmod(angle + std::numbers::pi, two_pi);
@@ -64,7 +73,7 @@ void DepthHold::engage(double depth_m, TimePoint now) {
 }
 
 double DepthHold::update(double depth_m, double stick, TimePoint now) {
-    const Duration dt = last_ && now > *last_ ? now - *last_ : Duration{0};
+    const Duration dt = step_since(last_, now);
     last_ = now;
     const double rate = rate_.update(depth_m, now);
     const bool off = std::abs(stick) > params_.stick_deadband;
@@ -95,7 +104,7 @@ void HeadingHold::engage(double heading_rad, TimePoint now) {
 }
 
 double HeadingHold::update(double heading_rad, double yaw_rate_radps, double stick, TimePoint now) {
-    const Duration dt = last_ && now > *last_ ? now - *last_ : Duration{0};
+    const Duration dt = step_since(last_, now);
     last_ = now;
     const bool off = std::abs(stick) > params_.stick_deadband;
     if (off) {

@@ -1,6 +1,7 @@
 #include "tritonz/propulsion/propulsion_controller.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <set>
 
 #include <fmt/format.h>
@@ -17,6 +18,32 @@ ControllerParams load_controller_params(const ConfigSection& root, const Frame& 
     }
     p.slew_per_s = control.number("slew_per_s", p.slew_per_s, 0.0, 1000.0);
     p.centred_threshold = control.number("centred_threshold", p.centred_threshold, 0.0, 0.5);
+
+    const auto hold = root.section("hold");
+    p.hold.sensor_timeout = from_seconds(hold.number("sensor_timeout_s", to_seconds(p.hold.sensor_timeout), 0.05, 5.0));
+    p.hold.hold_depth_on_pilot_loss = hold.boolean("hold_depth_on_pilot_loss", p.hold.hold_depth_on_pilot_loss);
+    const auto gains = [](const ConfigSection& s, PidGains g) {
+        g.kp = s.number("kp", g.kp, 0.0, 100.0);
+        g.ki = s.number("ki", g.ki, 0.0, 100.0);
+        g.kd = s.number("kd", g.kd, 0.0, 100.0);
+        g.integral_limit = s.number("integral_limit", g.integral_limit, 0.0, 1.0);
+        return g;
+    };
+    const auto depth = hold.section("depth");
+    auto& d = p.hold.depth;
+    d.pid = gains(depth, d.pid);
+    d.stick_rate_mps = depth.number("stick_rate_mps", d.stick_rate_mps, 0.01, 5.0);
+    d.surface_margin_m = depth.number("surface_margin_m", d.surface_margin_m, 0.0, 10.0);
+    d.max_depth_m = depth.number("max_depth_m", d.max_depth_m, 0.1, 300.0);
+    if (d.max_depth_m <= d.surface_margin_m) {
+        depth.fail("max_depth_m", "must be deeper than surface_margin_m");
+    }
+    d.feed_forward_learning = from_seconds(depth.number("feed_forward_learning_s", to_seconds(d.feed_forward_learning), 0.0, 600.0));
+    const auto heading = hold.section("heading");
+    auto& h = p.hold.heading;
+    h.pid = gains(heading, h.pid);
+    h.stick_rate_radps = heading.number("stick_rate_dps", h.stick_rate_radps * 180 / std::numbers::pi, 1.0, 360.0) *
+                         std::numbers::pi / 180;
 
     const auto pwm = root.section("pwm");
     p.pwm.min_us = static_cast<std::uint16_t>(pwm.integer("min_us", 1100, 500, 2500));
@@ -55,7 +82,88 @@ ControllerParams load_controller_params(const ConfigSection& root, const Frame& 
 }
 
 PropulsionController::PropulsionController(const Frame& frame, ControllerParams params)
-    : allocator_(frame), params_(std::move(params)), efforts_(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(frame.thrusters.size()))) {}
+    : allocator_(frame),
+      params_(std::move(params)),
+      efforts_(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(frame.thrusters.size()))),
+      depth_hold_(params_.hold.depth),
+      heading_hold_(params_.hold.heading) {}
+
+void PropulsionController::on_depth(const DepthSample& s, TimePoint now) {
+    depth_ = {s, now};
+    if (!std::isfinite(s.depth_m)) {
+        depth_->first.valid = false;
+    }
+}
+
+void PropulsionController::on_heading(const HeadingSample& s, TimePoint now) {
+    heading_ = {s, now};
+    if (!std::isfinite(s.heading_rad) || !std::isfinite(s.yaw_rate_radps)) {
+        heading_->first.valid = false;
+    }
+}
+
+namespace {
+template <class Sample>
+std::optional<std::string> missing(const std::optional<std::pair<Sample, TimePoint>>& r, TimePoint now, Duration timeout,
+                                   const char* topic) {
+    // Short: these end up in a refusal (96 characters) and a safety event's detail (64).
+    if (!r) {
+        return fmt::format("no {} yet", topic);
+    }
+    if (!r->first.valid) {
+        return fmt::format("{} invalid", topic);
+    }
+    if (now - r->second > timeout) {
+        return fmt::format("{} {:.1f} s old", topic, to_seconds(now - r->second));
+    }
+    return std::nullopt;
+}
+}  // namespace
+
+std::optional<std::string> PropulsionController::depth_missing(TimePoint now) const {
+    return missing(depth_, now, params_.hold.sensor_timeout, "sensing/depth");
+}
+
+std::optional<std::string> PropulsionController::heading_missing(TimePoint now) const {
+    return missing(heading_, now, params_.hold.sensor_timeout, "sensing/attitude");
+}
+
+void PropulsionController::engage_holds(TimePoint now) {
+    if (holds_depth(status_.mode) && depth_) {
+        depth_hold_.engage(depth_->first.depth_m, now);
+    }
+    if (holds_heading(status_.mode) && heading_) {
+        heading_hold_.engage(heading_->first.heading_rad, now);
+    }
+}
+
+void PropulsionController::note_holds() {
+    const bool depth = holds_depth(status_.mode);
+    status_.depth_target_m = depth ? std::optional(depth_hold_.target_m()) : std::nullopt;
+    status_.depth_error_m = depth ? std::optional(depth_hold_.error_m()) : std::nullopt;
+    status_.heave_feed_forward = depth_hold_.feed_forward();
+    const bool heading = holds_heading(status_.mode);
+    status_.heading_target_rad = heading ? std::optional(heading_hold_.target_rad()) : std::nullopt;
+    status_.heading_error_rad = heading ? std::optional(heading_hold_.error_rad()) : std::nullopt;
+}
+
+void PropulsionController::check_hold_sensors(TimePoint now) {
+    std::optional<std::string> lost;
+    if (holds_depth(status_.mode)) {
+        lost = depth_missing(now);
+    }
+    if (!lost && holds_heading(status_.mode)) {
+        lost = heading_missing(now);
+    }
+    if (!lost) {
+        return;
+    }
+    const auto was = status_.mode;
+    status_.mode = Mode::Manual;
+    note_holds();
+    const char* name = was == Mode::DepthHold ? "DEPTH_HOLD" : was == Mode::HeadingHold ? "HEADING_HOLD" : "STABILIZE";
+    record_event(now, FailsafeReason::SensingLost, false, fmt::format("{}: {} to MANUAL", *lost, name));
+}
 
 bool PropulsionController::on_pilot_input(const PilotInput& in, TimePoint now) {
     const auto in_unit = [](double v) { return std::isfinite(v) && v >= -1.0 && v <= 1.0; };
@@ -127,6 +235,7 @@ std::optional<std::string> PropulsionController::arm(TimePoint now, const Reques
         return refusal;
     }
     status_.armed = true;
+    engage_holds(now);  // a hold mode holds where the vehicle is when armed
     status_.last_refusal.clear();
     status_.last_event.reset();  // the pilot has seen it and armed again
     efforts_.setZero();
@@ -139,17 +248,15 @@ void PropulsionController::disarm() {
 }
 
 std::optional<std::string> PropulsionController::request_mode(Mode mode, TimePoint now, const Requester& requester) {
-    // Holding depth or heading needs a depth sensor or a compass; this vehicle has neither yet,
-    // so those modes are refused rather than accepted and flown as manual.
     std::optional<std::string> refusal;
     if (auto other = not_in_control(requester, now, "change the mode")) {
         refusal = std::move(other);
-    } else if (mode == Mode::DepthHold) {
-        refusal = "depth hold needs a depth sensor, and this vehicle has none";
-    } else if (mode == Mode::HeadingHold) {
-        refusal = "heading hold needs a heading sensor (IMU or compass), and this vehicle has none";
-    } else if (mode != Mode::Manual) {
+    } else if (mode != Mode::Manual && mode != Mode::DepthHold && mode != Mode::HeadingHold && mode != Mode::Stabilize) {
         refusal = "unknown mode " + std::to_string(static_cast<int>(mode));
+    } else if (const auto why = holds_depth(mode) ? depth_missing(now) : std::nullopt) {
+        refusal = "depth hold needs a fresh, valid depth: " + *why;
+    } else if (const auto why_not = holds_heading(mode) ? heading_missing(now) : std::nullopt) {
+        refusal = "heading hold needs a fresh, valid heading: " + *why_not;
     }
     if (refusal) {
         status_.last_refusal = *refusal;
@@ -157,6 +264,8 @@ std::optional<std::string> PropulsionController::request_mode(Mode mode, TimePoi
     }
     status_.mode = mode;
     status_.last_refusal.clear();
+    engage_holds(now);  // at the depth and heading of this moment
+    note_holds();
     return std::nullopt;
 }
 
@@ -226,6 +335,7 @@ Outputs PropulsionController::update(TimePoint now) {
                      fmt::format("control loop stood still for {:.1f} s (frozen or starved): disarmed", dt));
     }
     last_update_ = now;
+    check_hold_sensors(now);
 
     const Duration silence = last_input_ ? now - last_input_time_ : Duration::max();
     const bool lost = silence > params_.pilot_timeout;
@@ -233,7 +343,10 @@ Outputs PropulsionController::update(TimePoint now) {
     pilot_lost_ = lost && status_.armed;
     if (status_.armed && lost && !was_lost) {
         record_event(last_input_time_ + params_.pilot_timeout, FailsafeReason::PilotLoss, false,
-                     fmt::format("pilot input lost for {:.1f} s: thrusters neutral", to_seconds(params_.pilot_timeout)));
+                     fmt::format("pilot input lost for {:.1f} s: {}", to_seconds(params_.pilot_timeout),
+                                 params_.hold.hold_depth_on_pilot_loss && holds_depth(status_.mode)
+                                     ? "holding depth, the other axes neutral"
+                                     : "thrusters neutral"));
     }
     if (status_.armed && silence > params_.disarm_timeout) {
         // Stays disarmed when the link returns: re-arming needs a centred stick and a request.
@@ -279,13 +392,29 @@ Outputs PropulsionController::update(TimePoint now) {
         target = allocator_.allocate(Eigen::Vector4d(0, 0, -surface_heave_, 0)).efforts;
     } else if (status_.armed && !pilot_lost_ && !output_fault_ && last_input_ && !needs_centre_) {
         const auto& c = *last_input_;
-        const Allocation a = allocator_.allocate(Eigen::Vector4d(c.surge, c.sway, c.heave, c.yaw) * applied_gain(c.gain));
+        const double g = applied_gain(c.gain);
+        Eigen::Vector4d wrench(c.surge * g, c.sway * g, c.heave * g, c.yaw * g);
+        // In a hold the heave (yaw) stick moves the hold's target; a safety gain cap still caps it.
+        if (holds_depth(status_.mode)) {
+            wrench(2) = depth_hold_.update(depth_->first.depth_m, c.heave, now) * applied_gain(1.0);
+        }
+        if (holds_heading(status_.mode)) {
+            wrench(3) = heading_hold_.update(heading_->first.heading_rad, heading_->first.yaw_rate_radps, c.yaw, now) *
+                        applied_gain(1.0);
+        }
+        const Allocation a = allocator_.allocate(wrench);
         target = a.efforts;
         status_.saturated = a.saturated;
         status_.unachievable_requested = a.unachievable_requested;
     }
+    status_.holding_depth_on_pilot_loss = status_.armed && pilot_lost_ && !output_fault_ && !surfacing &&
+                                          params_.hold.hold_depth_on_pilot_loss && holds_depth(status_.mode);
+    if (status_.holding_depth_on_pilot_loss) {
+        target = allocator_.allocate(Eigen::Vector4d(0, 0, depth_hold_.update(depth_->first.depth_m, 0, now), 0)).efforts;
+    }
+    note_holds();
 
-    if (!status_.armed || output_fault_ || (pilot_lost_ && !surfacing)) {
+    if (!status_.armed || output_fault_ || (pilot_lost_ && !surfacing && !status_.holding_depth_on_pilot_loss)) {
         efforts_.setZero();  // neutral at once: safety never waits for the slew limit
     } else if (params_.slew_per_s > 0) {
         const double step = params_.slew_per_s * dt;

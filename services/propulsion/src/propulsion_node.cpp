@@ -1,5 +1,7 @@
 #include "propulsion_node.hpp"
 
+#include <numbers>
+
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -37,7 +39,7 @@ constexpr std::array kReasons{pair{FailsafeReason::None, msg::FAILSAFE_NONE},
                               pair{FailsafeReason::ControlStall, msg::FAILSAFE_CONTROL_STALL},
                               pair{FailsafeReason::PropulsionRestart, msg::FAILSAFE_PROPULSION_RESTART}};
 constexpr std::array kModes{pair{Mode::Manual, msg::VEHICLE_MODE_MANUAL}, pair{Mode::DepthHold, msg::VEHICLE_MODE_DEPTH_HOLD},
-                            pair{Mode::HeadingHold, msg::VEHICLE_MODE_HEADING_HOLD}};
+                            pair{Mode::HeadingHold, msg::VEHICLE_MODE_HEADING_HOLD}, pair{Mode::Stabilize, msg::VEHICLE_MODE_STABILIZE}};
 constexpr std::array kDofs{pair{DofIndex::Surge, msg::DOF_SURGE}, pair{DofIndex::Sway, msg::DOF_SWAY},
                            pair{DofIndex::Heave, msg::DOF_HEAVE}, pair{DofIndex::Yaw, msg::DOF_YAW}};
 static_assert(enum_mirrors(kSources, msg::kPilotSourceNames.size()));
@@ -92,6 +94,15 @@ PropulsionNode::PropulsionNode(Participant& participant, const Frame& frame, Pro
     environment_reader_ = participant.make_reader(topics::sensing_environment, [this](const msg::Environment& e) {
         std::lock_guard lock(mutex_);
         safety_.on_environment(e.temperature_c(), e.valid(), clock_.now());
+    });
+    // What the holds hold on.
+    depth_reader_ = participant.make_reader(topics::sensing_depth, [this](const msg::Depth& d) {
+        std::lock_guard lock(mutex_);
+        controller_.on_depth({d.depth_m(), d.valid()}, clock_.now());
+    });
+    attitude_reader_ = participant.make_reader(topics::sensing_attitude, [this](const msg::Attitude& a) {
+        std::lock_guard lock(mutex_);
+        controller_.on_heading({a.heading_rad(), a.yaw_rate_radps(), a.valid()}, clock_.now());
     });
 }
 
@@ -295,6 +306,16 @@ void PropulsionNode::publish_status_locked(TimePoint now, bool force) {
         event.detail(s.last_event->detail);
     }
     status_msg_.last_event(event);
+    status_msg_.depth_target_m(s.depth_target_m.value_or(0.0));
+    status_msg_.depth_error_m(s.depth_error_m.value_or(0.0));
+    double heading_target = s.heading_target_rad.value_or(0.0);
+    if (heading_target < 0) {
+        heading_target += 2 * std::numbers::pi;  // published as the attitude's heading: [0, 2 pi)
+    }
+    status_msg_.heading_target_rad(heading_target);
+    status_msg_.heading_error_rad(s.heading_error_rad.value_or(0.0));
+    status_msg_.heave_feed_forward(static_cast<float>(s.heave_feed_forward));
+    status_msg_.holding_depth_on_pilot_loss(s.holding_depth_on_pilot_loss);
     status_writer_.publish(status_msg_);
 }
 

@@ -70,6 +70,8 @@ private:
     Reader<msg::Leak> leak_reader_;
     Reader<msg::Battery> battery_reader_;
     Reader<msg::Environment> environment_reader_;
+    Reader<msg::Depth> depth_reader_;
+    Reader<msg::Attitude> attitude_reader_;
 };
 
 }  // namespace tritonz::propulsion

@@ -31,8 +31,8 @@ inline constexpr std::array<std::string_view, 6> kPilotSourceNames{
     "PILOT_SOURCE_HANDHELD", "PILOT_SOURCE_AUTOPILOT", "PILOT_SOURCE_TEST"};
 inline std::span<const std::string_view> enum_names(PilotSource) { return kPilotSourceNames; }
 
-inline constexpr std::array<std::string_view, 3> kVehicleModeNames{
-    "VEHICLE_MODE_MANUAL", "VEHICLE_MODE_DEPTH_HOLD", "VEHICLE_MODE_HEADING_HOLD"};
+inline constexpr std::array<std::string_view, 4> kVehicleModeNames{
+    "VEHICLE_MODE_MANUAL", "VEHICLE_MODE_DEPTH_HOLD", "VEHICLE_MODE_HEADING_HOLD", "VEHICLE_MODE_STABILIZE"};
 inline std::span<const std::string_view> enum_names(VehicleMode) { return kVehicleModeNames; }
 
 inline constexpr std::array<std::string_view, 3> kArmActionNames{
@@ -145,6 +145,12 @@ template <class V> void visit_fields(V& v, PropulsionStatus& m) {
     v("in_control_by", m.in_control_by());
     v("in_control_strength", m.in_control_strength());
     v("armed_state_by", m.armed_state_by());
+    v("depth_target_m", m.depth_target_m(), Range{-10, 300});
+    v("depth_error_m", m.depth_error_m(), Range{-310, 310});
+    v("heading_target_rad", m.heading_target_rad(), Range{0, 6.29});
+    v("heading_error_rad", m.heading_error_rad(), Range{-3.15, 3.15});
+    v("heave_feed_forward", m.heave_feed_forward(), Range{-1, 1});
+    v("holding_depth_on_pilot_loss", m.holding_depth_on_pilot_loss());
 }
 
 template <class V> void visit_fields(V& v, RequestAnswer& m) {

@@ -12,6 +12,7 @@
 
 #include "tritonz/common/clock.hpp"
 #include "tritonz/common/config.hpp"
+#include "tritonz/propulsion/hold_control.hpp"
 #include "tritonz/propulsion/pwm_mapping.hpp"
 #include "tritonz/propulsion/safety_monitor.hpp"
 #include "tritonz/propulsion/thruster_allocator.hpp"
@@ -23,7 +24,10 @@ namespace tritonz::propulsion {
 enum class Source { None, Topside, Web, Handheld, Autopilot, Test };
 enum class FailsafeReason { None, PilotLoss, Leak, LowBattery, OverTemperature, OutputFault, DuplicateService,
                             CriticalBattery, SensingLost, ControlStall, PropulsionRestart };
-enum class Mode { Manual, DepthHold, HeadingHold };
+enum class Mode { Manual, DepthHold, HeadingHold, Stabilize };
+// Stabilize holds both.
+inline bool holds_depth(Mode m) { return m == Mode::DepthHold || m == Mode::Stabilize; }
+inline bool holds_heading(Mode m) { return m == Mode::HeadingHold || m == Mode::Stabilize; }
 
 // What last made propulsion act for safety; kept until the next successful arm.
 struct SafetyEvent {
@@ -42,6 +46,25 @@ struct PilotInput {
     bool source_known = true;  // false: the sample named no source we know; rejected
 };
 
+// sensing/depth and sensing/attitude as the holds take them.
+struct DepthSample {
+    double depth_m = 0;
+    bool valid = false;
+};
+struct HeadingSample {
+    double heading_rad = 0;
+    double yaw_rate_radps = 0;
+    bool valid = false;
+};
+
+struct HoldParams {
+    DepthHoldParams depth;
+    HeadingHoldParams heading;
+    Duration sensor_timeout = std::chrono::milliseconds(500);  // a reading older than this is lost
+    // With the pilot's input lost, keep holding depth until the disarm instead of neutral.
+    bool hold_depth_on_pilot_loss = false;
+};
+
 struct ControllerParams {
     Duration pilot_timeout = std::chrono::milliseconds(500);  // neutral after this without input
     Duration disarm_timeout = std::chrono::seconds(3);        // and disarm after this
@@ -49,6 +72,7 @@ struct ControllerParams {
     double centred_threshold = 0.05;
     PwmRange pwm;
     std::vector<ThrusterChannel> channels;  // frame order
+    HoldParams hold;
 };
 
 // Reads the `control` and `thrusters` parts of propulsion.yaml; channels must name each frame
@@ -76,6 +100,11 @@ struct Status {
     std::string last_refusal;      // of the last arm or mode request, "" when it was granted
     std::uint32_t rejected_commands = 0;
     std::optional<SafetyEvent> last_event;
+    // While a hold runs: its target and error (target - measured); the heave effort it learnt.
+    std::optional<double> depth_target_m, depth_error_m;
+    std::optional<double> heading_target_rad, heading_error_rad;
+    double heave_feed_forward = 0;
+    bool holding_depth_on_pilot_loss = false;
     bool operator==(const Status&) const = default;
 };
 
@@ -98,6 +127,10 @@ public:
     void disarm();
     // Empty when the mode is now `mode`; otherwise why not (kept in status().last_refusal).
     std::optional<std::string> request_mode(Mode mode, TimePoint now, const Requester& requester = {});
+    // The latest depth and heading readings (any rate); a hold mode needs one fresher than
+    // params().hold.sensor_timeout and valid, and drops to MANUAL the moment it has none.
+    void on_depth(const DepthSample& s, TimePoint now);
+    void on_heading(const HeadingSample& s, TimePoint now);
     // Something outside the pilot loop makes flying unsafe: disarm now and record why.
     void safety_disarm(FailsafeReason reason, std::string detail, TimePoint now);
     // From now on every arm request is refused with `reason` (e.g. this process is stopping).
@@ -129,6 +162,13 @@ public:
 
 private:
     bool pilot_centred() const;
+    // Empty when the reading is fresh and valid; otherwise why not, naming `what`.
+    std::optional<std::string> depth_missing(TimePoint now) const;
+    std::optional<std::string> heading_missing(TimePoint now) const;
+    void engage_holds(TimePoint now);
+    void note_holds();  // the holds' targets and errors into status_
+    // Drops a hold mode whose sensor is gone: MANUAL, with a safety event.
+    void check_hold_sensors(TimePoint now);
     bool input_live(TimePoint now) const;  // a pilot input within the pilot timeout
     // Set when someone else drives now; a request needs live input first, so none is in control.
     std::optional<std::string> not_in_control(const Requester& requester, TimePoint now, const char* what) const;
@@ -152,6 +192,10 @@ private:
     bool centred_since_surface_ = false;
     bool needs_centre_ = false;
     bool pilot_lost_ = false;  // armed and the pilot's input timed out  // a safety demand cleared: wait for centred sticks
+    std::optional<std::pair<DepthSample, TimePoint>> depth_;
+    std::optional<std::pair<HeadingSample, TimePoint>> heading_;
+    DepthHold depth_hold_;
+    HeadingHold heading_hold_;
 };
 
 }  // namespace tritonz::propulsion
