@@ -81,16 +81,17 @@ wait "$depth_echo" "$attitude_echo"
 # stamp_ns and FIELD of each sample, one pair a line.
 stamped() { sed -nE "s/.*\"stamp_ns\":([0-9]+).*\"$2\":([-0-9.e]+).*/\1 \2/p" "$1"; }
 # The largest |reading - truth| over the readings, each against the truth sample nearest in
-# time; WRAP 1 takes angle differences the short way round.
+# time; WRAP 1 takes angle differences the short way round; AIR 1 takes a truth above the
+# surface as 0 (a pressure sensor out of the water reads the air).
 worst_error() {
-    awk -v wrap="$3" 'NR == FNR { ts[NR] = $1; tv[NR] = $2; n = NR; next }
+    awk -v wrap="$3" -v air="$4" 'NR == FNR { ts[NR] = $1; tv[NR] = (air && $2 < 0) ? 0 : $2; n = NR; next }
         { best = -1; for (i = 1; i <= n; i++) { d = ts[i] - $1; if (d < 0) d = -d; if (best < 0 || d < best) { best = d; v = tv[i] } }
           e = $2 - v; if (wrap) { pi = atan2(0, -1); while (e > pi) e -= 2 * pi; while (e < -pi) e += 2 * pi }
           if (e < 0) e = -e; if (e > worst) worst = e; m++ }
         END { if (m < 10) exit 1; printf "%.4f", worst }' <(stamped "$TMP/truth.jsonl" "$2") <(stamped "$1" "$2")
 }
-depth_err=$(worst_error "$TMP/depth.jsonl" depth_m 0)
-heading_err=$(worst_error "$TMP/attitude.jsonl" heading_rad 1)
+depth_err=$(worst_error "$TMP/depth.jsonl" depth_m 0 1)
+heading_err=$(worst_error "$TMP/attitude.jsonl" heading_rad 1 0)
 check "sensing/depth reads the simulator's depth within 2 cm (worst ${depth_err:-none} m of $(wc -l < "$TMP/depth.jsonl") samples)" \
     awk -v e="${depth_err:-1}" 'BEGIN { exit !(e < 0.02) }'
 check "sensing/attitude reads its heading within 0.5 degrees (worst ${heading_err:-none} rad)" \
@@ -113,6 +114,10 @@ held() {
 }
 t=$(wait_for 40 held)
 check "  holding its target within 5 cm (${t:-not within 40 s} after it started)" test -n "$t"
+target=$(grep -oE '"depth_target_m":[-0-9.e]+' "$TMP/held.jsonl" | tail -1 | cut -d: -f2)
+truth=$("$CLI" topic echo sim/ground_truth --json --once --timeout 3 | json_field depth_m)
+check "  and the simulator agrees: at ${truth:-?} m, the target ${target:-?} m" \
+    awk -v a="${truth:-0}" -v b="${target:-9}" 'BEGIN { e = a - b; exit !(e < 0.05 && e > -0.05) }'
 kill -STOP "$sens_pid"
 mode_manual() { status | grep -q '"mode":"VEHICLE_MODE_MANUAL"'; }
 t=$(wait_for 3 mode_manual)

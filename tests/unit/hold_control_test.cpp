@@ -96,7 +96,7 @@ TEST(HoldControl, DepthHoldLearnsTheBuoyancyAndHoldsTheDepth) {
     double worst_first = 0;
     for (int i = 0; i < 60 * 20; ++i) {  // a minute
         t += kStep;
-        rov.step(hold.update(rov.depth, 0, t), kStep);
+        rov.step(hold.update(rov.depth, t, 0, t), kStep);
         if (i < 5 * 20) worst_first = std::max(worst_first, std::abs(rov.depth - 1.0));
     }
     EXPECT_NEAR(rov.depth, 1.0, 0.01);
@@ -106,11 +106,30 @@ TEST(HoldControl, DepthHoldLearnsTheBuoyancyAndHoldsTheDepth) {
     double worst_again = 0;
     for (int i = 0; i < 5 * 20; ++i) {
         t += kStep;
-        rov.step(hold.update(rov.depth, 0, t), kStep);
+        rov.step(hold.update(rov.depth, t, 0, t), kStep);
         worst_again = std::max(worst_again, std::abs(rov.depth - 1.0));
     }
     EXPECT_GT(worst_first, 0.03);
     EXPECT_LT(worst_again, worst_first / 3);
+}
+
+TEST(HoldControl, DepthHoldRateComesFromTheReadingsTimesNotTheSteps) {
+    DepthHoldParams p;
+    p.pid = {0, 0, 1.0, 1.0, 0.5};  // the derivative alone
+    DepthHold hold(p);
+    hold.engage(1.0, TimePoint{0});
+    // 25 Hz readings of a vehicle sinking at 0.1 m/s, the control loop at 50 Hz: each reading is
+    // used twice, and a 300 ms gap follows; the rate stays near 0.1 m/s throughout.
+    double worst = 0;
+    TimePoint reading_at{0};
+    for (int step = 1; step <= 60; ++step) {
+        const TimePoint now{std::chrono::milliseconds(20 * step)};
+        const bool gap = step > 30 && step < 45;
+        if (!gap && step % 2 == 0) reading_at = now;
+        const double depth = 1.0 + 0.1 * to_seconds(reading_at);
+        worst = std::max(worst, std::abs(hold.update(depth, reading_at, 0, now)));
+    }
+    EXPECT_LT(worst, 0.11);  // kd 1 times 0.1 m/s, not a spike of 0.1 m in one step
 }
 
 TEST(HoldControl, DepthHoldStickMovesTheTargetAndCentringHoldsTheDepthReached) {
@@ -120,11 +139,11 @@ TEST(HoldControl, DepthHoldStickMovesTheTargetAndCentringHoldsTheDepthReached) {
     hold.engage(rov.depth, t);
     for (int i = 0; i < 20; ++i) {  // one second of full stick down
         t += kStep;
-        rov.step(hold.update(rov.depth, 1.0, t), kStep);
+        rov.step(hold.update(rov.depth, t, 1.0, t), kStep);
     }
     EXPECT_NEAR(hold.target_m(), 1.5, 1e-9);  // 0.5 m/s at full stick
     t += kStep;
-    hold.update(rov.depth, 0.0, t);
+    hold.update(rov.depth, t, 0.0, t);
     EXPECT_DOUBLE_EQ(hold.target_m(), rov.depth);  // released: where it is now
 }
 
@@ -138,26 +157,26 @@ TEST(HoldControl, DepthHoldTargetStaysBetweenTheSurfaceMarginAndTheMaximumDepth)
     EXPECT_DOUBLE_EQ(hold.target_m(), 0.2);
     for (int i = 0; i < 100; ++i) {
         t += kStep;
-        hold.update(0.3, -1.0, t);  // full stick up
+        hold.update(0.3, t, -1.0, t);  // full stick up
     }
     EXPECT_DOUBLE_EQ(hold.target_m(), 0.2);
     for (int i = 0; i < 200; ++i) {
         t += kStep;
-        hold.update(1.0, 1.0, t);
+        hold.update(1.0, t, 1.0, t);
     }
     EXPECT_DOUBLE_EQ(hold.target_m(), 2.0);
     t += kStep;
-    hold.update(2.4, 0.0, t);  // released below the limit
+    hold.update(2.4, t, 0.0, t);  // released below the limit
     EXPECT_DOUBLE_EQ(hold.target_m(), 2.0);
 }
 
-TEST(HoldControl, HeadingHoldTurnsTheShortWayAcrossNorth) {
+TEST(HoldControl, HeadingHoldTurnsTheShortWayAcrossSouth) {
     HeadingHold hold({});
     TimePoint t{0};
     const double deg = kPi / 180;
     hold.engage(179 * deg, t);
     t += kStep;
-    // At -179 degrees (181 clockwise) the way back to 179 is 2 degrees anticlockwise.
+    // At -179 degrees (181 clockwise) the way back to 179, across south, is 2 degrees anticlockwise.
     EXPECT_LT(hold.update(-179 * deg, 0, 0, t), 0.0);
     EXPECT_NEAR(hold.error_rad(), -2 * deg, 1e-9);
 }

@@ -206,14 +206,30 @@ TEST_F(ControllerTest, InDepthHoldTheHeaveStickMovesTheTargetNotTheThrust) {
     }
     EXPECT_NEAR(*c.status().depth_target_m, 1.25, 1e-6);  // half of 0.5 m/s for 1 s
     EXPECT_NEAR(*c.status().depth_error_m, 0.25, 1e-6);
-    EXPECT_GT(vertical(o), 0.0);  // pushing down toward the target ...
-    EXPECT_NE(vertical(o), 0.5);  // ... by the hold, not the stick
+    EXPECT_GT(vertical(o), 0.0);  // pushing down toward the target
     // In MANUAL the same stick is the thrust.
     ASSERT_FALSE(c.request_mode(Mode::Manual, t).has_value());
     t += period_;
     c.on_pilot_input(PilotInput{0, 0, 0.5, 0, 1.0, Source::Topside, 100}, t);
     EXPECT_NEAR(vertical(c.update(t)), 0.5, 1e-9);
     EXPECT_FALSE(c.status().depth_target_m.has_value());
+}
+
+TEST_F(ControllerTest, InDepthHoldTheThrustIsTheHoldsOutputWhateverTheStick) {
+    params_.hold.depth.pid = {0, 0, 0, 1.0, 0.5};  // a hold that asks for nothing
+    auto c = armed_at(TimePoint{0});
+    c.on_depth({1.0, true}, TimePoint{0});
+    ASSERT_FALSE(c.request_mode(Mode::DepthHold, TimePoint{0}).has_value());
+    TimePoint t{0};
+    Outputs o;
+    for (int i = 0; i < 25; ++i) {
+        t += period_;
+        c.on_pilot_input(PilotInput{0, 0, 1.0, 0, 1.0, Source::Topside, static_cast<std::uint32_t>(i + 2)}, t);
+        c.on_depth({1.0, true}, t);
+        o = c.update(t);
+    }
+    EXPECT_DOUBLE_EQ(vertical(o), 0.0);                    // full stick down, no thrust ...
+    EXPECT_NEAR(*c.status().depth_target_m, 1.25, 1e-9);  // ... the target moved instead
 }
 
 TEST_F(ControllerTest, LosingTheDepthWhileHoldingDropsToManualAtOnceWithASafetyEvent) {
@@ -250,6 +266,41 @@ TEST_F(ControllerTest, LosingTheDepthWhileHoldingDropsToManualAtOnceWithASafetyE
     c.update(t + period_);
     EXPECT_EQ(c.status().mode, Mode::Manual);
     EXPECT_EQ(c.status().last_event->detail, "sensing/attitude invalid: HEADING_HOLD to MANUAL");
+    EXPECT_LE(c.status().last_event->detail.size(), 64u);  // the IDL's string<64>
+}
+
+TEST_F(ControllerTest, ASensorLostWhileDisarmedKeepsTheEventThatDisarmed) {
+    auto c = armed_at(TimePoint{0});
+    c.on_depth({1.0, true}, TimePoint{0});
+    ASSERT_FALSE(c.request_mode(Mode::DepthHold, TimePoint{0}).has_value());
+    c.update(TimePoint{0});
+    c.update(TimePoint{2s});  // the loop stood still (the process froze): disarmed, depth stale too
+    EXPECT_FALSE(c.status().armed);
+    EXPECT_EQ(c.status().mode, Mode::Manual);
+    EXPECT_EQ(c.status().last_event->reason, FailsafeReason::ControlStall);
+}
+
+TEST_F(ControllerTest, AHoldBypassedBySurfacingStartsAgainWhereTheVehicleIs) {
+    auto c = armed_at(TimePoint{0});
+    c.on_depth({2.0, true}, TimePoint{0});
+    ASSERT_FALSE(c.request_mode(Mode::DepthHold, TimePoint{0}).has_value());
+    TimePoint t{0};
+    std::uint32_t seq = 2;
+    const auto step = [&](double depth, double surge) {
+        t += period_;
+        c.on_pilot_input(PilotInput{surge, 0, 0, 0, 1.0, Source::Topside, seq++}, t);
+        c.on_depth({depth, true}, t);
+        return c.update(t);
+    };
+    step(2.0, 0);
+    // A leak: propulsion surfaces; at 0.5 m the pilot overrides it (centred, then flying ahead).
+    c.set_safety(SafetyDemand{SafetyAction::Surface, SafetyCondition::Leak, "leak detected (hull): surfacing"}, 1.0, 0.8, t);
+    for (int i = 0; i < 10; ++i) step(2.0 - 0.15 * i, 0);
+    step(0.5, 0.5);  // overrides from the next cycle on
+    const auto o = step(0.5, 0.5);
+    ASSERT_GT(o.efforts[0], 0.0);  // the pilot drives again
+    EXPECT_NEAR(*c.status().depth_target_m, 0.5, 1e-9);  // not back down to 2 m
+    EXPECT_LT(std::abs(vertical(o)), 0.2);
 }
 
 TEST_F(ControllerTest, PilotLossInAHoldIsNeutralThenDisarmUnlessConfigHoldsTheDepth) {
@@ -290,7 +341,7 @@ TEST_F(ControllerTest, HoldingDepthOnPilotLossIsShownInStatus) {
         c.update(t);
     }
     EXPECT_TRUE(c.status().holding_depth_on_pilot_loss);
-    EXPECT_EQ(c.status().last_event->detail, "pilot input lost for 0.5 s: holding depth, the other axes neutral");
+    EXPECT_EQ(c.status().last_event->detail, "pilot input lost for 0.5 s: holding depth, rest neutral");
 }
 
 TEST_F(ControllerTest, OnlyThePilotInControlArmsOrChangesTheModeAndAnyoneDisarms) {

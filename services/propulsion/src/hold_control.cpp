@@ -72,10 +72,10 @@ void DepthHold::engage(double depth_m, TimePoint now) {
     last_ = now;
 }
 
-double DepthHold::update(double depth_m, double stick, TimePoint now) {
+double DepthHold::update(double depth_m, TimePoint depth_at, double stick, TimePoint now) {
     const Duration dt = step_since(last_, now);
     last_ = now;
-    const double rate = rate_.update(depth_m, now);
+    const double rate = rate_.update(depth_m, depth_at);
     const bool off = std::abs(stick) > params_.stick_deadband;
     if (off) {
         target_ = clamp_target(target_ + stick * params_.stick_rate_mps * to_seconds(dt));

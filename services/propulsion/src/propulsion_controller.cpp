@@ -128,23 +128,26 @@ std::optional<std::string> PropulsionController::heading_missing(TimePoint now) 
     return missing(heading_, now, params_.hold.sensor_timeout, "sensing/attitude");
 }
 
-void PropulsionController::engage_holds(TimePoint now) {
-    if (holds_depth(status_.mode) && depth_) {
+void PropulsionController::engage_holds(TimePoint now, std::optional<Mode> was) {
+    // An axis already held keeps its target and integral: moving from DEPTH_HOLD to STABILIZE
+    // must not step the heave.
+    if (holds_depth(status_.mode) && depth_ && !(was && holds_depth(*was))) {
         depth_hold_.engage(depth_->first.depth_m, now);
     }
-    if (holds_heading(status_.mode) && heading_) {
+    if (holds_heading(status_.mode) && heading_ && !(was && holds_heading(*was))) {
         heading_hold_.engage(heading_->first.heading_rad, now);
     }
 }
 
 void PropulsionController::note_holds() {
+    // A target is a setting; an error is a measurement, shown only from a hold that ran this step.
     const bool depth = holds_depth(status_.mode);
     status_.depth_target_m = depth ? std::optional(depth_hold_.target_m()) : std::nullopt;
-    status_.depth_error_m = depth ? std::optional(depth_hold_.error_m()) : std::nullopt;
+    status_.depth_error_m = depth && holds_ran_ ? std::optional(depth_hold_.error_m()) : std::nullopt;
     status_.heave_feed_forward = depth_hold_.feed_forward();
     const bool heading = holds_heading(status_.mode);
     status_.heading_target_rad = heading ? std::optional(heading_hold_.target_rad()) : std::nullopt;
-    status_.heading_error_rad = heading ? std::optional(heading_hold_.error_rad()) : std::nullopt;
+    status_.heading_error_rad = heading && holds_ran_ ? std::optional(heading_hold_.error_rad()) : std::nullopt;
 }
 
 void PropulsionController::check_hold_sensors(TimePoint now) {
@@ -161,6 +164,9 @@ void PropulsionController::check_hold_sensors(TimePoint now) {
     const auto was = status_.mode;
     status_.mode = Mode::Manual;
     note_holds();
+    if (!status_.armed) {
+        return;  // nothing was held; the last event (why it disarmed, perhaps) stays what it is
+    }
     const char* name = was == Mode::DepthHold ? "DEPTH_HOLD" : was == Mode::HeadingHold ? "HEADING_HOLD" : "STABILIZE";
     record_event(now, FailsafeReason::SensingLost, false, fmt::format("{}: {} to MANUAL", *lost, name));
 }
@@ -236,6 +242,7 @@ std::optional<std::string> PropulsionController::arm(TimePoint now, const Reques
     }
     status_.armed = true;
     engage_holds(now);  // a hold mode holds where the vehicle is when armed
+    holds_ran_ = true;
     status_.last_refusal.clear();
     status_.last_event.reset();  // the pilot has seen it and armed again
     efforts_.setZero();
@@ -262,9 +269,10 @@ std::optional<std::string> PropulsionController::request_mode(Mode mode, TimePoi
         status_.last_refusal = *refusal;
         return refusal;
     }
+    const Mode was = status_.mode;
     status_.mode = mode;
     status_.last_refusal.clear();
-    engage_holds(now);  // at the depth and heading of this moment
+    engage_holds(now, was);  // newly held axes at the depth and heading of this moment
     note_holds();
     return std::nullopt;
 }
@@ -345,7 +353,7 @@ Outputs PropulsionController::update(TimePoint now) {
         record_event(last_input_time_ + params_.pilot_timeout, FailsafeReason::PilotLoss, false,
                      fmt::format("pilot input lost for {:.1f} s: {}", to_seconds(params_.pilot_timeout),
                                  params_.hold.hold_depth_on_pilot_loss && holds_depth(status_.mode)
-                                     ? "holding depth, the other axes neutral"
+                                     ? "holding depth, rest neutral"
                                      : "thrusters neutral"));
     }
     if (status_.armed && silence > params_.disarm_timeout) {
@@ -386,6 +394,7 @@ Outputs PropulsionController::update(TimePoint now) {
         status_.gain = applied_gain(last_input_->gain);
     }
     Eigen::VectorXd target = Eigen::VectorXd::Zero(efforts_.size());
+    bool ran_holds = false;
     status_.saturated = false;
     status_.unachievable_requested = false;
     if (surfacing) {
@@ -395,13 +404,20 @@ Outputs PropulsionController::update(TimePoint now) {
         const double g = applied_gain(c.gain);
         Eigen::Vector4d wrench(c.surge * g, c.sway * g, c.heave * g, c.yaw * g);
         // In a hold the heave (yaw) stick moves the hold's target; a safety gain cap still caps it.
+        // A hold bypassed since its last step (surfacing, pilot loss, waiting for centred sticks)
+        // starts again where the vehicle is, not at a target it had before.
+        if (!holds_ran_) {
+            engage_holds(now);
+        }
+        const double cap = applied_gain(1.0);
         if (holds_depth(status_.mode)) {
-            wrench(2) = depth_hold_.update(depth_->first.depth_m, c.heave, now) * applied_gain(1.0);
+            wrench(2) = std::clamp(depth_hold_.update(depth_->first.depth_m, depth_->second, c.heave, now), -cap, cap);
         }
         if (holds_heading(status_.mode)) {
-            wrench(3) = heading_hold_.update(heading_->first.heading_rad, heading_->first.yaw_rate_radps, c.yaw, now) *
-                        applied_gain(1.0);
+            wrench(3) = std::clamp(
+                heading_hold_.update(heading_->first.heading_rad, heading_->first.yaw_rate_radps, c.yaw, now), -cap, cap);
         }
+        ran_holds = true;
         const Allocation a = allocator_.allocate(wrench);
         target = a.efforts;
         status_.saturated = a.saturated;
@@ -410,8 +426,12 @@ Outputs PropulsionController::update(TimePoint now) {
     status_.holding_depth_on_pilot_loss = status_.armed && pilot_lost_ && !output_fault_ && !surfacing &&
                                           params_.hold.hold_depth_on_pilot_loss && holds_depth(status_.mode);
     if (status_.holding_depth_on_pilot_loss) {
-        target = allocator_.allocate(Eigen::Vector4d(0, 0, depth_hold_.update(depth_->first.depth_m, 0, now), 0)).efforts;
+        const double cap = applied_gain(1.0);
+        const double heave = std::clamp(depth_hold_.update(depth_->first.depth_m, depth_->second, 0, now), -cap, cap);
+        target = allocator_.allocate(Eigen::Vector4d(0, 0, heave, 0)).efforts;
+        ran_holds = true;
     }
+    holds_ran_ = ran_holds && (holds_depth(status_.mode) || holds_heading(status_.mode));
     note_holds();
 
     if (!status_.armed || output_fault_ || (pilot_lost_ && !surfacing && !status_.holding_depth_on_pilot_loss)) {

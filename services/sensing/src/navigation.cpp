@@ -22,7 +22,7 @@ bool finite_all(std::initializer_list<double> values) {
 
 DepthParams load_depth_params(const ConfigSection& s) {
     DepthParams p;
-    p.water_density_kgpm3 = s.number("water_density_kgpm3", p.water_density_kgpm3, 900.0, 1100.0);
+    p.water_density_kgpm3 = s.number("water_density_kgpm3", p.water_density_kgpm3, 990.0, 1050.0);
     p.surface_samples = static_cast<int>(s.integer("surface_samples", p.surface_samples, 1, 1000));
     if (s.has("surface_pressure_pa")) {
         p.surface_pressure_pa = s.required_number("surface_pressure_pa", 50'000.0, 120'000.0);

@@ -67,10 +67,13 @@ LinuxNavigationBackend::LinuxNavigationBackend(const NavigationConfig& c)
 
 Raw<ImuValue> LinuxNavigationBackend::read_imu() {
     auto r = read_imu_chip(imu_);
-    if (!r.value) {
-        // A chip that reset (brown-out) comes back in CONFIG mode: set it up again for the next read.
+    imu_failures_in_row_ = r.value ? 0 : imu_failures_in_row_ + 1;
+    // A chip that reset (brown-out) comes back in CONFIG mode: set it up again, which takes its
+    // 650 ms boot. Not for one bus glitch: that costs one reading, a restart a heading hold.
+    if (!imu_.started() || imu_failures_in_row_ >= 3) {
         try {
             imu_.start();
+            imu_failures_in_row_ = 0;
         } catch (const hardware::HardwareError&) {
         }
     }

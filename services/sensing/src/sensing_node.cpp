@@ -10,6 +10,7 @@ namespace {
 constexpr Duration kTick = std::chrono::milliseconds(100);
 constexpr Duration kDepthTick = std::chrono::milliseconds(40);     // 25 Hz
 constexpr Duration kAttitudeTick = std::chrono::milliseconds(20);  // 50 Hz
+constexpr Duration kNavigationStale = std::chrono::milliseconds(500);  // then health says invalid
 }
 
 SensingNode::SensingNode(Participant& participant, SensingMonitors& monitors, SensorBackend& backend,
@@ -60,6 +61,7 @@ void SensingNode::depth_loop(const ShutdownSignal& shutdown, const std::stop_tok
         out.read_errors(m_.depth.errors());
         depth_valid_ = r.valid;
         depth_writer_.publish(out);
+        depth_published_ns_ = clock_.now().count();
         ticker.wait_next();
     }
 }
@@ -86,6 +88,7 @@ void SensingNode::attitude_loop(const ShutdownSignal& shutdown, const std::stop_
         out.read_errors(m_.attitude.errors());
         attitude_valid_ = r.valid;
         attitude_writer_.publish(out);
+        attitude_published_ns_ = clock_.now().count();
         ticker.wait_next();
     }
 }
@@ -161,14 +164,18 @@ void SensingNode::run(const ShutdownSignal& shutdown, Heartbeat& heartbeat) {
             environment_writer_.publish(environment_msg_);
         }
         publish_leak(tick % 10 == 0);
-        const bool bad = !m_.environment.valid() || !m_.battery.valid() || !m_.leak.valid() || !depth_valid_ ||
-                         !attitude_valid_;
+        const auto current = [&](const std::atomic<bool>& valid, const std::atomic<std::int64_t>& published) {
+            return navigation_ == nullptr || (valid && now - TimePoint{published.load()} < kNavigationStale);
+        };
+        const bool depth_ok = current(depth_valid_, depth_published_ns_);
+        const bool attitude_ok = current(attitude_valid_, attitude_published_ns_);
+        const bool bad = !m_.environment.valid() || !m_.battery.valid() || !m_.leak.valid() || !depth_ok || !attitude_ok;
         if (bad != degraded && tick > 20) {  // after 2 s: the first reads have had their chance
             degraded = bad;
             health_.set(bad ? msg::HEALTH_DEGRADED : msg::HEALTH_OK,
                         bad ? fmt::format("invalid:{}{}{}{}{}", m_.environment.valid() ? "" : " environment",
                                           m_.battery.valid() ? "" : " battery", m_.leak.valid() ? "" : " leak probe",
-                                          depth_valid_ ? "" : " depth", attitude_valid_ ? "" : " attitude")
+                                          depth_ok ? "" : " depth", attitude_ok ? "" : " attitude")
                             : "backend " + backend_.name());
         }
         ++tick;

@@ -46,7 +46,10 @@ private:
     SensorBackend& backend_;
     SimSensorBackend* sim_;  // the same backend when it is the simulator's: fed from sim/sensors
     NavigationBackend* navigation_;
-    std::atomic<bool> depth_valid_{true}, attitude_valid_{true};  // for health, from their threads
+    // For health, from their threads: the last reading's validity and when it was published (a
+    // thread stuck in an I2C call publishes nothing, and its reading is no longer valid).
+    std::atomic<bool> depth_valid_{true}, attitude_valid_{true};
+    std::atomic<std::int64_t> depth_published_ns_{0}, attitude_published_ns_{0};
     Clock& clock_;
     msg::Environment environment_msg_;
     msg::Battery battery_msg_;

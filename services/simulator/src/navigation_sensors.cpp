@@ -22,7 +22,7 @@ NavigationSensorParams load_navigation_sensor_params(const ConfigSection& root) 
     NavigationSensorParams p;
     const auto s = root.section("navigation_sensors");
     p.air_pressure_pa = s.number("air_pressure_pa", p.air_pressure_pa, 80'000, 110'000);
-    p.water_density_kgpm3 = s.number("water_density_kgpm3", p.water_density_kgpm3, 900, 1100);
+    p.water_density_kgpm3 = s.number("water_density_kgpm3", p.water_density_kgpm3, 990, 1050);
     p.pressure = load_channel(s.section("pressure_pa"), p.pressure, 10'000);
     p.heading = load_channel(s.section("heading_deg"), p.heading, 30);
     p.attitude = load_channel(s.section("roll_pitch_deg"), p.attitude, 30);

@@ -82,6 +82,8 @@ public:
     // One burst of rates and angles, and the status: throws HardwareError when the bus fails
     // or fusion is no longer running (the chip reset, or reports a system error).
     Reading read();
+    // False before start() and after a read found fusion stopped.
+    bool started() const { return started_; }
     std::uint8_t address() const { return address_; }
 
 private:

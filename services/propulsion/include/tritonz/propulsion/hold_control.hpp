@@ -71,8 +71,10 @@ public:
     explicit DepthHold(DepthHoldParams params) : params_(params), pid_(params.pid), rate_(std::chrono::milliseconds(150)) {}
     // Starts holding the depth measured now (the feed-forward learnt so far is kept).
     void engage(double depth_m, TimePoint now);
-    // The heave effort for this control step: `stick` is the pilot's heave [-1, 1].
-    double update(double depth_m, double stick, TimePoint now);
+    // The heave effort for this control step: the latest depth, measured at `depth_at` (its
+    // rate comes from the readings' own times, so a reading held over several steps gives no
+    // spike), and the pilot's heave stick [-1, 1].
+    double update(double depth_m, TimePoint depth_at, double stick, TimePoint now);
     double target_m() const { return target_; }
     double error_m() const { return error_; }
     double feed_forward() const { return feed_forward_; }

@@ -165,7 +165,8 @@ private:
     // Empty when the reading is fresh and valid; otherwise why not, naming `what`.
     std::optional<std::string> depth_missing(TimePoint now) const;
     std::optional<std::string> heading_missing(TimePoint now) const;
-    void engage_holds(TimePoint now);
+    // Engages the holds of the mode; with `was`, only the axes `was` did not hold.
+    void engage_holds(TimePoint now, std::optional<Mode> was = std::nullopt);
     void note_holds();  // the holds' targets and errors into status_
     // Drops a hold mode whose sensor is gone: MANUAL, with a safety event.
     void check_hold_sensors(TimePoint now);
@@ -196,6 +197,7 @@ private:
     std::optional<std::pair<HeadingSample, TimePoint>> heading_;
     DepthHold depth_hold_;
     HeadingHold heading_hold_;
+    bool holds_ran_ = false;  // the mode's holds drove the last step
 };
 
 }  // namespace tritonz::propulsion

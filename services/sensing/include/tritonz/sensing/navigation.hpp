@@ -26,7 +26,7 @@ struct DepthParams {
     // [min, max] means it started underwater (or the sensor is wrong): the standard atmosphere
     // is used instead, and said so.
     int surface_samples = 10;
-    double surface_min_pa = 80'000, surface_max_pa = 110'000;
+    double surface_min_pa = 80'000, surface_max_pa = 105'000;  // 105 kPa: 0.4 m under a high
     std::optional<double> surface_pressure_pa;  // fixed in config: no sampling at start
     // The 30BA's range, and the water the vehicle can be in.
     double max_pressure_pa = 3'000'000;

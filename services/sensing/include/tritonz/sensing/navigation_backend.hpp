@@ -57,6 +57,7 @@ private:
     hardware::LinuxI2cBus imu_bus_;
     hardware::Ms5837 pressure_;
     hardware::Bno055 imu_;
+    int imu_failures_in_row_ = 0;
 };
 
 class SimNavigationBackend final : public NavigationBackend {
