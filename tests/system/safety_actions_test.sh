@@ -69,9 +69,26 @@ check "status carries battery, leak, environment and gripper" \
     bash -c "grep -q '\"battery\":{' '$TMP/status.json' && grep -q '\"leak\":{' '$TMP/status.json' && grep -q '\"environment\":{' '$TMP/status.json' && grep -q '\"gripper\":{' '$TMP/status.json'"
 check "the battery reads full and valid" bash -c "grep -qE '\"remaining_pct\":(9[5-9]|100)' '$TMP/status.json' && grep -q '\"valid\":true' '$TMP/status.json'"
 
-# Depth and attitude (issue 24): sensing's readings of the simulated MS5837 and BNO055 against
-# the simulator's truth at the same source time (noise 2 mm and 0.1 degrees, lags 20 and 10 ms;
-# the idle vehicle drifts up at up to 7 cm/s).
+# Depth hold (issue 24) on sensing's depth: granted, then holding within 5 cm (every status
+# sample of about 2 s); later sensing stopped, its depth goes stale and propulsion drops to
+# MANUAL with a safety event, still armed.
+"$CLI" mode depth-hold --timeout 3 > "$TMP/mode.txt" 2>&1; rc=$?
+check "depth hold granted ($(cat "$TMP/mode.txt"))" test $rc -eq 0
+held() {
+    "$CLI" topic echo propulsion/status --json --count 20 --timeout 3 > "$TMP/held.jsonl" || return 1
+    ! grep -qv '"mode":"VEHICLE_MODE_DEPTH_HOLD"' "$TMP/held.jsonl" &&
+        grep -oE '"depth_error_m":[-0-9.e]+' "$TMP/held.jsonl" | cut -d: -f2 | awk '{ if ($1 > 0.05 || $1 < -0.05) bad = 1 } END { exit bad }'
+}
+t=$(wait_for 40 held)
+check "  holding its target within 5 cm (${t:-not within 40 s} after it started)" test -n "$t"
+target=$(grep -oE '"depth_target_m":[-0-9.e]+' "$TMP/held.jsonl" | tail -1 | cut -d: -f2)
+truth=$("$CLI" topic echo sim/ground_truth --json --once --timeout 3 | json_field depth_m)
+check "  and the simulator agrees: at ${truth:-?} m, the target ${target:-?} m" \
+    awk -v a="${truth:-0}" -v b="${target:-9}" 'BEGIN { e = a - b; exit !(e < 0.05 && e > -0.05) }'
+# Depth and attitude (issue 24), while the depth is held (the vehicle nearly still, so a
+# reading's stamp, taken when sensing publishes it, late beside load, matters little): sensing's
+# readings of the simulated MS5837 and BNO055 against the simulator's truth at the same source
+# time (noise 2 mm and 0.1 degrees, lags 20 and 10 ms).
 "$CLI" topic echo sensing/depth --json --count 25 --timeout 5 > "$TMP/depth.jsonl" &
 depth_echo=$!
 "$CLI" topic echo sensing/attitude --json --count 50 --timeout 5 > "$TMP/attitude.jsonl" &
@@ -102,27 +119,11 @@ depth_hz=$(rate_hz sensing/depth); attitude_hz=$(rate_hz sensing/attitude)
 check "sensing/depth at ${depth_hz:-?} Hz (25 Hz, at least 20), sensing/attitude at ${attitude_hz:-?} Hz (50, at least 45)" \
     awk -v d="${depth_hz:-0}" -v a="${attitude_hz:-0}" 'BEGIN { exit !(d >= 20 && a >= 45) }'
 
-# Depth hold (issue 24) on sensing's depth: granted, then holding within 5 cm (every status
-# sample of about 2 s); sensing stopped, its depth goes stale and propulsion drops to MANUAL with
-# a safety event, still armed.
-"$CLI" mode depth-hold --timeout 3 > "$TMP/mode.txt" 2>&1; rc=$?
-check "depth hold granted ($(cat "$TMP/mode.txt"))" test $rc -eq 0
-held() {
-    "$CLI" topic echo propulsion/status --json --count 20 --timeout 3 > "$TMP/held.jsonl" || return 1
-    ! grep -qv '"mode":"VEHICLE_MODE_DEPTH_HOLD"' "$TMP/held.jsonl" &&
-        grep -oE '"depth_error_m":[-0-9.e]+' "$TMP/held.jsonl" | cut -d: -f2 | awk '{ if ($1 > 0.05 || $1 < -0.05) bad = 1 } END { exit bad }'
-}
-t=$(wait_for 40 held)
-check "  holding its target within 5 cm (${t:-not within 40 s} after it started)" test -n "$t"
-target=$(grep -oE '"depth_target_m":[-0-9.e]+' "$TMP/held.jsonl" | tail -1 | cut -d: -f2)
-truth=$("$CLI" topic echo sim/ground_truth --json --once --timeout 3 | json_field depth_m)
-check "  and the simulator agrees: at ${truth:-?} m, the target ${target:-?} m" \
-    awk -v a="${truth:-0}" -v b="${target:-9}" 'BEGIN { e = a - b; exit !(e < 0.05 && e > -0.05) }'
 kill -STOP "$sens_pid"
 mode_manual() { status | grep -q '"mode":"VEHICLE_MODE_MANUAL"'; }
 t=$(wait_for 3 mode_manual)
 kill -CONT "$sens_pid"
-check "  sensing stopped: MANUAL (${t:-not within 3 s}), armed, the event says why" \
+check "depth hold, sensing stopped: MANUAL (${t:-not within 3 s}), armed, the event says why" \
     bash -c "test -n '$t' && '$CLI' topic echo propulsion/status --json --once --timeout 3 |
              grep -q '\"armed\":true.*\"reason\":\"FAILSAFE_SENSING_LOST\",\"disarmed\":false,\"detail\":\"sensing/depth 0.[5-9] s old: DEPTH_HOLD to MANUAL'"
 
