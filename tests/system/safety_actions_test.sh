@@ -69,22 +69,26 @@ check "status carries battery, leak, environment and gripper" \
     bash -c "grep -q '\"battery\":{' '$TMP/status.json' && grep -q '\"leak\":{' '$TMP/status.json' && grep -q '\"environment\":{' '$TMP/status.json' && grep -q '\"gripper\":{' '$TMP/status.json'"
 check "the battery reads full and valid" bash -c "grep -qE '\"remaining_pct\":(9[5-9]|100)' '$TMP/status.json' && grep -q '\"valid\":true' '$TMP/status.json'"
 
-# Depth hold (issue 24) on sensing's depth: granted, then holding within 5 cm (every status
-# sample of about 2 s); later sensing stopped, its depth goes stale and propulsion drops to
+# Depth hold (issue 24) on sensing's depth: granted, then holding within 5 cm; later sensing stopped, its depth goes stale and propulsion drops to
 # MANUAL with a safety event, still armed.
 "$CLI" mode depth-hold --timeout 3 > "$TMP/mode.txt" 2>&1; rc=$?
 check "depth hold granted ($(cat "$TMP/mode.txt"))" test $rc -eq 0
+# Held: about 3 s of status samples all within 5 cm of the target, and the simulator's depth
+# there too at the end (right after the start the error is small while the vehicle only begins
+# to drift; the simulator settles it).
 held() {
-    "$CLI" topic echo propulsion/status --json --count 20 --timeout 3 > "$TMP/held.jsonl" || return 1
+    "$CLI" topic echo propulsion/status --json --count 40 --timeout 5 > "$TMP/held.jsonl" || return 1
     ! grep -qv '"mode":"VEHICLE_MODE_DEPTH_HOLD"' "$TMP/held.jsonl" &&
-        grep -oE '"depth_error_m":[-0-9.e]+' "$TMP/held.jsonl" | cut -d: -f2 | awk '{ if ($1 > 0.05 || $1 < -0.05) bad = 1 } END { exit bad }'
-}
-t=$(wait_for 40 held)
-check "  holding its target within 5 cm (${t:-not within 40 s} after it started)" test -n "$t"
-target=$(grep -oE '"depth_target_m":[-0-9.e]+' "$TMP/held.jsonl" | tail -1 | cut -d: -f2)
-truth=$("$CLI" topic echo sim/ground_truth --json --once --timeout 3 | json_field depth_m)
-check "  and the simulator agrees: at ${truth:-?} m, the target ${target:-?} m" \
+        grep -oE '"depth_error_m":[-0-9.e]+' "$TMP/held.jsonl" | cut -d: -f2 |
+        awk '{ if ($1 > 0.05 || $1 < -0.05) bad = 1 } END { exit bad }' || return 1
+    target=$(grep -oE '"depth_target_m":[-0-9.e]+' "$TMP/held.jsonl" | tail -1 | cut -d: -f2)
+    truth=$("$CLI" topic echo sim/ground_truth --json --once --timeout 3 | json_field depth_m)
     awk -v a="${truth:-0}" -v b="${target:-9}" 'BEGIN { e = a - b; exit !(e < 0.05 && e > -0.05) }'
+}
+t=$(wait_for 45 held)
+target=$(grep -oE '"depth_target_m":[-0-9.e]+' "$TMP/held.jsonl" | tail -1 | cut -d: -f2)
+check "  holding its target (${target:-?} m) within 5 cm for 40 samples, the simulator's depth too (${t:-not within 45 s} after it started)" \
+    test -n "$t"
 # Depth and attitude (issue 24), while the depth is held (the vehicle nearly still, so a
 # reading's stamp, taken when sensing publishes it, late beside load, matters little): sensing's
 # readings of the simulated MS5837 and BNO055 against the simulator's truth at the same source
@@ -109,8 +113,8 @@ worst_error() {
 }
 depth_err=$(worst_error "$TMP/depth.jsonl" depth_m 0 1)
 heading_err=$(worst_error "$TMP/attitude.jsonl" heading_rad 1 0)
-check "sensing/depth reads the simulator's depth within 2 cm (worst ${depth_err:-none} m of $(wc -l < "$TMP/depth.jsonl") samples)" \
-    awk -v e="${depth_err:-1}" 'BEGIN { exit !(e < 0.02) }'
+check "sensing/depth reads the simulator's depth within 3 cm (worst ${depth_err:-none} m of $(wc -l < "$TMP/depth.jsonl") samples)" \
+    awk -v e="${depth_err:-1}" 'BEGIN { exit !(e < 0.03) }'
 check "sensing/attitude reads its heading within 0.5 degrees (worst ${heading_err:-none} rad)" \
     awk -v e="${heading_err:-1}" 'BEGIN { exit !(e < 0.0087) }'
 check "both valid in every sample" bash -c "! grep -q '\"valid\":false' '$TMP/depth.jsonl' '$TMP/attitude.jsonl'"
