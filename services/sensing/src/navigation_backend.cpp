@@ -80,33 +80,19 @@ Raw<ImuValue> LinuxNavigationBackend::read_imu() {
     return r;
 }
 
-void SimNavigationBackend::feed(const Sample& s) {
-    std::lock_guard lock(mutex_);
-    last_ = s;
-    last_at_ = clock_.now();
-}
-
-std::optional<SimNavigationBackend::Sample> SimNavigationBackend::fresh() const {
-    std::lock_guard lock(mutex_);
-    if (!last_ || clock_.now() - last_at_ > stale_after_) {
-        return std::nullopt;
-    }
-    return last_;
-}
-
 Raw<PressureValue> SimNavigationBackend::read_pressure() {
-    const auto s = fresh();
+    const auto s = latest_.fresh();
     if (!s) {
         return {std::nullopt, fmt::format("no sim/navigation sample within {} s (is tritonz-sim running?)",
-                                          to_seconds(stale_after_))};
+                                          to_seconds(latest_.stale_after()))};
     }
     return {PressureValue{s->pressure_pa, s->water_temperature_c}, {}};
 }
 
 Raw<ImuValue> SimNavigationBackend::read_imu() {
-    const auto s = fresh();
+    const auto s = latest_.fresh();
     if (!s) {
-        return {std::nullopt, fmt::format("no sim/navigation sample within {} s", to_seconds(stale_after_))};
+        return {std::nullopt, fmt::format("no sim/navigation sample within {} s", to_seconds(latest_.stale_after()))};
     }
     ImuValue v;
     v.heading_deg = s->heading_deg;

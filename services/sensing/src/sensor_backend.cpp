@@ -53,22 +53,8 @@ Raw<bool> LinuxSensorBackend::read_leak_probe() {
     }
 }
 
-void SimSensorBackend::feed(const Sample& s) {
-    std::lock_guard lock(mutex_);
-    last_ = s;
-    last_at_ = clock_.now();
-}
-
-std::optional<SimSensorBackend::Sample> SimSensorBackend::fresh() const {
-    std::lock_guard lock(mutex_);
-    if (!last_ || clock_.now() - last_at_ > stale_after_) {
-        return std::nullopt;
-    }
-    return last_;
-}
-
 Raw<EnvironmentValue> SimSensorBackend::read_environment() {
-    const auto s = fresh();
+    const auto s = latest_.fresh();
     if (!s) {
         return {std::nullopt, "no sim/sensors sample within the last second (is tritonz-sim running?)"};
     }
@@ -76,7 +62,7 @@ Raw<EnvironmentValue> SimSensorBackend::read_environment() {
 }
 
 Raw<BatteryValue> SimSensorBackend::read_battery() {
-    const auto s = fresh();
+    const auto s = latest_.fresh();
     if (!s) {
         return {std::nullopt, "no sim/sensors sample within the last second"};
     }
@@ -84,7 +70,7 @@ Raw<BatteryValue> SimSensorBackend::read_battery() {
 }
 
 Raw<bool> SimSensorBackend::read_leak_probe() {
-    const auto s = fresh();
+    const auto s = latest_.fresh();
     if (!s) {
         return {std::nullopt, "no sim/sensors sample within the last second"};
     }

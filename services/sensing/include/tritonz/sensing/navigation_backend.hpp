@@ -7,7 +7,6 @@
 // A missing bus or chip throws hardware::HardwareError at construction, naming it.
 
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
 
@@ -16,6 +15,7 @@
 #include "tritonz/hardware/bno055.hpp"
 #include "tritonz/hardware/i2c_bus.hpp"
 #include "tritonz/hardware/ms5837.hpp"
+#include "tritonz/sensing/fresh_sample.hpp"
 #include "tritonz/sensing/navigation.hpp"
 
 namespace tritonz::sensing {
@@ -65,19 +65,14 @@ public:
     struct Sample {
         double pressure_pa, water_temperature_c, heading_deg, roll_deg, pitch_deg, yaw_rate_dps;
     };
-    SimNavigationBackend(const Clock& clock, Duration stale_after) : clock_(clock), stale_after_(stale_after) {}
-    void feed(const Sample& s);
+    SimNavigationBackend(const Clock& clock, Duration stale_after) : latest_(clock, stale_after) {}
+    void feed(const Sample& s) { latest_.feed(s); }
     Raw<PressureValue> read_pressure() override;
     Raw<ImuValue> read_imu() override;
     std::string name() const override { return "sim"; }
 
 private:
-    std::optional<Sample> fresh() const;
-    const Clock& clock_;
-    Duration stale_after_;
-    mutable std::mutex mutex_;
-    std::optional<Sample> last_;
-    TimePoint last_at_{0};
+    FreshSample<Sample> latest_;
 };
 
 // Empty for backend none.

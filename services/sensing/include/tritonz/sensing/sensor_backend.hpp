@@ -21,6 +21,7 @@
 #include "tritonz/hardware/framed_port.hpp"
 #include "tritonz/hardware/gpio.hpp"
 #include "tritonz/hardware/i2c_bus.hpp"
+#include "tritonz/sensing/fresh_sample.hpp"
 #include "tritonz/sensing/monitors.hpp"
 
 namespace tritonz::sensing {
@@ -78,20 +79,15 @@ public:
     };
     // `clock`: the node's, which stamps each sample as it arrives and judges its age.
     explicit SimSensorBackend(const Clock& clock, Duration stale_after = std::chrono::seconds(1))
-        : clock_(clock), stale_after_(stale_after) {}
-    void feed(const Sample& s);
+        : latest_(clock, stale_after) {}
+    void feed(const Sample& s) { latest_.feed(s); }
     Raw<EnvironmentValue> read_environment() override;
     Raw<BatteryValue> read_battery() override;
     Raw<bool> read_leak_probe() override;
     std::string name() const override { return "sim"; }
 
 private:
-    std::optional<Sample> fresh() const;
-    const Clock& clock_;
-    Duration stale_after_;
-    mutable std::mutex mutex_;
-    std::optional<Sample> last_;
-    TimePoint last_at_{0};
+    FreshSample<Sample> latest_;
 };
 
 struct McuSensorConfig {
