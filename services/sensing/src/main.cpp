@@ -18,18 +18,16 @@ public:
     }
 
     SensingService(ServiceEnv& env, const Options& o)
-        : monitors_{EnvironmentMonitor(load_environment_params(env.config().section("environment"))),
+        : backend_config_(backend_config(env.config(), o)),
+          navigation_config_(load_navigation_config(env.config(), backend_config_.backend)),
+          monitors_{EnvironmentMonitor(load_environment_params(env.config().section("environment"))),
                     BatteryMonitor(load_battery_params(env.config().section("battery"))),
                     LeakMonitor(load_leak_params(env.config().section("leak"))),
                     env.config().section("leak").text("location", "hull"),
-                    DepthEstimate(depth_params(env.config(), o)),
+                    DepthEstimate(depth_params(env.config())),
                     AttitudeEstimate(load_attitude_params(env.config().section("attitude")))} {
-        auto c = load_backend_config(env.config());
-        if (!o.backend.empty()) {
-            c.backend = o.backend;
-        }
-        backend_ = make_backend(c, env.clock());
-        navigation_ = make_navigation_backend(navigation_config(env.config(), o), env.clock());
+        backend_ = make_backend(backend_config_, env.clock());
+        navigation_ = make_navigation_backend(navigation_config_, env.clock());
         node_.emplace(env.participant(), monitors_, *backend_, dynamic_cast<SimSensorBackend*>(backend_.get()),
                       navigation_.get(), env.clock());
         spdlog::info("backend {}, navigation {}", backend_->name(), navigation_ ? navigation_->name() : "none");
@@ -38,20 +36,25 @@ public:
     void run(const ShutdownSignal& shutdown, Heartbeat& heartbeat) { node_->run(shutdown, heartbeat); }
 
 private:
-    static NavigationConfig navigation_config(const ConfigSection& root, const Options& o) {
-        const auto sensing = o.backend.empty() ? load_backend_config(root).backend : o.backend;
-        return load_navigation_config(root, sensing);
+    static BackendConfig backend_config(const ConfigSection& root, const Options& o) {
+        auto c = load_backend_config(root);
+        if (!o.backend.empty()) {
+            c.backend = o.backend;
+        }
+        return c;
     }
     // The simulated vehicle starts underwater: its surface is the simulator's air pressure, the
     // standard atmosphere, unless the config fixes another.
-    static DepthParams depth_params(const ConfigSection& root, const Options& o) {
+    DepthParams depth_params(const ConfigSection& root) const {
         auto p = load_depth_params(root.section("depth"));
-        if (!p.surface_pressure_pa && navigation_config(root, o).backend == "sim") {
+        if (!p.surface_pressure_pa && navigation_config_.backend == "sim") {
             p.surface_pressure_pa = DepthEstimate::kStandardAtmospherePa;
         }
         return p;
     }
 
+    BackendConfig backend_config_;          // before monitors_: depth_params reads navigation_config_
+    NavigationConfig navigation_config_;
     SensingMonitors monitors_;
     std::unique_ptr<SensorBackend> backend_;
     std::unique_ptr<NavigationBackend> navigation_;
