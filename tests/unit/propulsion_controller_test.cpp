@@ -1,5 +1,6 @@
 // Arming and failsafe against a fake clock (ArduSub/PX4 behaviour, DESIGN.md section 4).
 #include <gmock/gmock.h>
+#include <cmath>
 #include <gtest/gtest.h>
 
 #include "tritonz/propulsion/propulsion_controller.hpp"
@@ -230,6 +231,56 @@ TEST_F(ControllerTest, InDepthHoldTheThrustIsTheHoldsOutputWhateverTheStick) {
     }
     EXPECT_DOUBLE_EQ(vertical(o), 0.0);                    // full stick down, no thrust ...
     EXPECT_NEAR(*c.status().depth_target_m, 1.25, 1e-9);  // ... the target moved instead
+}
+
+TEST_F(ControllerTest, AModeRequestsTargetsStepTheHoldsAndStayAfterTheNextSteps) {
+    auto c = armed_at(TimePoint{0});
+    c.on_depth({1.0, true}, TimePoint{0});
+    c.on_heading({0.5, 0, true}, TimePoint{0});
+    ASSERT_FALSE(c.request_mode(Mode::Stabilize, TimePoint{0}, {}, HoldTargets{1.5, -0.5}).has_value());
+    EXPECT_EQ(c.status().depth_target_m, 1.5);
+    EXPECT_EQ(c.status().depth_error_m, 0.5);
+    EXPECT_EQ(c.status().heading_target_rad, -0.5);
+    EXPECT_EQ(c.status().heading_error_rad, -1.0);
+    TimePoint t{0};
+    Outputs o;
+    for (int i = 0; i < 10; ++i) {  // centred sticks, the vehicle still at 1 m, heading 0.5
+        t += period_;
+        c.on_pilot_input(PilotInput{0, 0, 0, 0, 1.0, Source::Topside, static_cast<std::uint32_t>(i + 2)}, t);
+        c.on_depth({1.0, true}, t);
+        c.on_heading({0.5, 0, true}, t);
+        o = c.update(t);
+    }
+    EXPECT_EQ(c.status().depth_target_m, 1.5);  // not engaged again at the depth of the first step
+    EXPECT_EQ(c.status().heading_target_rad, -0.5);
+    EXPECT_GT(vertical(o), 0.0);  // down toward 1.5 m
+    // A held axis takes a new target without a mode change.
+    ASSERT_FALSE(c.request_mode(Mode::Stabilize, t, {}, HoldTargets{2.0, std::nullopt}).has_value());
+    EXPECT_EQ(c.status().depth_target_m, 2.0);
+    EXPECT_EQ(c.status().heading_target_rad, -0.5);
+}
+
+TEST_F(ControllerTest, AModeRequestsTargetOutsideTheLimitsOrOnAnUnheldAxisOrDisarmedIsRefused) {
+    auto c = armed_at(TimePoint{0});
+    c.on_depth({1.0, true}, TimePoint{0});
+    c.on_heading({0.5, 0, true}, TimePoint{0});
+    EXPECT_EQ(c.request_mode(Mode::DepthHold, TimePoint{0}, {}, HoldTargets{0.05, std::nullopt}).value_or(""),
+              "depth target 0.05 m outside [0.1, 10] m");
+    EXPECT_EQ(c.request_mode(Mode::DepthHold, TimePoint{0}, {}, HoldTargets{11.0, std::nullopt}).value_or(""),
+              "depth target 11 m outside [0.1, 10] m");
+    EXPECT_THAT(c.request_mode(Mode::DepthHold, TimePoint{0}, {}, HoldTargets{std::nan(""), std::nullopt}).value_or(""),
+                ::testing::HasSubstr("outside"));
+    EXPECT_EQ(c.request_mode(Mode::HeadingHold, TimePoint{0}, {}, HoldTargets{std::nullopt, std::nan("")}).value_or(""),
+              "heading target is not a number");
+    EXPECT_EQ(c.request_mode(Mode::HeadingHold, TimePoint{0}, {}, HoldTargets{1.0, std::nullopt}).value_or(""),
+              "a depth target needs depth-hold or stabilize");
+    EXPECT_EQ(c.request_mode(Mode::DepthHold, TimePoint{0}, {}, HoldTargets{std::nullopt, 1.0}).value_or(""),
+              "a heading target needs heading-hold or stabilize");
+    EXPECT_EQ(c.status().mode, Mode::Manual);  // nothing refused changed the mode
+    c.disarm();
+    EXPECT_EQ(c.request_mode(Mode::DepthHold, TimePoint{0}, {}, HoldTargets{1.5, std::nullopt}).value_or(""),
+              "a hold's target is set while armed (arming holds where the vehicle is)");
+    EXPECT_EQ(c.status().mode, Mode::Manual);
 }
 
 TEST_F(ControllerTest, LosingTheDepthWhileHoldingDropsToManualAtOnceWithASafetyEvent) {

@@ -321,6 +321,10 @@ RequestResult PilotClient::request(PilotRequest request, const RequestWait& wait
     req.source(source_);
     req.requester(requester_);
     req.request_id(id);
+    req.set_depth_target(request.depth_target_m.has_value());
+    req.depth_target_m(request.depth_target_m.value_or(0));
+    req.set_heading_target(request.heading_target_rad.has_value());
+    req.heading_target_rad(request.heading_target_rad.value_or(0));
     // Every matched propulsion gets it (reliable) and must answer: a second one on the vehicle
     // is a fault that no request may paper over.
     const int propulsions = std::max(1, arm_writer_.matched_readers());

@@ -72,6 +72,16 @@ void DepthHold::engage(double depth_m, TimePoint now) {
     last_ = now;
 }
 
+bool DepthHold::set_target(double target_m, double depth_m) {
+    if (!std::isfinite(target_m) || clamp_target(target_m) != target_m) {
+        return false;
+    }
+    target_ = target_m;
+    error_ = target_ - depth_m;
+    stick_was_off_ = false;
+    return true;
+}
+
 double DepthHold::update(double depth_m, TimePoint depth_at, double stick, TimePoint now) {
     const Duration dt = step_since(last_, now);
     last_ = now;
@@ -101,6 +111,16 @@ void HeadingHold::engage(double heading_rad, TimePoint now) {
     pid_.reset();
     stick_was_off_ = false;
     last_ = now;
+}
+
+bool HeadingHold::set_target(double target_rad, double heading_rad) {
+    if (!std::isfinite(target_rad)) {
+        return false;
+    }
+    target_ = wrap_pi(target_rad);
+    error_ = wrap_pi(target_ - heading_rad);
+    stick_was_off_ = false;
+    return true;
 }
 
 double HeadingHold::update(double heading_rad, double yaw_rate_radps, double stick, TimePoint now) {

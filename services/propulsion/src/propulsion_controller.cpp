@@ -254,8 +254,10 @@ void PropulsionController::disarm() {
     efforts_.setZero();
 }
 
-std::optional<std::string> PropulsionController::request_mode(Mode mode, TimePoint now, const Requester& requester) {
+std::optional<std::string> PropulsionController::request_mode(Mode mode, TimePoint now, const Requester& requester,
+                                                              const HoldTargets& targets) {
     std::optional<std::string> refusal;
+    const auto& d = params_.hold.depth;
     if (auto other = not_in_control(requester, now, "change the mode")) {
         refusal = std::move(other);
     } else if (mode != Mode::Manual && mode != Mode::DepthHold && mode != Mode::HeadingHold && mode != Mode::Stabilize) {
@@ -264,6 +266,16 @@ std::optional<std::string> PropulsionController::request_mode(Mode mode, TimePoi
         refusal = "depth hold needs a fresh, valid depth: " + *why;
     } else if (const auto why_not = holds_heading(mode) ? heading_missing(now) : std::nullopt) {
         refusal = "heading hold needs a fresh, valid heading: " + *why_not;
+    } else if ((targets.depth_m || targets.heading_rad) && !status_.armed) {
+        refusal = "a hold's target is set while armed (arming holds where the vehicle is)";
+    } else if (targets.depth_m && !holds_depth(mode)) {
+        refusal = "a depth target needs depth-hold or stabilize";
+    } else if (targets.heading_rad && !holds_heading(mode)) {
+        refusal = "a heading target needs heading-hold or stabilize";
+    } else if (targets.depth_m && !(*targets.depth_m >= d.surface_margin_m && *targets.depth_m <= d.max_depth_m)) {
+        refusal = fmt::format("depth target {} m outside [{}, {}] m", *targets.depth_m, d.surface_margin_m, d.max_depth_m);
+    } else if (targets.heading_rad && !std::isfinite(*targets.heading_rad)) {
+        refusal = "heading target is not a number";
     }
     if (refusal) {
         status_.last_refusal = *refusal;
@@ -273,6 +285,15 @@ std::optional<std::string> PropulsionController::request_mode(Mode mode, TimePoi
     status_.mode = mode;
     status_.last_refusal.clear();
     engage_holds(now, was);  // newly held axes at the depth and heading of this moment
+    if (targets.depth_m) {
+        depth_hold_.set_target(*targets.depth_m, depth_->first.depth_m);
+    }
+    if (targets.heading_rad) {
+        heading_hold_.set_target(*targets.heading_rad, heading_->first.heading_rad);
+    }
+    if (status_.armed && (targets.depth_m || targets.heading_rad)) {
+        holds_ran_ = true;  // engaged now: the next step must not engage again and drop the target
+    }
     note_holds();
     return std::nullopt;
 }

@@ -192,13 +192,23 @@ void PropulsionNode::on_arm(const msg::ArmRequest& req, const SampleMeta& meta) 
             status_msg_.armed_state_by(by);
             arm_request_applied_ = true;
             break;
-        case msg::ARM_ACTION_SET_MODE:
-            if ((refusal = controller_.request_mode(mirror<Mode>(req.mode()), now, requester))) {
+        case msg::ARM_ACTION_SET_MODE: {
+            HoldTargets targets;
+            if (req.set_depth_target()) {
+                targets.depth_m = req.depth_target_m();
+            }
+            if (req.set_heading_target()) {
+                targets.heading_rad = req.heading_target_rad();
+            }
+            if ((refusal = controller_.request_mode(mirror<Mode>(req.mode()), now, requester, targets))) {
                 spdlog::warn("mode request from '{}' refused: {}", who, *refusal);
             } else {
-                spdlog::info("mode {} by '{}'", msg::enum_short_name(req.mode()), who);
+                spdlog::info("mode {} by '{}'{}{}", msg::enum_short_name(req.mode()), who,
+                             targets.depth_m ? fmt::format(", depth target {:.2f} m", *targets.depth_m) : "",
+                             targets.heading_rad ? fmt::format(", heading target {:.1f} deg", *targets.heading_rad * 180 / std::numbers::pi) : "");
             }
             break;
+        }
     }
     msg::RequestAnswer answer;
     answer.request_id(req.request_id());

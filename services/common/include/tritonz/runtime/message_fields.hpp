@@ -110,6 +110,10 @@ template <class V> void visit_fields(V& v, ArmRequest& m) {
     v("source", m.source());
     v("requester", m.requester());
     v("request_id", m.request_id());
+    v("set_depth_target", m.set_depth_target());
+    v("depth_target_m", m.depth_target_m(), Range{0, 300});
+    v("set_heading_target", m.set_heading_target());
+    v("heading_target_rad", m.heading_target_rad(), Range{0, 6.29});
 }
 
 template <class V> void visit_fields(V& v, ThrusterOutput& m) {

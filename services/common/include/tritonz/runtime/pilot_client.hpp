@@ -72,6 +72,9 @@ struct PilotRequest {
     msg::ArmAction action = msg::ARM_ACTION_ARM;
     msg::VehicleMode mode = msg::VEHICLE_MODE_MANUAL;
     std::uint32_t id = 0;  // 0: a new id is drawn
+    // With SET_MODE: the holds' targets, instead of the depth and heading of the moment.
+    std::optional<double> depth_target_m = std::nullopt;
+    std::optional<double> heading_target_rad = std::nullopt;
 };
 std::uint32_t new_request_id();  // random, never 0 (the "no request yet" value)
 

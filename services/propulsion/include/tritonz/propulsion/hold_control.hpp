@@ -75,6 +75,9 @@ public:
     // rate comes from the readings' own times, so a reading held over several steps gives no
     // spike), and the pilot's heave stick [-1, 1].
     double update(double depth_m, TimePoint depth_at, double stick, TimePoint now);
+    // Moves the target (a step: the derivative acts on the measurement, so no kick). False, and
+    // unchanged, when `target_m` is not finite or outside [surface margin, max depth].
+    bool set_target(double target_m, double depth_m);
     double target_m() const { return target_; }
     double error_m() const { return error_; }
     double feed_forward() const { return feed_forward_; }
@@ -103,6 +106,8 @@ public:
     void engage(double heading_rad, TimePoint now);
     // The yaw effort: heading in radians (clockwise), its rate from the gyro, the pilot's yaw stick.
     double update(double heading_rad, double yaw_rate_radps, double stick, TimePoint now);
+    // False, and unchanged, when `target_rad` is not finite.
+    bool set_target(double target_rad, double heading_rad);
     double target_rad() const { return target_; }
     double error_rad() const { return error_; }
 

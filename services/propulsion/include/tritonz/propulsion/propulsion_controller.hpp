@@ -116,6 +116,12 @@ struct Requester {
     std::string in_control_is;  // who drives, for the refusal: "TOPSIDE 'tritonz-teleop' (strength 40)"
 };
 
+// A mode request's targets for its holds; unset: the depth (heading) of the moment.
+struct HoldTargets {
+    std::optional<double> depth_m;
+    std::optional<double> heading_rad;
+};
+
 class PropulsionController {
 public:
     PropulsionController(const Frame& frame, ControllerParams params);
@@ -126,7 +132,10 @@ public:
     std::optional<std::string> arm(TimePoint now, const Requester& requester = {});
     void disarm();
     // Empty when the mode is now `mode`; otherwise why not (kept in status().last_refusal).
-    std::optional<std::string> request_mode(Mode mode, TimePoint now, const Requester& requester = {});
+    // Targets are taken while armed only (arming holds where the vehicle is), for held axes,
+    // within the depth limits.
+    std::optional<std::string> request_mode(Mode mode, TimePoint now, const Requester& requester = {},
+                                            const HoldTargets& targets = {});
     // The latest depth and heading readings (any rate); a hold mode needs one fresher than
     // params().hold.sensor_timeout and valid, and drops to MANUAL the moment it has none.
     void on_depth(const DepthSample& s, TimePoint now);
