@@ -97,6 +97,24 @@ TEST(VehicleModel, TurningAtSpeedKeepsEnergyBounded) {
     }
 }
 
+TEST(Disturbances, WavesPushVerticallyAQuarterPeriodApartAndTurnTheFrame) {
+    DisturbanceParams p;
+    p.waves = true;
+    p.wave_amplitude_n = 0.35;
+    p.wave_heave_amplitude_n = 0.35;
+    p.wave_yaw_amplitude_nm = 0.035;
+    p.wave_period_s = 2.5;
+    const auto start = environment_at(p, 0.0);  // the horizontal swing at 0, the vertical at its top
+    EXPECT_NEAR(start.force_ned_n.norm(), 0.0, 1e-12);
+    EXPECT_NEAR(start.heave_force_surface_n, -0.35, 1e-12);
+    EXPECT_NEAR(start.yaw_moment_nm, 0.0, 1e-12);
+    const auto quarter = environment_at(p, 2.5 / 4);
+    EXPECT_NEAR(quarter.force_ned_n.norm(), 0.35, 1e-12);
+    EXPECT_NEAR(quarter.heave_force_surface_n, 0.0, 1e-12);
+    EXPECT_NEAR(quarter.yaw_moment_nm, 0.035, 1e-12);
+    EXPECT_NEAR(quarter.wave_number_per_m, 0.644, 1e-3);  // a 9.8 m deep-water wave
+}
+
 TEST(Disturbances, WavesStartAtOnset) {
     DisturbanceParams p;
     p.waves = true;

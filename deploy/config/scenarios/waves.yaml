@@ -7,3 +7,5 @@ waves:
   mean_force_n: 0.28     # drift force of the wave train
   amplitude_n: 0.35
   period_s: 2.5
+  heave_amplitude_n: 0.35  # the orbit's vertical push at the surface (deep water: as the horizontal)
+  yaw_amplitude_nm: 0.035  # the horizontal swing 10 cm off the centre of the frame

@@ -75,12 +75,13 @@ VehicleModel::Vec8 VehicleModel::derivative(const Vec8& x, const BodyWrench& thr
 
     const Eigen::Vector2d ext_body(c * env.force_ned_n.x() + s * env.force_ned_n.y(),
                                    -s * env.force_ned_n.x() + c * env.force_ned_n.y());
-    const Eigen::Vector3d tau(thrust.surge_n + ext_body.x(), thrust.sway_n + ext_body.y(), thrust.yaw_nm);
+    const Eigen::Vector3d tau(thrust.surge_n + ext_body.x(), thrust.sway_n + ext_body.y(), thrust.yaw_nm + env.yaw_moment_nm);
     const Eigen::Vector3d nu_dot = mass_inverse_ * (tau - C * nr - D * nr - bias);
 
     // Heave: weight pulls down (+z), buoyancy up.
     const double w = x(7);
-    double w_dot = (thrust.heave_n + params_.weight_n - params_.buoyancy_n -
+    const double wave_heave_n = env.heave_force_surface_n * std::exp(-env.wave_number_per_m * std::max(0.0, x(6)));
+    double w_dot = (thrust.heave_n + wave_heave_n + params_.weight_n - params_.buoyancy_n -
                     params_.heave_drag_quadratic * std::abs(w) * w - params_.heave_drag_linear * w) /
                    params_.heave_mass_kg;
 

@@ -40,6 +40,9 @@ struct BodyWrench {
 struct Environment {
     Eigen::Vector2d current_ned_mps = Eigen::Vector2d::Zero();  // water velocity, world frame
     Eigen::Vector2d force_ned_n = Eigen::Vector2d::Zero();      // external force (waves), world frame
+    double heave_force_surface_n = 0;  // + down, at the surface; exp(-k depth) below it
+    double wave_number_per_m = 0;      // k
+    double yaw_moment_nm = 0;          // + clockwise
 };
 
 class VehicleModel {
