@@ -28,6 +28,10 @@ tritonz_test(unit_propulsion 13 LABELS unit
     unit/safety_actions_test.cpp unit/propulsion_run_record_test.cpp
     unit/hold_control_test.cpp
   LIBS tritonz_propulsion)
+# The trials' analysis, and the hold gains closing the loop on the simulator's physics.
+tritonz_test(unit_hold_trial 23 LABELS unit
+  SOURCES unit/hold_trial_test.cpp
+  LIBS tritonz_cli_logic tritonz_propulsion tritonz_sim_model)
 tritonz_test(unit_manipulation 16 LABELS unit
   SOURCES unit/gripper_controller_test.cpp
   LIBS tritonz_manipulation)

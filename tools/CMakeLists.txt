@@ -1,7 +1,7 @@
 add_subdirectory(browser)
 
 # Teleop key handling: plain logic, unit-tested without a terminal.
-add_library(tritonz_cli_logic STATIC tritonz/teleop_keys.cpp tritonz/teleop_screen.cpp tritonz/handheld_script.cpp tritonz/mcu_board.cpp tritonz/keys_maker.cpp)
+add_library(tritonz_cli_logic STATIC tritonz/hold_trial.cpp tritonz/teleop_keys.cpp tritonz/teleop_screen.cpp tritonz/handheld_script.cpp tritonz/mcu_board.cpp tritonz/keys_maker.cpp)
 target_include_directories(tritonz_cli_logic PUBLIC tritonz)
 find_package(OpenSSL REQUIRED)
 target_link_libraries(tritonz_cli_logic PUBLIC tritonz_common tritonz_gateway PRIVATE tritonz_runtime OpenSSL::Crypto tritonz_warnings)
@@ -31,8 +31,8 @@ add_executable(tritonz
   tritonz/handheld.cpp tritonz/mcu_emulator.cpp tritonz/web.cpp tritonz/keys.cpp ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp)
 target_link_libraries(tritonz PRIVATE tritonz_cli_shell tritonz_cli_logic tritonz_hardware ${CPP_HTTPLIB_LIBRARY} tritonz_warnings)
 
-add_executable(tritonz-imaging tritonz/imaging_main.cpp tritonz/trial_surge.cpp tritonz/trial_plot.cpp tritonz/video_save.cpp tritonz/video_view.cpp)
-target_link_libraries(tritonz-imaging PRIVATE tritonz_cli_shell tritonz::opencv_videoio tritonz::opencv_highgui
+add_executable(tritonz-imaging tritonz/imaging_main.cpp tritonz/trial_surge.cpp tritonz/trial_hold.cpp tritonz/trial_plot.cpp tritonz/video_save.cpp tritonz/video_view.cpp)
+target_link_libraries(tritonz-imaging PRIVATE tritonz_cli_shell tritonz_cli_logic tritonz::opencv_videoio tritonz::opencv_highgui
   tritonz::opencv_imgcodecs tritonz::opencv_imgproc tritonz::opencv_core tritonz_warnings)
 # `tritonz trial` and `tritonz video` run it: building the CLI builds both.
 add_dependencies(tritonz tritonz-imaging)

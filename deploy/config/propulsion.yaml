@@ -13,19 +13,22 @@ control:
 hold:                    # depth and heading hold (tritonz mode depth-hold | heading-hold | stabilize)
   sensor_timeout_s: 0.5  # a sensing/depth or sensing/attitude older than this is lost: MANUAL at once
   hold_depth_on_pilot_loss: false  # true: with the pilot's input lost, hold depth until the disarm
+  # Gains tuned on the simulator (tests/unit/hold_trial_test.cpp, `tritonz trial depth|heading`):
+  # its thrusters saturate on any step, so high gains cost little overshoot and the settling time
+  # is what the vehicle's fastest descent and turn allow.
   depth:                 # PID on depth (m) to heave effort; the stick moves the target
-    kp: 2.0
-    ki: 0.4
-    kd: 1.5              # on the measured rate, so a target step gives no kick
+    kp: 14.0
+    ki: 0.7
+    kd: 12.0             # on the measured rate, so a target step gives no kick
     integral_limit: 0.5
     stick_rate_mps: 0.5  # the target's speed at full heave stick
     surface_margin_m: 0.1  # the target never shallower ...
     max_depth_m: 10.0      # ... nor deeper
     feed_forward_learning_s: 20  # the integral drains into a learnt buoyancy effort this fast
   heading:               # PID on heading (rad) to yaw effort, the error the short way round
-    kp: 1.2
-    ki: 0.1
-    kd: 0.35             # on the gyro's yaw rate
+    kp: 14.0
+    ki: 0.3
+    kd: 12.0             # on the gyro's yaw rate
     integral_limit: 0.3
     stick_rate_dps: 57   # the target's turn rate at full yaw stick
 

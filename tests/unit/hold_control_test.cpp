@@ -89,7 +89,9 @@ struct HeavePlant {
 };
 
 TEST(HoldControl, DepthHoldLearnsTheBuoyancyAndHoldsTheDepth) {
-    DepthHold hold({});
+    DepthHoldParams soft;  // gains soft enough for the drift before the learning to show
+    soft.pid = {2.0, 0.4, 1.5, 1.0, 0.5};
+    DepthHold hold(soft);
     HeavePlant rov;
     TimePoint t{0};
     hold.engage(rov.depth, t);

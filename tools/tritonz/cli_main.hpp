@@ -11,7 +11,7 @@
 namespace tritonz::cli {
 
 // The nouns tritonz-imaging holds, described once for both executables' help.
-inline constexpr const char* kTrialDescription = "the paper's pool trials";
+inline constexpr const char* kTrialDescription = "pool trials: the paper's surge, depth and heading hold";
 inline constexpr const char* kVideoDescription = "the camera's frames: save them, or view them in a window";
 
 // Parses argv with the global options and the verbs `add_verbs` registers, runs the verb and

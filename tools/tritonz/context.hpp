@@ -54,6 +54,7 @@ void add_mode(CLI::App& app, Context& ctx);
 void add_status(CLI::App& app, Context& ctx);
 void add_teleop(CLI::App& app, Context& ctx);
 void add_trial(CLI::App& app, Context& ctx);
+void add_trial_holds(CLI::App& trial, Context& ctx);
 void add_handheld(CLI::App& app, Context& ctx);
 void add_mcu_emulator(CLI::App& app, Context& ctx);
 void add_web(CLI::App& app, Context& ctx);

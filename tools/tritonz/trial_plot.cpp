@@ -27,8 +27,14 @@ double nice_step(double range) {
     return 10 * mag;
 }
 
-void panel(cv::Mat& img, cv::Rect area, const std::vector<cv::Point2d>& pts, const std::string& ylabel,
-           const cv::Scalar& colour, double tmax, double ymin, double ymax, double marker_t) {
+struct Series {
+    const std::vector<cv::Point2d>& points;
+    cv::Scalar colour;
+    int thickness = 2;
+};
+
+void panel(cv::Mat& img, cv::Rect area, const std::vector<Series>& series, const std::string& ylabel, double tmax,
+           double ymin, double ymax, double marker_t) {
     const auto font = cv::FONT_HERSHEY_SIMPLEX;
     const int left = area.x + 70;
     const int right = area.x + area.width - 20;
@@ -53,12 +59,14 @@ void panel(cv::Mat& img, cv::Rect area, const std::vector<cv::Point2d>& pts, con
     if (marker_t > 0) {
         cv::line(img, map(marker_t, ymin), map(marker_t, ymax), cv::Scalar(160, 160, 160), 1, cv::LINE_AA);
     }
-    std::vector<cv::Point> poly;
-    for (const auto& p : pts) {
-        poly.push_back(map(p.x, std::clamp(p.y, ymin, ymax)));
-    }
-    if (poly.size() > 1) {
-        cv::polylines(img, poly, false, colour, 2, cv::LINE_AA);
+    for (const auto& line : series) {
+        std::vector<cv::Point> poly;
+        for (const auto& p : line.points) {
+            poly.push_back(map(p.x, std::clamp(p.y, ymin, ymax)));
+        }
+        if (poly.size() > 1) {
+            cv::polylines(img, poly, false, line.colour, line.thickness, cv::LINE_AA);
+        }
     }
     cv::putText(img, ylabel, cv::Point(area.x + 8, top - 5), font, 0.5, kInk, 1, cv::LINE_AA);
     cv::putText(img, "time (s)", cv::Point((left + right) / 2 - 30, bottom + 38), font, 0.5, kInk, 1, cv::LINE_AA);
@@ -94,10 +102,52 @@ void write_trial_png(const std::string& path, const std::vector<TrialSample>& sa
     for (const auto& d : distance) {
         dmin = std::min(dmin, d.y);
     }
-    panel(img, cv::Rect(0, 70, 900, 340), distance, "displacement (cm)", cv::Scalar(180, 90, 20), tmax, dmin, dmax * 1.1,
-          result.completed ? result.time_s : 0);
-    panel(img, cv::Rect(0, 410, 900, 340), speed, "velocity (cm/s)", cv::Scalar(30, 30, 200), tmax, vmin, vmax * 1.2,
+    panel(img, cv::Rect(0, 70, 900, 340), {{distance, cv::Scalar(180, 90, 20)}}, "displacement (cm)", tmax, dmin,
+          dmax * 1.1, result.completed ? result.time_s : 0);
+    panel(img, cv::Rect(0, 410, 900, 340), {{speed, cv::Scalar(30, 30, 200)}}, "velocity (cm/s)", tmax, vmin, vmax * 1.2,
           result.time_to_top_speed_s);
+    if (!cv::imwrite(path, img)) {
+        throw std::runtime_error("cannot write plot " + path);
+    }
+}
+
+void write_hold_trial_png(const std::string& path, const std::vector<HoldTrialSample>& samples, const std::string& title,
+                          const std::string& summary, const std::string& unit, bool angular) {
+    cv::Mat img(760, 900, CV_8UC3, cv::Scalar(255, 255, 255));
+    std::vector<cv::Point2d> target;
+    std::vector<cv::Point2d> measured;
+    std::vector<cv::Point2d> error;
+    const double t0 = samples.empty() ? 0.0 : samples.front().time_s;
+    double lo = 1e300;
+    double hi = -1e300;
+    double emax = 0.01;
+    for (const auto& s : samples) {
+        const double t = s.time_s - t0;
+        double e = s.measured - s.target;
+        double m = s.measured;
+        if (angular) {
+            e = std::remainder(e, 360.0);
+            m = s.target + e;  // drawn beside its target, not 360 degrees away across north
+        }
+        target.emplace_back(t, s.target);
+        measured.emplace_back(t, m);
+        error.emplace_back(t, e);
+        lo = std::min({lo, s.target, m});
+        hi = std::max({hi, s.target, m});
+        emax = std::max(emax, std::abs(e));
+    }
+    if (samples.empty()) {
+        lo = 0;
+        hi = 1;
+    }
+    const double margin = std::max(0.05 * (hi - lo), 1e-3);
+    const double tmax = std::max(1.0, samples.empty() ? 1.0 : samples.back().time_s - t0);
+    cv::putText(img, title, cv::Point(20, 30), cv::FONT_HERSHEY_SIMPLEX, 0.65, kInk, 2, cv::LINE_AA);
+    cv::putText(img, summary, cv::Point(20, 58), cv::FONT_HERSHEY_SIMPLEX, 0.5, kInk, 1, cv::LINE_AA);
+    panel(img, cv::Rect(0, 70, 900, 340), {{target, cv::Scalar(150, 150, 150), 1}, {measured, cv::Scalar(180, 90, 20)}},
+          "target (grey) and measured (" + unit + ")", tmax, lo - margin, hi + margin, 0);
+    panel(img, cv::Rect(0, 410, 900, 340), {{error, cv::Scalar(30, 30, 200)}}, "measured - target (" + unit + ")", tmax,
+          -emax * 1.1, emax * 1.1, 0);
     if (!cv::imwrite(path, img)) {
         throw std::runtime_error("cannot write plot " + path);
     }

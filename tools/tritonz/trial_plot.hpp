@@ -2,6 +2,7 @@
 #include <string>
 #include <vector>
 
+#include "hold_trial.hpp"
 #include "tritonz/common/surge_trial.hpp"
 
 namespace tritonz::cli {
@@ -10,6 +11,9 @@ namespace tritonz::cli {
 // Throws std::runtime_error when the file cannot be written.
 void write_trial_png(const std::string& path, const std::vector<TrialSample>& samples, const std::string& title,
                      const TrialResult& result);
+// Target and measured value over time, and the error below.
+void write_hold_trial_png(const std::string& path, const std::vector<HoldTrialSample>& samples, const std::string& title,
+                          const std::string& summary, const std::string& unit, bool angular);
 void write_trial_csv(const std::string& path, const std::vector<TrialSample>& samples);
 
 }  // namespace tritonz::cli

@@ -209,6 +209,7 @@ void add_trial(CLI::App& app, Context& ctx) {
     surge->add_option("--number", o->number, "trial number, for the table and file names (default: 1, or 4 with --waves, as in the paper)")
         ->check(checks::in_range(1, 999));
     surge->callback([&ctx, o] { ctx.exit_code = run_trial(ctx, *o); });
+    add_trial_holds(*trial, ctx);
 }
 
 }  // namespace tritonz::cli

@@ -55,7 +55,7 @@ private:
 };
 
 struct DepthHoldParams {
-    PidGains pid{2.0, 0.4, 1.5, 1.0, 0.5};
+    PidGains pid{14.0, 0.7, 12.0, 1.0, 0.5};  // as deploy/config/propulsion.yaml
     double stick_rate_mps = 0.5;      // the target's speed at full heave stick
     double stick_deadband = 0.05;     // |stick| below this is centred
     double surface_margin_m = 0.1;    // the target never above this depth
@@ -95,7 +95,7 @@ private:
 };
 
 struct HeadingHoldParams {
-    PidGains pid{1.2, 0.1, 0.35, 1.0, 0.3};
+    PidGains pid{14.0, 0.3, 12.0, 1.0, 0.3};
     double stick_rate_radps = 1.0;  // the target's turn rate at full yaw stick
     double stick_deadband = 0.05;
 };
