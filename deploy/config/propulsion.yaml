@@ -17,9 +17,9 @@ hold:                    # depth and heading hold (tritonz mode depth-hold | hea
   # its thrusters saturate on any step, so high gains cost little overshoot and the settling time
   # is what the vehicle's fastest descent and turn allow.
   depth:                 # PID on depth (m) to heave effort; the stick moves the target
-    kp: 14.0
-    ki: 0.7
-    kd: 12.0             # on the measured rate, so a target step gives no kick
+    kp: 20.0
+    ki: 3.0              # the 0.6 effort of net buoyancy within a few seconds of a hold
+    kd: 16.0             # on the measured rate, so a target step gives no kick
     integral_limit: 0.5
     stick_rate_mps: 0.5  # the target's speed at full heave stick
     surface_margin_m: 0.1  # the target never shallower ...

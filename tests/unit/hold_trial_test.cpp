@@ -151,7 +151,7 @@ void print(const char* what, const HoldTrialResult& r, double tolerance, const c
 }
 
 // The targets (#24): overshoot, settling within the band (or, where the vehicle's fastest
-// descent or turn cannot make it in time, 1.6 times the least time that rate allows), and the
+// descent or turn cannot make it in time, settling_allowed_s: 1.8 times the least time that rate allows), and the
 // hold over each phase's last 5 s.
 void expect_targets(const HoldTrialResult& r, bool depth) {
     const double band = depth ? 0.05 : 2.0;

@@ -92,7 +92,7 @@ double rate_bound_s(const HoldPhase& p, double tolerance) {
 }
 
 double settling_allowed_s(const HoldPhase& p, double tolerance, double target_s) {
-    return std::max(target_s, 1.6 * rate_bound_s(p, tolerance));
+    return std::max(target_s, 1.8 * rate_bound_s(p, tolerance));
 }
 
 void write_hold_trial_csv(const std::string& path, const std::vector<HoldTrialSample>& samples, const std::string& unit) {

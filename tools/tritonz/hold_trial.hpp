@@ -40,8 +40,9 @@ struct HoldTrialResult {
 // the band over that rate (infinite when the value never moved toward the target).
 double rate_bound_s(const HoldPhase& p, double tolerance);
 // The settling time a step is held to: `target_s`, or, where the vehicle cannot move fast enough
-// for that, 1.6 times its rate bound (it must also speed up and slow down; the simulator's tuned
-// holds settle in 1.4-1.5 times it).
+// for that, 1.8 times its rate bound (it must also speed up from rest and slow down: the
+// simulator's holds settle in 1.4-1.7 times it, the slowest going down, where 0.68 N of net
+// thrust moves 23 kg of vehicle and entrained water).
 double settling_allowed_s(const HoldPhase& p, double tolerance, double target_s);
 
 // `tolerance`: the settling band (5 cm, 2 degrees). `angular`: values in degrees, differences

@@ -52,6 +52,9 @@ void panel(cv::Mat& img, cv::Rect area, const std::vector<Series>& series, const
     const double ystep = nice_step(ymax - ymin);
     ymin = std::floor(ymin / ystep) * ystep;
     for (double y = ymin; y <= ymax + 1e-9; y += ystep) {
+        if (std::abs(y) < ystep * 1e-6) {
+            y = 0;  // not -5.55e-17 from the sum of steps
+        }
         cv::line(img, map(0, y), map(tmax, y), std::abs(y) < 1e-9 ? cv::Scalar(170, 170, 170) : kGrid, 1);
         cv::putText(img, fmt::format("{:g}", y), map(0, y) + cv::Point(-45, 5), font, 0.45, kInk, 1, cv::LINE_AA);
     }

@@ -55,7 +55,7 @@ private:
 };
 
 struct DepthHoldParams {
-    PidGains pid{14.0, 0.7, 12.0, 1.0, 0.5};  // as deploy/config/propulsion.yaml
+    PidGains pid{20.0, 3.0, 16.0, 1.0, 0.5};  // as deploy/config/propulsion.yaml
     double stick_rate_mps = 0.5;      // the target's speed at full heave stick
     double stick_deadband = 0.05;     // |stick| below this is centred
     double surface_margin_m = 0.1;    // the target never above this depth
