@@ -82,6 +82,9 @@ add_test(NAME system_safety_actions COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sys
   ${CMAKE_BINARY_DIR} ${TRITONZ_DEPLOY_DIR})
 set_tests_properties(system_safety_actions PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=37" TIMEOUT 180)
 
+add_test(NAME system_hold_trial COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/hold_trial_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(system_hold_trial PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=44" TIMEOUT 300)
+
 add_test(NAME system_gateway COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/gateway_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(system_gateway PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=38" TIMEOUT 180)
 
@@ -192,7 +195,7 @@ set_tests_properties(unit_idl_strict PROPERTIES LABELS unit)
 
 # A clean clone has no ctest timing history: the longest tests (seconds measured on a 2-core
 # machine) start first, so -j2 does not end with one long test running alone.
-foreach(_cost IN ITEMS system_package:150 system_tether:85 fuzz_rtps_guard:80 system_video_web:55
+foreach(_cost IN ITEMS system_package:150 system_hold_trial:130 system_tether:85 fuzz_rtps_guard:80 system_video_web:55
     system_gateway:52 system_propulsion_loop:52 system_safety_actions:43
     fuzz_serial_frame:34 system_security:31)
   string(REPLACE ":" ";" _cost "${_cost}")
