@@ -27,3 +27,5 @@ buttons:                   # action: button bit 0-15 in the handheld's frame, -1
   gripper_close: 11
   gain_up: 12
   gain_down: 13
+  depth_hold: 14           # depth hold on / off (with heading hold on: stabilize)
+  heading_hold: 15         # heading hold on / off

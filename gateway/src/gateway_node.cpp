@@ -2,6 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "tritonz/runtime/message_fields.hpp"
 
 namespace tritonz::gateway {
@@ -16,6 +19,7 @@ constexpr auto kNoticeShown = std::chrono::seconds(4);
 // A sample older than a few of its periods is not the present state.
 constexpr auto kSensingStale = std::chrono::seconds(5);
 constexpr auto kPropulsionStale = std::chrono::seconds(1);
+constexpr auto kNavigationStale = std::chrono::seconds(1);  // depth at 25 Hz, attitude at 50 Hz
 
 std::string short_failsafe(msg::FailsafeReason r) {
     switch (r) {
@@ -76,7 +80,9 @@ GatewayNode::GatewayNode(Participant& participant, const GatewayConfig& config, 
       link_writer_(participant.make_writer(topics::gateway_link)),
       environment_(participant, topics::sensing_environment),
       battery_(participant, topics::sensing_battery),
-      leak_(participant, topics::sensing_leak) {
+      leak_(participant, topics::sensing_leak),
+      depth_(participant, topics::sensing_depth),
+      attitude_(participant, topics::sensing_attitude) {
     health_.yield_to_older(participant, "two gateways would read one radio and send its commands twice");
 }
 
@@ -98,22 +104,22 @@ void GatewayNode::on_port_event(hardware::FramedPort::Event event, const std::st
     receiver_.on_reopen();
 }
 
-void GatewayNode::request(bool arm) {
+void GatewayNode::request(PilotRequest request, const std::string& what) {
     if (pending_request_.valid() && pending_request_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) {
-        spdlog::info("handheld {} ignored: the previous request is still waiting for propulsion", arm ? "arm" : "disarm");
+        spdlog::info("handheld {} ignored: the previous request is still waiting for propulsion", what);
         return;
     }
     // Not on the radio loop: an answer takes up to the timeout, and button frames keep coming.
-    pending_request_ = std::async(std::launch::async, [this, arm] {
-        const auto r = arm ? pilot_.arm(kRequestTimeout) : pilot_.disarm(kRequestTimeout);
-        spdlog::info("handheld {}: {}", arm ? "arm" : "disarm", r.message);
+    pending_request_ = std::async(std::launch::async, [this, request, what] {
+        const auto r = pilot_.request(request, kRequestTimeout, [] { return false; });
+        spdlog::info("handheld {}: {}", what, r.message);
         std::string notice;
         using O = RequestResult::Outcome;
         if (r.outcome == O::Refused) {
             // The reason alone: 32 columns have no room for the "refused: " the pilot can infer.
             notice = r.message.rfind("refused: ", 0) == 0 ? r.message.substr(9) : r.message;
         } else if (r.outcome == O::NoPropulsion || r.outcome == O::NoAnswer) {
-            notice = std::string(arm ? "arm" : "disarm") + ": no answer from propulsion";
+            notice = what + ": no answer from propulsion";
         } else if (r.outcome == O::Conflict) {
             notice = "two propulsion services answer";
         }
@@ -165,7 +171,20 @@ void GatewayNode::on_frame(const serial::Frame& frame) {
         spdlog::info("handheld gain {:.1f}", in.gain);
     }
     if (in.disarm || in.arm) {
-        request(in.arm);
+        request({in.arm ? msg::ARM_ACTION_ARM : msg::ARM_ACTION_DISARM}, in.arm ? "arm" : "disarm");
+    } else if (in.toggle_depth_hold || in.toggle_heading_hold) {
+        const auto status = pilot_.propulsion().status();
+        const auto mode = status ? status->mode() : msg::VEHICLE_MODE_MANUAL;
+        const HoldMode current = mode == msg::VEHICLE_MODE_DEPTH_HOLD     ? HoldMode::DepthHold
+                             : mode == msg::VEHICLE_MODE_HEADING_HOLD ? HoldMode::HeadingHold
+                             : mode == msg::VEHICLE_MODE_STABILIZE    ? HoldMode::Stabilize
+                                                                      : HoldMode::Manual;
+        const HoldMode next = toggled(current, in.toggle_depth_hold, in.toggle_heading_hold);
+        const auto wanted = next == HoldMode::DepthHold     ? msg::VEHICLE_MODE_DEPTH_HOLD
+                            : next == HoldMode::HeadingHold ? msg::VEHICLE_MODE_HEADING_HOLD
+                            : next == HoldMode::Stabilize   ? msg::VEHICLE_MODE_STABILIZE
+                                                            : msg::VEHICLE_MODE_MANUAL;
+        request({msg::ARM_ACTION_SET_MODE, wanted}, "mode " + msg::enum_short_name(wanted));
     }
 }
 
@@ -193,6 +212,23 @@ void GatewayNode::send_lcd() {
     } else {
         in.pilot = "---";
     }
+    if (in.propulsion_heard) {
+        switch (status->mode()) {
+            case msg::VEHICLE_MODE_DEPTH_HOLD: in.hold = "DH"; break;
+            case msg::VEHICLE_MODE_HEADING_HOLD: in.hold = "HH"; break;
+            case msg::VEHICLE_MODE_STABILIZE: in.hold = "ST"; break;
+            default: break;
+        }
+    }
+    if (const auto d = fresh(depth_, kNavigationStale); d && d->valid()) {
+        in.depth_m = d->depth_m();
+    }
+    if (const auto a = fresh(attitude_, kNavigationStale); a && a->valid()) {
+        in.heading_deg = static_cast<int>(std::lround(a->heading_rad() * 180 / std::numbers::pi)) % 360;
+    }
+    // Pages take turns every 2 s (4 frames at 2 Hz) where the vehicle has the sensors at all.
+    const bool has_navigation = depth_.value() || attitude_.value();
+    in.navigation_page = has_navigation && (lcd_frames_++ / 4) % 2 == 1;
     in.link_quality_pct = receiver_.quality().snapshot(clock_.now()).quality_pct();
     in.gain = receiver_.gain();
     {

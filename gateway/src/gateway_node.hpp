@@ -40,7 +40,8 @@ public:
 private:
     void on_frame(const serial::Frame& frame);
     void on_port_event(hardware::FramedPort::Event event, const std::string& detail);
-    void request(bool arm);
+    // An arm, disarm or mode request, named `what` in the log and on the LCD.
+    void request(PilotRequest request, const std::string& what);
     void send_lcd();
     void publish_link();
 
@@ -54,6 +55,7 @@ private:
     std::uint64_t unknown_types_ = 0;
     std::future<void> pending_request_;
     bool was_connected_ = false;
+    std::uint64_t lcd_frames_ = 0;  // LcdText frames sent: which page the first line shows
     std::optional<TimePoint> reboot_logged_;
     // The answer to the handheld's last refused request, for the LCD; set by the request thread.
     std::mutex notice_mutex_;
@@ -68,6 +70,8 @@ private:
     Latest<msg::Environment> environment_;
     Latest<msg::Battery> battery_;
     Latest<msg::Leak> leak_;
+    Latest<msg::Depth> depth_;
+    Latest<msg::Attitude> attitude_;
 };
 
 }  // namespace tritonz::gateway

@@ -8,7 +8,15 @@ namespace tritonz::gateway {
 namespace {
 constexpr std::array<const char*, kButtonActions> kKeys{
     "forward", "back", "port", "starboard", "up", "down", "yaw_left", "yaw_right",
-    "arm", "disarm", "gripper_open", "gripper_close", "gain_up", "gain_down"};
+    "arm", "disarm", "gripper_open", "gripper_close", "gain_up", "gain_down", "depth_hold", "heading_hold"};
+}
+
+HoldMode toggled(HoldMode now, bool depth, bool heading) {
+    bool d = now == HoldMode::DepthHold || now == HoldMode::Stabilize;
+    bool h = now == HoldMode::HeadingHold || now == HoldMode::Stabilize;
+    d = d != depth;
+    h = h != heading;
+    return d && h ? HoldMode::Stabilize : d ? HoldMode::DepthHold : h ? HoldMode::HeadingHold : HoldMode::Manual;
 }
 
 std::string action_key(ButtonAction a) { return kKeys[static_cast<std::size_t>(a)]; }
@@ -18,6 +26,10 @@ MappingConfig default_mapping() {
     for (std::size_t i = 0; i < kButtonActions; ++i) {
         c.bit[i] = static_cast<int>(i);
     }
+    // Added after the first fourteen: only where the config gives them a button, so a config
+    // written before them, which may use bits 14 and 15 for other actions, still loads.
+    c.bit[static_cast<std::size_t>(ButtonAction::DepthHold)] = -1;
+    c.bit[static_cast<std::size_t>(ButtonAction::HeadingHold)] = -1;
     return c;
 }
 
@@ -90,6 +102,8 @@ HandheldIntent HandheldMapping::translate(std::uint16_t buttons) {
         // Steps land on the step grid, not on 0.30000000000000004.
         gain_ = std::round(gain_ * 1000.0) / 1000.0;
         in.gain_changed = gain_ != before;
+        in.toggle_depth_hold = pressed(buttons, A::DepthHold);
+        in.toggle_heading_hold = pressed(buttons, A::HeadingHold);
     }
     const bool open = down(buttons, A::GripperOpen), close = down(buttons, A::GripperClose);
     if (open != close) {

@@ -47,8 +47,14 @@ serial::LcdTextMsg lay_out_lcd(const LcdInputs& in) {
         m.flags |= kLcdNotice;
         return m;
     }
-    m.line1 = fit(fmt::format("T{} H{} B{} G{:.1f}", two_digits(in.temperature_c, -9), two_digits(in.humidity_pct, 0),
-                              two_digits(in.battery_pct, 0), std::clamp(in.gain, 0.0, 1.0)));
+    if (in.navigation_page) {
+        m.line1 = fit(fmt::format("D{}  HDG {}",
+                                  in.depth_m ? fmt::format("{:>5.2f}m", std::clamp(*in.depth_m, -9.99, 99.99) + 0.0) : "   -- ",
+                                  in.heading_deg ? fmt::format("{:03d}", std::clamp(*in.heading_deg, 0, 359)) : "---"));
+    } else {
+        m.line1 = fit(fmt::format("T{} H{} B{} G{:.1f}", two_digits(in.temperature_c, -9), two_digits(in.humidity_pct, 0),
+                                  two_digits(in.battery_pct, 0), std::clamp(in.gain, 0.0, 1.0)));
+    }
     std::string state;
     if (in.leak) {
         state = "LEAK!";
@@ -59,7 +65,7 @@ serial::LcdTextMsg lay_out_lcd(const LcdInputs& in) {
     } else if (in.restarted && !in.armed) {
         state = "RESTART";
     } else {
-        state = in.armed ? "ARMED" : "DISARM";
+        state = in.armed ? (in.hold.empty() ? "ARMED" : "ARM " + in.hold) : "DISARM";
     }
     state.resize(7, ' ');
     m.line2 = fit(fmt::format("{} {:<3} L{:>3}", state, in.pilot.substr(0, 3), std::clamp(in.link_quality_pct, 0, 100)));

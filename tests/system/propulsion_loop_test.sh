@@ -163,10 +163,11 @@ check "  as ground truth says" test "$(scenario_now)" = '"scenario":"still"'
 
 "$CLI" status --once --json > "$TMP/status.json"
 "$CLI" status --once > "$TMP/status.txt"
-check "status shows depth and heading (the simulator's ground truth), as JSON and on screen" \
-    bash -c "grep -qE '\"navigation\":\{\"hdr\":.*\"depth_m\":[-0-9.e]+,\"heading_rad\":[-0-9.e]+.*\"navigation_stale\":false,\"heading_deg\":([0-9]|[1-9][0-9]|[12][0-9][0-9]|3[0-5][0-9])[,}]' '$TMP/status.json' &&
-             grep -qE '^navigation  depth -?[0-9]+\.[0-9]{2} m  heading [0-9]{3} deg  yaw rate [-+][0-9.]+ deg/s  \(simulator' '$TMP/status.txt'" ||
-    grep -E 'navigation' "$TMP/status.txt"
+check "status shows the simulator's ground truth, and no sensor reading where sensing does not run, as JSON and on screen" \
+    bash -c "grep -qE '\"depth\":null,\"depth_age_s\":null,\"depth_stale\":false,\"attitude\":null,.*\"navigation\":\{\"hdr\":.*\"depth_m\":[-0-9.e]+,\"heading_rad\":[-0-9.e]+.*\"navigation_stale\":false,\"heading_deg\":null[,}]' '$TMP/status.json' &&
+             grep -qE '^simulator   depth -?[0-9]+\.[0-9]{2} m  heading [0-9]{3} deg  yaw rate [-+][0-9.]+ deg/s  \(ground truth\)' '$TMP/status.txt' &&
+             grep -q '^depth       no reading (no depth sensor configured, or tritonz-sensing not running)' '$TMP/status.txt'" ||
+    grep -E '^(simulator|depth|attitude)' "$TMP/status.txt"
 check "status shows both services alive and OK" bash -c "grep -q '{\"service\":\"propulsion\",\"lost\":false,\"processes\":1,\"sample\":{[^}]*}[^}]*\"state\":\"HEALTH_OK\"' '$TMP/status.json' && grep -q '{\"service\":\"simulator\",\"lost\":false,\"processes\":1,\"sample\":{[^}]*}[^}]*\"state\":\"HEALTH_OK\"' '$TMP/status.json'"
 check "the trial's arm cleared the last safety event" grep -q '"last_event":{"stamp_ns":0,' "$TMP/status.json"
 "$CLI" mode depth-hold 2> "$TMP/mode.err"; rc=$?

@@ -8,6 +8,7 @@ set -uo pipefail
 BUILD=$(cd "$1" && pwd)
 SIM=$BUILD/services/simulator/tritonz-sim
 PROP=$BUILD/services/propulsion/tritonz-propulsion
+SENS=$BUILD/services/sensing/tritonz-sensing
 VIDEO=$BUILD/services/video/tritonz-video
 CLI=$BUILD/tools/tritonz
 CDP=$BUILD/tools/browser/tritonz-cdp
@@ -48,6 +49,9 @@ pids+=($!)
 "$PROP" > "$TMP/prop.log" 2>&1 &
 prop_pid=$!
 pids+=($prop_pid)
+"$SENS" > "$TMP/sensing.log" 2>&1 &
+sens_pid=$!
+pids+=($sens_pid)
 # Adaptation at 60 %: a loaded CI machine makes real receivers' frames late, and this test must
 # step the level itself (below) from a known start. cpu_policy normal: see the SCHED_IDLE check.
 sed 's|^  step_down_pct: .*|  step_down_pct: 60|; s|^cpu_policy: .*|cpu_policy: normal|' \
@@ -153,8 +157,23 @@ check "  page commands reach propulsion as the web source" \
     bash -c "for i in \$(seq 30); do status | grep -q '\"active_source\":\"PILOT_SOURCE_WEB\"' && exit 0; sleep 0.2; done; exit 1"
 check "  the page's badge names it as status does: WEB 'tritonz-web' (strength 30)" \
     answered_ok "wait 5 document.querySelector('#source').textContent === \"in control: WEB 'tritonz-web' (strength 30)\""
-check "  depth and heading from the simulator, live" \
-    answered_ok "wait 5 /^-?[0-9]+\\.[0-9]{2} m, heading [0-9]{3} \\(simulator\\)$/.test(document.querySelector('#navigation').textContent)"
+check "  the simulator's ground truth, live" \
+    answered_ok "wait 5 /^-?[0-9]+\\.[0-9]{2} m, heading [0-9]{3} \\(ground truth\\)$/.test(document.querySelector('#navigation').textContent)"
+check "  depth and heading from sensing, large, and the attitude drawn" \
+    answered_ok "wait 10 /^-?[0-9]+\\.[0-9]{2} m$/.test(document.querySelector('#depth').textContent) && /^[0-9]{3}$/.test(document.querySelector('#heading').textContent) && window.tritonz.attitudeDrawn !== null"
+check "a click on Stabilize" answered_ok "click [data-mode=stabilize]"
+check "  propulsion holds both" bash -c "for i in \$(seq 30); do status | grep -q '\"mode\":\"VEHICLE_MODE_STABILIZE\"' && exit 0; sleep 0.2; done; exit 1"
+check "  the page marks the mode and shows the targets" \
+    answered_ok "wait 5 document.querySelector('[data-mode=stabilize]').classList.contains('active') && /^holding [0-9.]+ m/.test(document.querySelector('#depth-target').textContent) && /^holding [0-9]{3}/.test(document.querySelector('#heading-target').textContent)"
+check "key 1: manual" answered_ok "key 1"
+check "  on the page and in propulsion" \
+    answered_ok "wait 5 document.querySelector('[data-mode=manual]').classList.contains('active') && document.querySelector('#depth-target').textContent === ''"
+# Sensing frozen: its depth and heading are never drawn as live once older than 1 s.
+kill -STOP "$sens_pid"
+check "sensing frozen: depth and heading read STALE, no number, the horizon crossed out" \
+    answered_ok "wait 5 /^STALE [0-9.]+ s$/.test(document.querySelector('#depth').textContent) && /^STALE/.test(document.querySelector('#heading').textContent) && window.tritonz.attitudeDrawn === null"
+kill -CONT "$sens_pid"
+check "  live again once it is back" answered_ok "wait 5 /^-?[0-9]+\\.[0-9]{2} m$/.test(document.querySelector('#depth').textContent)"
 # The page's keys are teleop's: + and - step the gain by 0.1, and the commands carry it.
 check "key + reaches the page" answered_ok "key +"
 check "  the gain slider steps to 0.6" \
@@ -165,8 +184,8 @@ check "key -: back to 0.5" answered_ok "key -"
 check "  on the slider" answered_ok "wait 3 document.querySelector('#gain').value === '0.5'"
 # A small laptop: every control in view at 800x600, and the thruster bars' zero points in one line.
 check "the window at 800x600" answered_ok "viewport 800 600"
-controls="[...document.querySelectorAll('#arm, #disarm, [data-axis], #gain, [data-grip]')]"
-check "  arm, disarm, the pad, the gain and the gripper all in view, no sideways scrolling" \
+controls="[...document.querySelectorAll('#arm, #disarm, [data-axis], #gain, [data-grip], [data-mode], #depth, #heading, #attitude')]"
+check "  arm, disarm, the pad, the gain, the gripper, the modes, depth, heading and attitude all in view, no sideways scrolling" \
     answered_ok "wait 5 window.scrollY === 0 && $controls.every(e => { const r = e.getBoundingClientRect(); return r.width > 0 && r.left >= 0 && r.top >= 0 && r.right <= 800 && r.bottom <= 600; }) && document.documentElement.scrollWidth <= 800" ||
     ask "eval $controls.map(e => (e.id || e.textContent) + ' ' + JSON.stringify(e.getBoundingClientRect())).join(' ')"
 check "  the six thruster bars start and end at the same x (their zeros line up)" \

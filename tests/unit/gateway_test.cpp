@@ -230,6 +230,46 @@ TEST(HandheldReceiver, EveryFreshStartIsABaselineForEdgesAndResetsTheGain) {
     }
 }
 
+TEST(LcdLayout, TheNavigationPageShowsDepthAndHeadingAndTheStateNamesTheHold) {
+    LcdInputs in;
+    in.propulsion_heard = true;
+    in.armed = true;
+    in.pilot = "HND";
+    in.link_quality_pct = 98;
+    in.hold = "DH";
+    in.depth_m = 1.234;
+    in.heading_deg = 45;
+    in.navigation_page = true;
+    auto l = lay_out_lcd(in);
+    EXPECT_EQ(l.line1, "D 1.23m  HDG 045");
+    EXPECT_EQ(l.line2, "ARM DH  HND L 98");
+    in.depth_m.reset();  // stale or invalid: never a number
+    in.heading_deg.reset();
+    EXPECT_EQ(lay_out_lcd(in).line1, "D   --   HDG ---");
+    in.depth_m = 123.4;  // clamped into the columns
+    EXPECT_EQ(lay_out_lcd(in).line1, "D99.99m  HDG ---");
+    in.navigation_page = false;
+    in.armed = false;
+    EXPECT_EQ(lay_out_lcd(in).line1.substr(0, 1), "T");
+    EXPECT_EQ(lay_out_lcd(in).line2, "DISARM  HND L 98");  // the hold is named while armed only
+}
+
+TEST(HandheldMapping, HoldButtonsToggleTheirAxisAndKeepTheOther) {
+    EXPECT_EQ(toggled(HoldMode::Manual, true, false), HoldMode::DepthHold);
+    EXPECT_EQ(toggled(HoldMode::DepthHold, true, false), HoldMode::Manual);
+    EXPECT_EQ(toggled(HoldMode::HeadingHold, true, false), HoldMode::Stabilize);
+    EXPECT_EQ(toggled(HoldMode::Stabilize, true, false), HoldMode::HeadingHold);
+    EXPECT_EQ(toggled(HoldMode::Stabilize, false, true), HoldMode::DepthHold);
+    EXPECT_EQ(toggled(HoldMode::Manual, true, true), HoldMode::Stabilize);
+    HandheldMapping m(load_mapping(ConfigSection::from_string("buttons: {depth_hold: 14, heading_hold: 15}")));
+    m.translate(0);
+    const auto in = m.translate(1u << 14);
+    EXPECT_TRUE(in.toggle_depth_hold);
+    EXPECT_FALSE(in.toggle_heading_hold);
+    EXPECT_FALSE(m.translate(1u << 14).toggle_depth_hold);  // held: one toggle per press
+    EXPECT_TRUE(m.translate(1u << 15).toggle_heading_hold);
+}
+
 TEST(LcdLayout, SixteenColumnsOfWhatThePilotNeeds) {
     LcdInputs in;
     in.temperature_c = 21.46;

@@ -63,6 +63,10 @@ TEST(TeleopKeys, ActionKeys) {
     EXPECT_EQ(k.press('x', TimePoint{}), TeleopAction::Arm);
     EXPECT_EQ(k.press(' ', TimePoint{}), TeleopAction::Disarm);
     EXPECT_EQ(k.press(27, TimePoint{}), TeleopAction::Quit);
+    EXPECT_EQ(k.press('1', TimePoint{}), TeleopAction::ModeManual);
+    EXPECT_EQ(k.press('2', TimePoint{}), TeleopAction::ModeDepthHold);
+    EXPECT_EQ(k.press('3', TimePoint{}), TeleopAction::ModeHeadingHold);
+    EXPECT_EQ(k.press('4', TimePoint{}), TeleopAction::ModeStabilize);
     EXPECT_EQ(k.press('W', TimePoint{}), TeleopAction::None);
     EXPECT_EQ(k.command(TimePoint{}).surge, 1.0);  // caps lock does not stop the pilot
 }
@@ -121,10 +125,18 @@ TEST(TeleopScreen, WhyItStoppedIsShownWhileDisarmed) {
 }
 
 TEST(TeleopScreen, DepthAndHeadingAreNeverShownStaleAsLive) {
-    EXPECT_EQ(TeleopScreen::navigation_text(NavigationSeen{1.234, 45}, 100ms), "depth 1.23 m hdg 045");
-    EXPECT_EQ(TeleopScreen::navigation_text(NavigationSeen{1.234, 45}, TeleopScreen::kStaleAfter),
-              "depth/heading STALE (1.5 s old)");
-    EXPECT_EQ(TeleopScreen::navigation_text(std::nullopt, std::nullopt), "no depth/heading");
+    EXPECT_EQ(TeleopScreen::navigation_text({1.234, 100ms, 45, 20ms}), "depth 1.23 m hdg 045");
+    EXPECT_EQ(TeleopScreen::navigation_text({1.234, TeleopScreen::kNavigationStaleAfter, 45, 20ms}),
+              "depth STALE (1.0 s old) hdg 045");
+    EXPECT_EQ(TeleopScreen::navigation_text({1.234, 100ms, 45, 2500ms}), "depth 1.23 m hdg STALE (2.5 s old)");
+    EXPECT_EQ(TeleopScreen::navigation_text({}), "no depth no hdg");
+}
+
+TEST(TeleopScreen, TheHoldAndItsTargetsFollowTheArmState) {
+    TeleopScreen s;
+    PropulsionSeen seen = kArmedTopside;
+    seen.hold = "STABILIZE 1.50 m 090";
+    EXPECT_EQ(s.propulsion_text(seen, 0s, 1.0), "ARMED    in control: TOPSIDE   STABILIZE 1.50 m 090");
 }
 
 TEST(CompassHeading, WholeDegreesFromZeroTo359) {

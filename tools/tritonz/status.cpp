@@ -90,13 +90,28 @@ std::string render_vehicle(const Snapshot& snap) {
     if (!snap.environment.value && !snap.battery.value && !snap.leak.value) {
         out += "sensing     no readings (tritonz-sensing not running?)\n";
     }
+    if (const auto& d = snap.depth.value) {
+        out += fmt::format("depth       {}{}{:.2f} m  {:.0f} hPa  water {:.1f} C  read errors {}\n", stale_mark(snap.depth),
+                           d->valid() ? "" : "INVALID (pressure sensor not answering or out of range)  ", d->depth_m(),
+                           d->pressure_pa() / 100, d->water_temperature_c(), d->read_errors());
+    } else {
+        out += "depth       no reading (no depth sensor configured, or tritonz-sensing not running)\n";
+    }
+    if (const auto& a = snap.attitude.value) {
+        out += fmt::format("attitude    {}{}heading {:03d} deg  roll {:+.1f}  pitch {:+.1f} deg  yaw rate {:+.1f} deg/s  "
+                           "calibration sys {} gyro {} accel {} mag {}  read errors {}\n",
+                           stale_mark(snap.attitude), a->valid() ? "" : "INVALID (IMU not answering or out of range)  ",
+                           compass_deg(a->heading_rad()), a->roll_rad() * 180.0 / M_PI, a->pitch_rad() * 180.0 / M_PI,
+                           a->yaw_rate_radps() * 180.0 / M_PI, a->calibration_system(), a->calibration_gyro(),
+                           a->calibration_accel(), a->calibration_mag(), a->read_errors());
+    } else {
+        out += "attitude    no reading (no IMU configured, or tritonz-sensing not running)\n";
+    }
     if (const auto& n = snap.navigation.value) {
         // Heading as a compass reads, 0-359; the state's heading is [-pi, pi].
-        out += fmt::format("navigation  {}depth {:.2f} m  heading {:03d} deg  yaw rate {:+.1f} deg/s  (simulator's ground truth)\n",
+        out += fmt::format("simulator   {}depth {:.2f} m  heading {:03d} deg  yaw rate {:+.1f} deg/s  (ground truth)\n",
                            stale_mark(snap.navigation), n->depth_m(), compass_deg(n->heading_rad()),
                            n->yaw_rate_radps() * 180.0 / M_PI);
-    } else {
-        out += "navigation  no depth or heading (no depth sensor or IMU on this vehicle yet)\n";
     }
     out += render_tether(snap);
     // Shown only where a gateway runs: a vehicle without the handheld is not missing anything.
@@ -165,6 +180,18 @@ std::string render_text(const Context& ctx, const Snapshot& snap) {
         out += fmt::format("            saturated: {}   cannot produce: {}   rejected commands: {}   last refusal: {}\n",
                            s->saturated() ? "yes" : "no", dofs.empty() ? "-" : dofs, s->rejected_commands(),
                            s->last_refusal().to_string().empty() ? "-" : s->last_refusal().to_string());
+        if (s->mode() != msg::VEHICLE_MODE_MANUAL || s->holding_depth_on_pilot_loss()) {
+            std::string hold;
+            if (s->mode() == msg::VEHICLE_MODE_DEPTH_HOLD || s->mode() == msg::VEHICLE_MODE_STABILIZE) {
+                hold += fmt::format("depth target {:.2f} m, error {:+.2f} m   ", s->depth_target_m(), s->depth_error_m());
+            }
+            if (s->mode() == msg::VEHICLE_MODE_HEADING_HOLD || s->mode() == msg::VEHICLE_MODE_STABILIZE) {
+                hold += fmt::format("heading target {:03d} deg, error {:+.1f} deg   ", compass_deg(s->heading_target_rad()),
+                                    s->heading_error_rad() * 180.0 / M_PI);
+            }
+            out += fmt::format("            hold: {}heave feed-forward {:+.2f}{}\n", hold, s->heave_feed_forward(),
+                               s->holding_depth_on_pilot_loss() ? "   PILOT LOST: HOLDING DEPTH until the disarm" : "");
+        }
         out += fmt::format("            last safety event: {}   {} by: {}\n", describe_event(s->last_event()),
                            s->armed() ? "armed" : "disarmed",
                            s->armed_state_by().to_string().empty() ? std::string("-") : "'" + s->armed_state_by().to_string() + "'");

@@ -43,17 +43,32 @@ std::optional<PropulsionSeen> seen_of(const std::optional<msg::PropulsionStatus>
         return std::nullopt;
     }
     const auto& e = s->last_event();
+    std::string hold;
+    if (s->mode() != msg::VEHICLE_MODE_MANUAL) {
+        hold = msg::enum_short_name(s->mode());
+        if (s->mode() == msg::VEHICLE_MODE_DEPTH_HOLD || s->mode() == msg::VEHICLE_MODE_STABILIZE) {
+            hold += fmt::format(" {:.2f} m", s->depth_target_m());
+        }
+        if (s->mode() == msg::VEHICLE_MODE_HEADING_HOLD || s->mode() == msg::VEHICLE_MODE_STABILIZE) {
+            hold += fmt::format(" {:03d}", compass_deg(s->heading_target_rad()));
+        }
+    }
+    if (s->holding_depth_on_pilot_loss()) {
+        hold += " HOLDING DEPTH (pilot lost)";
+    }
     return PropulsionSeen{s->armed(), s->failsafe_active(), msg::enum_short_name(s->failsafe_reason()),
                           describe_in_control(*s), s->gain(), outranked_by(*s, strength).value_or(""),
                           s->armed_state_by().to_string(),
-                          e.stamp_ns() == 0 ? std::string() : msg::enum_short_name(e.reason()) + ": " + e.detail().to_string()};
+                          e.stamp_ns() == 0 ? std::string() : msg::enum_short_name(e.reason()) + ": " + e.detail().to_string(),
+                          hold};
 }
 
 int run_teleop(Context& ctx, std::uint32_t strength) {
     Participant p(ctx.dds);
     PilotClient pilot(p, msg::PILOT_SOURCE_TOPSIDE, "tritonz-teleop", strength);
     GripperClient gripper(p, msg::PILOT_SOURCE_TOPSIDE, strength);
-    Latest<msg::VehicleState> navigation(p, topics::sim_ground_truth);  // see VehicleViews::navigation
+    Latest<msg::Depth> depth(p, topics::sensing_depth);
+    Latest<msg::Attitude> attitude(p, topics::sensing_attitude);
     GripperKey last_grip = GripperKey::Released;
     RawTerminal terminal("teleop");
     SteadyClock clock;
@@ -77,15 +92,20 @@ int run_teleop(Context& ctx, std::uint32_t strength) {
                 const auto action = keys.press(buf[i], clock.now());
                 if (action == TeleopAction::Quit) {
                     quit = true;
-                } else if (action == TeleopAction::Arm || action == TeleopAction::Disarm) {
+                } else if (action != TeleopAction::None) {
                     // Answered off the loop thread, so commands keep flowing while propulsion decides.
                     if (arming.joinable()) {
                         arming.join();
                     }
-                    const bool arm = action == TeleopAction::Arm;
-                    arming = std::thread([&pilot, &ctx, &note, arm] {
+                    arming = std::thread([&pilot, &ctx, &note, action] {
                         const auto timeout = std::chrono::seconds(2);
-                        const auto r = arm ? pilot.arm(timeout, ctx.shutdown) : pilot.disarm(timeout, ctx.shutdown);
+                        const auto mode = action == TeleopAction::ModeDepthHold     ? msg::VEHICLE_MODE_DEPTH_HOLD
+                                          : action == TeleopAction::ModeHeadingHold ? msg::VEHICLE_MODE_HEADING_HOLD
+                                          : action == TeleopAction::ModeStabilize   ? msg::VEHICLE_MODE_STABILIZE
+                                                                                    : msg::VEHICLE_MODE_MANUAL;
+                        const auto r = action == TeleopAction::Arm      ? pilot.arm(timeout, ctx.shutdown)
+                                       : action == TeleopAction::Disarm ? pilot.disarm(timeout, ctx.shutdown)
+                                                                        : pilot.set_mode(mode, timeout, ctx.shutdown);
                         note.set(r.message);
                     });
                 }
@@ -117,10 +137,16 @@ int run_teleop(Context& ctx, std::uint32_t strength) {
         }
         std::string line =
             screen.propulsion_text(seen_of(pilot.propulsion().status(), strength), pilot.propulsion().status_age(), c.gain);
-        const auto nav = navigation.value();
-        line += " | " + TeleopScreen::navigation_text(nav ? std::optional(NavigationSeen{nav->depth_m(), compass_deg(nav->heading_rad())})
-                                                           : std::nullopt,
-                                                       navigation.age());
+        NavigationSeen nav;
+        if (const auto d = depth.value(); d && d->valid()) {
+            nav.depth_m = d->depth_m();
+            nav.depth_age = depth.age();
+        }
+        if (const auto a = attitude.value(); a && a->valid()) {
+            nav.heading_deg = compass_deg(a->heading_rad());
+            nav.heading_age = attitude.age();
+        }
+        line += " | " + TeleopScreen::navigation_text(nav);
         line += fmt::format(" | surge {:+.0f} sway {:+.0f} heave {:+.0f} yaw {:+.0f} gain {:.1f}", c.surge, c.sway, c.heave,
                             c.yaw, c.gain);
         if (grip != GripperKey::Released) {

@@ -6,7 +6,8 @@
 namespace tritonz::cli {
 
 std::string TeleopKeys::help() {
-    return "w/s surge  a/d yaw  q/e sway  r/f up/down  o/c gripper open/close  +/- gain  x arm  space disarm  Esc quit";
+    return "w/s surge  a/d yaw  q/e sway  r/f up/down  o/c gripper open/close  +/- gain  x arm  space disarm  Esc quit\n"
+           "1 manual  2 depth hold  3 heading hold  4 stabilize (in a hold, r/f and a/d move its target)";
 }
 
 TeleopAction TeleopKeys::press(char key, TimePoint now) {
@@ -15,6 +16,10 @@ TeleopAction TeleopKeys::press(char key, TimePoint now) {
         case 'x': return TeleopAction::Arm;
         case ' ': return TeleopAction::Disarm;
         case 27: return TeleopAction::Quit;
+        case '1': return TeleopAction::ModeManual;
+        case '2': return TeleopAction::ModeDepthHold;
+        case '3': return TeleopAction::ModeHeadingHold;
+        case '4': return TeleopAction::ModeStabilize;
         case '+':
         case '=': gain_ = std::min(1.0, gain_ + kGainStep); return TeleopAction::None;
         case '-':

@@ -16,7 +16,7 @@ struct TeleopCommand {
     double gain = 0.5;
 };
 
-enum class TeleopAction { None, Arm, Disarm, Quit };
+enum class TeleopAction { None, Arm, Disarm, Quit, ModeManual, ModeDepthHold, ModeHeadingHold, ModeStabilize };
 enum class GripperKey { Released, Open, Close };  // o / c held: press-and-hold, like the sticks
 
 class TeleopKeys {

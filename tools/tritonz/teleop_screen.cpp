@@ -22,6 +22,9 @@ std::string TeleopScreen::propulsion_text(const std::optional<PropulsionSeen>& s
     if (!seen->armed_state_by.empty() && seen->armed_state_by != "tritonz-teleop") {
         text += fmt::format(" ({} by {})", seen->armed ? "armed" : "disarmed", seen->armed_state_by);
     }
+    if (!seen->hold.empty()) {
+        text += " " + seen->hold;
+    }
     if (seen->failsafe) {
         text += " FAILSAFE " + seen->failsafe_reason;
     }
@@ -34,14 +37,18 @@ std::string TeleopScreen::propulsion_text(const std::optional<PropulsionSeen>& s
     return text;
 }
 
-std::string TeleopScreen::navigation_text(const std::optional<NavigationSeen>& nav, std::optional<Duration> age) {
-    if (!nav || !age) {
-        return "no depth/heading";
-    }
-    if (*age >= kStaleAfter) {
-        return fmt::format("depth/heading STALE ({:.1f} s old)", to_seconds(*age));
-    }
-    return fmt::format("depth {:.2f} m hdg {:03d}", nav->depth_m, nav->heading_deg);
+std::string TeleopScreen::navigation_text(const NavigationSeen& nav) {
+    const auto part = [](const char* name, bool have, std::optional<Duration> age, const std::string& value) {
+        if (!have || !age) {
+            return fmt::format("no {}", name);
+        }
+        if (*age >= kNavigationStaleAfter) {
+            return fmt::format("{} STALE ({:.1f} s old)", name, to_seconds(*age));
+        }
+        return fmt::format("{} {}", name, value);
+    };
+    return part("depth", nav.depth_m.has_value(), nav.depth_age, nav.depth_m ? fmt::format("{:.2f} m", *nav.depth_m) : "") + " " +
+           part("hdg", nav.heading_deg.has_value(), nav.heading_age, nav.heading_deg ? fmt::format("{:03d}", *nav.heading_deg) : "");
 }
 
 std::string TeleopScreen::answer_text(TimePoint now) const {

@@ -21,12 +21,15 @@ struct PropulsionSeen {
     std::string outranked_by;     // a stronger writer drives ("WEB 'tritonz-web' (strength 50) is in control"), or ""
     std::string armed_state_by;   // who armed or disarmed last ("tritonz-gateway"), or ""
     std::string last_event;       // why it stopped, until the next arm ("PILOT_LOSS: pilot input lost ..."), or ""
+    std::string hold;             // the mode and its targets ("DEPTH_HOLD 1.50 m"), "" in MANUAL
 };
 
 // Depth and heading, what a pilot looks at first after the arm state.
 struct NavigationSeen {
-    double depth_m = 0;
-    int heading_deg = 0;  // 0-359, as a compass reads
+    std::optional<double> depth_m;
+    std::optional<Duration> depth_age;
+    std::optional<int> heading_deg;  // 0-359, as a compass reads
+    std::optional<Duration> heading_age;
 };
 
 class TeleopScreen {
@@ -34,6 +37,7 @@ public:
     // Propulsion's status comes at 10 Hz; older than this it is not the vehicle's present state
     // (the limit `tritonz status` and the web page use).
     static constexpr Duration kStaleAfter = std::chrono::milliseconds(1500);
+    static constexpr Duration kNavigationStaleAfter = std::chrono::milliseconds(1000);  // 25 and 50 Hz readings
     // An arm or disarm answer stays on the line this long.
     static constexpr Duration kAnswerShownFor = std::chrono::seconds(4);
 
@@ -44,8 +48,8 @@ public:
     // The propulsion part of the line; `age`: how long ago that status arrived.
     std::string propulsion_text(const std::optional<PropulsionSeen>& seen, std::optional<Duration> age,
                                 double requested_gain) const;
-    // "depth 1.23 m hdg 045"; stale past kStaleAfter; "no depth/heading" where nothing publishes them.
-    static std::string navigation_text(const std::optional<NavigationSeen>& nav, std::optional<Duration> age);
+    // "depth 1.23 m hdg 045"; each STALE past kNavigationStaleAfter, "no depth" where nothing publishes it.
+    static std::string navigation_text(const NavigationSeen& nav);
     // The last answer while it is fresh, else "".
     std::string answer_text(TimePoint now) const;
 

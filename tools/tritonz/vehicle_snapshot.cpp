@@ -7,7 +7,8 @@
 namespace tritonz::cli {
 
 Snapshot take(const PropulsionView& view, const VehicleViews& v, const HealthBoard& board) {
-    return {seen(v.gripper), seen(v.environment), seen(v.battery), seen(v.leak), seen(v.link), seen(v.video), seen(v.navigation),
+    return {seen(v.gripper), seen(v.environment), seen(v.battery), seen(v.leak), seen(v.link), seen(v.video),
+            seen(v.depth, kNavigationStale), seen(v.attitude, kNavigationStale), seen(v.navigation),
             view.status(), view.status_age(),
             view.outputs(),  view.outputs_age(),  board.rows(), v.tether.view()};
 }
@@ -39,9 +40,11 @@ std::string render_json(const std::string& vehicle, int domain, const Snapshot& 
     part("leak", snap.leak);
     part("link", snap.link);
     part("video", snap.video);
+    part("depth", snap.depth);
+    part("attitude", snap.attitude);
     part("navigation", snap.navigation);
-    // As a compass reads it, so that no page converts the radians its own way.
-    out += ",\"heading_deg\":" + (snap.navigation.value ? std::to_string(compass_deg(snap.navigation.value->heading_rad())) : "null");
+    // As a compass reads it, so that no page converts the radians its own way: the vehicle's IMU.
+    out += ",\"heading_deg\":" + (snap.attitude.value ? std::to_string(compass_deg(snap.attitude.value->heading_rad())) : "null");
     const auto& t = snap.tether;
     const auto opt = [](const auto& v, auto f) { return v ? fmt::format("{:.1f}", f(*v)) : std::string("null"); };
     out += fmt::format(",\"tether\":{{\"lost\":{},\"propulsion_silent\":{},\"loss_pct\":{},\"telemetry_age_ms\":{},\"clock_offset_ms\":{},\"clock_offset_warning\":{}}}",

@@ -117,6 +117,8 @@ private:
 // The gripper and sensing, as they last reported (gripper at 20 Hz, environment at 1 Hz,
 // battery at 2 Hz, leak at 1 Hz): older than kSensingStale, shown as stale.
 constexpr Duration kSensingStale = std::chrono::milliseconds(3000);
+// Depth and attitude (25 and 50 Hz), what a pilot holds a depth by: stale after a second.
+constexpr Duration kNavigationStale = std::chrono::milliseconds(1000);
 
 // The link to the vehicle from here, measured on propulsion's 50 Hz outputs.
 class TetherMonitor {
@@ -160,20 +162,23 @@ struct VehicleViews {
     explicit VehicleViews(Participant& p)
         : gripper(p, topics::manipulation_state), environment(p, topics::sensing_environment),
           battery(p, topics::sensing_battery), leak(p, topics::sensing_leak), link(p, topics::gateway_link),
-          video(p, topics::video_setting), navigation(p, topics::sim_ground_truth), tether(p) {}
+          video(p, topics::video_setting), depth(p, topics::sensing_depth), attitude(p, topics::sensing_attitude),
+          navigation(p, topics::sim_ground_truth), tether(p) {}
     Latest<msg::GripperState> gripper;
     Latest<msg::Environment> environment;
     Latest<msg::Battery> battery;
     Latest<msg::Leak> leak;
     Latest<msg::LinkStatus> link;
     Latest<msg::VideoSetting> video;
-    // Depth and heading: the simulator's ground truth until the vehicle has a depth sensor and an
-    // IMU of its own (issue 24); a real vehicle publishes none, and the surfaces say so.
+    // The vehicle's depth sensor and IMU, as sensing reads them.
+    Latest<msg::Depth> depth;
+    Latest<msg::Attitude> attitude;
+    // The simulator's ground truth, where a simulator runs: what the sensors should read.
     Latest<msg::VehicleState> navigation;
     TetherMonitor tether;
     bool pending() const {
         return gripper.pending() || environment.pending() || battery.pending() || leak.pending() || link.pending() ||
-               video.pending() || navigation.pending() || tether.pending();
+               video.pending() || depth.pending() || attitude.pending() || navigation.pending() || tether.pending();
     }
 };
 
@@ -181,11 +186,12 @@ template <class T>
 struct Seen {
     std::optional<T> value;
     std::optional<Duration> age;
-    bool stale() const { return age && *age > kSensingStale; }
+    Duration limit = kSensingStale;
+    bool stale() const { return age && *age > limit; }
 };
 template <class T>
-Seen<T> seen(const Latest<T>& l) {
-    return {l.value(), l.age()};
+Seen<T> seen(const Latest<T>& l, Duration limit = kSensingStale) {
+    return {l.value(), l.age(), limit};
 }
 
 struct Snapshot {
@@ -195,6 +201,8 @@ struct Snapshot {
     Seen<msg::Leak> leak;
     Seen<msg::LinkStatus> link;
     Seen<msg::VideoSetting> video;
+    Seen<msg::Depth> depth;
+    Seen<msg::Attitude> attitude;
     Seen<msg::VehicleState> navigation;
     std::optional<msg::PropulsionStatus> status;
     std::optional<Duration> status_age;

@@ -215,6 +215,22 @@ void add_web(CLI::App& app, Context& ctx) {
         };
         svr.Post("/api/arm", request(true));
         svr.Post("/api/disarm", request(false));
+        svr.Post("/api/mode", [&](const httplib::Request& req, httplib::Response& res) {
+            if (refuse_other_body(req, res)) {
+                return;
+            }
+            const std::string name = req.get_param_value("mode");
+            const auto mode = name == "manual"         ? std::optional(msg::VEHICLE_MODE_MANUAL)
+                              : name == "depth-hold"   ? std::optional(msg::VEHICLE_MODE_DEPTH_HOLD)
+                              : name == "heading-hold" ? std::optional(msg::VEHICLE_MODE_HEADING_HOLD)
+                              : name == "stabilize"    ? std::optional(msg::VEHICLE_MODE_STABILIZE)
+                                                       : std::nullopt;
+            if (!mode) {
+                return reply_json(res, 400, "{\"ok\":false,\"message\":\"mode must be manual, depth-hold, heading-hold or stabilize\"}");
+            }
+            const auto r = pilot.set_mode(*mode, std::chrono::seconds(2), ctx.shutdown);
+            reply_json(res, r.ok() ? 200 : 409, result_json(r));
+        });
 
         // cpp-httplib sets SO_REUSEPORT, with which a second `tritonz web` on the same port
         // started without error and took half the requests: SO_REUSEADDR alone makes it refuse.

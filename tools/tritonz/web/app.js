@@ -152,8 +152,9 @@ function render(doc) {
   const b = doc.battery;
   $("battery").innerHTML = b ? `${b.voltage_v.toFixed(2)} V, ${b.remaining_pct.toFixed(0)} %${b.critical ? " CRITICAL" : b.low ? " LOW" : ""}${age(doc, "battery")}` : "-";
   const n = doc.navigation;
-  $("navigation").innerHTML = n ? `${n.depth_m.toFixed(2)} m, heading ${String(doc.heading_deg).padStart(3, "0")} (simulator)${age(doc, "navigation")}`
-    : "no depth sensor or IMU";
+  $("navigation").innerHTML = n ? `${n.depth_m.toFixed(2)} m, heading ${String(Math.round(((n.heading_rad * 180 / Math.PI) % 360 + 360) % 360) % 360).padStart(3, "0")} (ground truth)${age(doc, "navigation")}`
+    : "no simulator";
+  renderInstruments(doc);
   const k = doc.leak;
   $("leak").innerHTML = k ? (k.detected ? `<b class="stale">LEAK (${k.location})</b>` : "dry") + age(doc, "leak") : "-";
   const link = doc.tether;
@@ -175,6 +176,60 @@ function render(doc) {
     const e = th.effort, left = e < 0 ? 50 + 50 * e : 50, width = 50 * Math.abs(e);
     return `<div class="thruster" data-name="${th.name}"><span>${th.name}</span><div class="bar"><div class="fill" style="left:${left}%;width:${width}%"></div></div><span class="effort">${e >= 0 ? "+" : ""}${e.toFixed(2)}</span></div>`;
   }).join("");
+}
+
+// ---- mode, depth, heading, attitude ------------------------------------------------------
+const compass = (rad) => String(Math.round(((rad * 180 / Math.PI) % 360 + 360) % 360) % 360).padStart(3, "0");
+const holdsDepth = (m) => m === "VEHICLE_MODE_DEPTH_HOLD" || m === "VEHICLE_MODE_STABILIZE";
+const holdsHeading = (m) => m === "VEHICLE_MODE_HEADING_HOLD" || m === "VEHICLE_MODE_STABILIZE";
+// A reading older than its limit, or marked invalid, is never drawn as live.
+function reading(doc, key) {
+  const r = doc[key];
+  if (!r) return { text: "-", live: false };
+  if (doc[key + "_stale"]) return { text: `STALE ${doc[key + "_age_s"].toFixed(1)} s`, live: false };
+  if (!r.valid) return { text: "INVALID", live: false };
+  return { text: null, live: true, r };
+}
+function renderInstruments(doc) {
+  const p = doc.propulsion && !doc.propulsion_stale ? doc.propulsion : null;
+  for (const b of document.querySelectorAll("button[data-mode]")) {
+    b.classList.toggle("active", !!p && p.mode === "VEHICLE_MODE_" + b.dataset.mode.replace("-", "_").toUpperCase());
+  }
+  const d = reading(doc, "depth");
+  $("depth").textContent = d.live ? d.r.depth_m.toFixed(2) + " m" : d.text;
+  $("depth").classList.toggle("stale", !d.live && d.text !== "-");
+  $("depth-target").textContent = p && holdsDepth(p.mode) ? `holding ${p.depth_target_m.toFixed(2)} m (${p.depth_error_m >= 0 ? "+" : ""}${p.depth_error_m.toFixed(2)})` : "";
+  const a = reading(doc, "attitude");
+  $("heading").textContent = a.live ? compass(a.r.heading_rad) : a.text;
+  $("heading").classList.toggle("stale", !a.live && a.text !== "-");
+  $("heading-target").textContent = p && holdsHeading(p.mode) ? `holding ${compass(p.heading_target_rad)} (${(p.heading_error_rad * 180 / Math.PI).toFixed(1)} deg)` : "";
+  drawAttitude(a.live ? a.r : null);
+}
+// An artificial horizon: the sky and water split by the horizon line, rolled and pitched as
+// the vehicle is (10 degrees of pitch per 12 pixels); grey with a cross when there is no live reading.
+function drawAttitude(r) {
+  const c = $("attitude"), g = c.getContext("2d"), w = c.width, h = c.height;
+  g.save();
+  g.clearRect(0, 0, w, h);
+  g.beginPath(); g.arc(w / 2, h / 2, w / 2 - 1, 0, 2 * Math.PI); g.clip();
+  if (!r) {
+    g.fillStyle = "#3a4a50"; g.fillRect(0, 0, w, h);
+    g.strokeStyle = "#e0a040"; g.lineWidth = 3;
+    g.beginPath(); g.moveTo(20, 20); g.lineTo(w - 20, h - 20); g.moveTo(w - 20, 20); g.lineTo(20, h - 20); g.stroke();
+  } else {
+    g.translate(w / 2, h / 2);
+    g.rotate(-r.roll_rad);
+    g.translate(0, r.pitch_rad * 180 / Math.PI * 1.2);
+    g.fillStyle = "#2f6f9f"; g.fillRect(-w, -2 * h, 2 * w, 2 * h);
+    g.fillStyle = "#1b3b2b"; g.fillRect(-w, 0, 2 * w, 2 * h);
+    g.strokeStyle = "#fff"; g.lineWidth = 2;
+    g.beginPath(); g.moveTo(-w, 0); g.lineTo(w, 0); g.stroke();
+    g.setTransform(1, 0, 0, 1, 0, 0);
+    g.strokeStyle = "#f0c040"; g.lineWidth = 3;  // the vehicle, fixed
+    g.beginPath(); g.moveTo(w / 2 - 30, h / 2); g.lineTo(w / 2 - 8, h / 2); g.moveTo(w / 2 + 8, h / 2); g.lineTo(w / 2 + 30, h / 2); g.stroke();
+  }
+  g.restore();
+  window.tritonz.attitudeDrawn = r ? { roll_rad: r.roll_rad, pitch_rad: r.pitch_rad } : null;
 }
 
 // ---- alarms -------------------------------------------------------------------------------
@@ -289,6 +344,7 @@ window.addEventListener("keydown", (ev) => {
   else if (k === " ") request("disarm");
   else if (k === "x") request("arm");
   else if (k === "+" || k === "=") stepGain(0.1);
+  else if (modeKeys[k]) setMode(modeKeys[k]);
   else if (k === "-") stepGain(-0.1);
 });
 window.addEventListener("keyup", (ev) => {
@@ -303,6 +359,13 @@ async function request(what) {
   const r = await post("/api/" + what);
   $("answer").textContent = r.message || (r.ok ? "ok" : "failed");
 }
+const modeKeys = { "1": "manual", "2": "depth-hold", "3": "heading-hold", "4": "stabilize" };
+async function setMode(mode) {
+  $("answer").textContent = mode + "...";
+  const r = await post("/api/mode?mode=" + mode);
+  $("answer").textContent = r.message || (r.ok ? "ok" : "failed");
+}
+for (const b of document.querySelectorAll("button[data-mode]")) b.addEventListener("click", () => setMode(b.dataset.mode));
 $("arm").addEventListener("click", () => request("arm"));
 $("disarm").addEventListener("click", () => request("disarm"));
 $("gain").addEventListener("input", () => { $("gain-value").textContent = $("gain").value; });

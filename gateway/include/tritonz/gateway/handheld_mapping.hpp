@@ -15,9 +15,9 @@ namespace tritonz::gateway {
 
 enum class ButtonAction {
     Forward, Back, Port, Starboard, Up, Down, YawLeft, YawRight,
-    Arm, Disarm, GripperOpen, GripperClose, GainUp, GainDown
+    Arm, Disarm, GripperOpen, GripperClose, GainUp, GainDown, DepthHold, HeadingHold
 };
-inline constexpr std::size_t kButtonActions = 14;
+inline constexpr std::size_t kButtonActions = 16;
 std::string action_key(ButtonAction a);  // its key in the config, "gripper_open"
 
 struct MappingConfig {
@@ -41,7 +41,15 @@ struct HandheldIntent {
     bool disarm = false;  // pressed now; wins over arm
     GripperDrive gripper = GripperDrive::None;  // Open/Close while held, Stop once on release
     bool gain_changed = false;
+    bool toggle_depth_hold = false;    // pressed now: the depth (heading) hold on or off
+    bool toggle_heading_hold = false;
 };
+
+// Propulsion's modes, as the hold buttons see them.
+enum class HoldMode { Manual, DepthHold, HeadingHold, Stabilize };
+// What the hold buttons ask for from `now`: each toggles its own axis and keeps the other's
+// (depth hold pressed in HEADING_HOLD gives STABILIZE, in STABILIZE gives HEADING_HOLD).
+HoldMode toggled(HoldMode now, bool depth, bool heading);
 
 class HandheldMapping {
 public:
