@@ -96,7 +96,8 @@ check "  and the simulated vehicle moves north (${n0} -> ${n1} m)" awk -v a="$n0
 env_json=$("$CLI" topic echo sensing/environment --json --once --timeout 3)
 temp=$(echo "$env_json" | json_field temperature_c)
 hum=$(echo "$env_json" | json_field humidity_pct)
-lcd=$(grep '^lcd ' "$TMP/handheld.log" | tail -1)
+# Line 1 takes turns with depth and heading (sensing has both here): the environment's page.
+lcd=$(grep '^lcd |T' "$TMP/handheld.log" | tail -1)
 # The hull warms slowly in the simulator: the LCD may be one 2 Hz update behind the sample.
 lcd_t=$(echo "$lcd" | sed -E 's/^lcd \|T *(-?[0-9]+) H *([0-9]+) B.*/\1/')
 lcd_h=$(echo "$lcd" | sed -E 's/^lcd \|T *(-?[0-9]+) H *([0-9]+) B.*/\2/')
@@ -104,6 +105,17 @@ check "LCD line 1 shows sensing's hull air ${temp} C and ${hum} % in whole units
     awk -v t="$temp" -v h="$hum" -v lt="$lcd_t" -v lh="$lcd_h" -v l="$lcd" \
         'BEGIN { exit !(lt - t <= 0.7 && t - lt <= 0.7 && lh - h <= 1 && h - lh <= 1 && index(l, " G0.5|") > 0) }'
 check "LCD line 2: armed, the handheld in control, link quality" bash -c "echo '$lcd' | grep -qE '\|ARMED   HND L *[0-9]+\| armed=1 handheld_in_control=1'"
+nav_page() { grep -E '^lcd \|D +-?[0-9]+\.[0-9]{2}m  HDG [0-9]{3}\|' "$TMP/handheld.log" | tail -1; }
+check "LCD line 1's other page: depth and heading ($(nav_page | cut -c5-21))" eventually 5 bash -c "grep -qE '^lcd \|D +-?[0-9]+\.[0-9]{2}m  HDG [0-9]{3}\|' '$TMP/handheld.log'"
+# The handheld's hold buttons (gateway.yaml: depth_hold 14, heading_hold 15) toggle their axis.
+say "tap depth_hold"
+check "the handheld's depth hold button: DEPTH_HOLD" eventually 5 bash -c "status | grep -q '\"mode\":\"VEHICLE_MODE_DEPTH_HOLD\"'"
+check "  the LCD names it" eventually 5 bash -c "grep '^lcd ' '$TMP/handheld.log' | tail -1 | grep -qE '\|ARM DH  HND L'"
+say "tap heading_hold"
+check "  heading hold as well: STABILIZE" eventually 5 bash -c "status | grep -q '\"mode\":\"VEHICLE_MODE_STABILIZE\"'"
+say "tap depth_hold"
+say "tap heading_hold"
+check "  both off again: MANUAL" eventually 5 bash -c "status | grep -q '\"mode\":\"VEHICLE_MODE_MANUAL\"'"
 check "tritonz status shows the handheld link" eventually 6 bash -c "'$CLI' status --once | grep -qE '^handheld +connected  loss [0-9]+ %  rssi -55 dBm'"
 
 # outage_gap SINCE_NS: sets gap_from, gap_to (ns) and gap (s) to the longest gap between the
@@ -128,7 +140,7 @@ neutral_in_gap() {
 # (ignored for 2 s more). It is off for 1 s and comes back with disarm held (a baseline, not a
 # press: still armed) and forward held (driving at once), its gain back at 0.5 after a step up.
 say "tap gain_up"
-check "gain up: the LCD shows G0.6" eventually 3 bash -c "grep '^lcd ' '$TMP/handheld.log' | tail -1 | grep -q ' G0.6|'"
+check "gain up: the LCD shows G0.6" eventually 3 bash -c "grep '^lcd |T' '$TMP/handheld.log' | tail -1 | grep -q ' G0.6|'"
 say "reboot 0.2"
 check "a handheld reboot is recognised by its boot id" eventually 3 grep -q 'the handheld rebooted (new boot id)' "$TMP/gateway.log"
 reboot_from=$(date +%s%N)
@@ -141,7 +153,7 @@ outage_gap "$reboot_from"
 check "  its commands stop for the reboot only: longest gap ${gap} s (off for 1 s)" awk -v g="$gap" 'BEGIN { exit !(g >= 0.9 && g < 1.5) }'
 check "  none of its frames ignored as old" test "$(link | json_field old_frames)" -eq 0
 check "  disarm held through the reboot is not a press: still armed" bash -c "status | grep -q '\"armed\":true'"
-check "  the gain is back at 0.5 on the LCD" eventually 3 bash -c "grep '^lcd ' '$TMP/handheld.log' | tail -1 | grep -q ' G0.5|'"
+check "  the gain is back at 0.5 on the LCD" eventually 3 bash -c "grep '^lcd |T' '$TMP/handheld.log' | tail -1 | grep -q ' G0.5|'"
 say "release disarm"
 
 # Silence (2 s; the disarm timeout is 3 s). Judged from what was recorded on the wire: the

@@ -75,6 +75,8 @@ std::uint16_t key_button(char key, const gateway::MappingConfig& m) {
         case ' ': return static_cast<std::uint16_t>(bit(A::Disarm));
         case '+': case '=': return static_cast<std::uint16_t>(bit(A::GainUp));
         case '-': return static_cast<std::uint16_t>(bit(A::GainDown));
+        case '2': return static_cast<std::uint16_t>(bit(A::DepthHold));
+        case '3': return static_cast<std::uint16_t>(bit(A::HeadingHold));
         default: return 0;
     }
 }
@@ -89,7 +91,7 @@ int run_handheld(Context& ctx, const HandheldOptions& o) {
     std::atomic<bool> reader_done{false};
     if (keys) {
         terminal.emplace("handheld");
-        std::cout << "keys: w/s forward/back  a/d yaw  q/e sway  r/f up/down  o/c gripper  +/- gain  x arm  space disarm  Esc quit\n";
+        std::cout << "keys: w/s forward/back  a/d yaw  q/e sway  r/f up/down  o/c gripper  +/- gain  x arm  space disarm  2/3 depth/heading hold  Esc quit\n";
     } else {
         // Checked whole before the radio starts when it is a file: a typo at line 9 must not
         // surface half-way through a test.
