@@ -31,7 +31,7 @@ add_executable(tritonz
   tritonz/handheld.cpp tritonz/mcu_emulator.cpp tritonz/web.cpp tritonz/keys.cpp ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp)
 target_link_libraries(tritonz PRIVATE tritonz_cli_shell tritonz_cli_logic tritonz_hardware ${CPP_HTTPLIB_LIBRARY} tritonz_warnings)
 
-add_executable(tritonz-imaging tritonz/imaging_main.cpp tritonz/trial_surge.cpp tritonz/trial_hold.cpp tritonz/trial_plot.cpp tritonz/video_save.cpp tritonz/video_view.cpp)
+add_executable(tritonz-imaging tritonz/imaging_main.cpp tritonz/trial_surge.cpp tritonz/trial_hold.cpp tritonz/trial_support.cpp tritonz/trial_plot.cpp tritonz/video_save.cpp tritonz/video_view.cpp)
 target_link_libraries(tritonz-imaging PRIVATE tritonz_cli_shell tritonz_cli_logic tritonz::opencv_videoio tritonz::opencv_highgui
   tritonz::opencv_imgcodecs tritonz::opencv_imgproc tritonz::opencv_core tritonz_warnings)
 # `tritonz trial` and `tritonz video` run it: building the CLI builds both.

@@ -4,7 +4,6 @@
 // write CSV and PNG. On the simulator the trial resets the vehicle and sets the scenario first.
 #include <atomic>
 #include <cmath>
-#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <mutex>
@@ -14,6 +13,8 @@
 #include "cli_main.hpp"
 #include "hold_trial.hpp"
 #include "trial_plot.hpp"
+#include "trial_support.hpp"
+#include "tritonz/runtime/latest.hpp"
 #include "tritonz/runtime/pilot_client.hpp"
 
 namespace tritonz::cli {
@@ -40,15 +41,6 @@ struct Targets {
 };
 constexpr Targets kDepthTargets{10.0, 6.0, 0.05, 0.03};
 constexpr Targets kHeadingTargets{5.0, 4.0, 2.0, 3.0};
-
-std::string file_stamp() {
-    const std::time_t t = std::time(nullptr);
-    std::tm tm{};
-    localtime_r(&t, &tm);
-    char buf[32];
-    std::strftime(buf, sizeof(buf), "%Y%m%d-%H%M%S", &tm);
-    return buf;
-}
 
 double degrees(double rad) { return std::fmod(rad * 180 / std::numbers::pi + 360.0, 360.0); }
 
@@ -89,30 +81,27 @@ int run_hold_trial(Context& ctx, const HoldTrialOptions& o) {
         }
     });
     auto control = p.make_writer(topics::sim_control);
+    Latest<msg::VehicleState> truth(p, topics::sim_ground_truth);
     const auto found = [&] {
         std::lock_guard lock(m);
         return measured.has_value() && view.status().has_value();
     };
-    for (int i = 0; i < 100 && !found() && !ctx.shutdown->requested(); ++i) {
-        ctx.shutdown->wait_for(std::chrono::milliseconds(50));
-    }
-    if (!found()) {
+    if (!wait_for_vehicle(ctx, found)) {
         return fail(ctx, fmt::format("no vehicle: no {} within 5 s on vehicle '{}'",
                                      !view.status() ? "propulsion/status"
                                      : o.depth      ? "valid sensing/depth"
                                                     : "valid sensing/attitude",
                                      ctx.dds.vehicle));
     }
-    const bool simulated = control.matched_readers() > 0;
-    if (simulated) {
-        msg::SimControl c;
-        c.reset(true);
-        c.scenario(o.waves ? "waves" : "still");
-        control.publish(c);
-        control.wait_acknowledged(std::chrono::seconds(1));
-    } else if (o.waves) {
-        std::cout << "no simulator in the data space: make the waves in the pool yourself\n";
+    // Where a simulator runs, the trial leaves it in the water it found.
+    std::string scenario_found;
+    for (int i = 0; control.matched_readers() > 0 && i < 20 && !truth.value(); ++i) {
+        ctx.shutdown->wait_for(std::chrono::milliseconds(50));
     }
+    if (const auto t = truth.value()) {
+        scenario_found = t->scenario().to_string();
+    }
+    const bool simulated = set_up_water(control, o.waves);
 
     // Centred input all along: the holds act on it, and its loss is the failsafe.
     std::atomic<bool> sending{true};
@@ -208,11 +197,9 @@ int run_hold_trial(Context& ctx, const HoldTrialOptions& o) {
     pilot.set_mode(msg::VEHICLE_MODE_MANUAL, std::chrono::seconds(3), ctx.shutdown);
     const auto disarmed = pilot.disarm(std::chrono::seconds(3), ctx.shutdown);
     stop_sending();
-    if (simulated && o.waves) {
-        msg::SimControl c;
-        c.scenario("still");
-        control.publish(c);
-        control.wait_acknowledged(std::chrono::seconds(1));
+    if (simulated && !scenario_found.empty() && scenario_found != (o.waves ? "waves" : "still")) {
+        set_scenario(control, scenario_found);
+        std::cout << "simulator back to scenario '" << scenario_found << "'\n";
     }
     if (!disarmed.ok()) {
         std::cerr << "tritonz: warning: disarm after the trial: " << disarmed.message << "\n";
@@ -258,7 +245,7 @@ int run_hold_trial(Context& ctx, const HoldTrialOptions& o) {
         std::cout << "settling limited by the vehicle, " << l << "\n";
     }
     std::filesystem::create_directories(o.out_dir);
-    const std::string stem = o.out_dir + "/trial-" + what + (o.waves ? "-waves-" : "-still-") + file_stamp();
+    const std::string stem = o.out_dir + "/trial-" + what + (o.waves ? "-waves-" : "-still-") + trial_file_stamp();
     write_hold_trial_csv(stem + ".csv", series, unit);
     write_hold_trial_png(stem + ".png", series,
                          fmt::format("TritonZ {} trial{}{}", what, o.waves ? ", waves" : ", still water", simulated ? ", simulator" : ", vehicle"),

@@ -2,7 +2,6 @@
 // space: arm, full surge until 400 cm by ground truth, disarm, print the table, write CSV and PNG.
 #include <atomic>
 #include <cmath>
-#include <ctime>
 #include <thread>
 #include <filesystem>
 #include <iostream>
@@ -11,6 +10,7 @@
 #include "cli_main.hpp"
 #include "tritonz/runtime/pilot_client.hpp"
 #include "trial_plot.hpp"
+#include "trial_support.hpp"
 #include "tritonz/common/surge_trial.hpp"
 
 namespace tritonz::cli {
@@ -24,16 +24,6 @@ struct TrialOptions {
     std::string out_dir = "trial-results";
     int number = 0;  // 0: as in the paper's Table II, 1 for still water, 4 for the wave-induced trial
 };
-
-// A stamp for file names, so a second run never overwrites the first one's CSV and PNG.
-std::string file_stamp() {
-    const std::time_t t = std::time(nullptr);
-    std::tm tm{};
-    localtime_r(&t, &tm);
-    char buf[32];
-    std::strftime(buf, sizeof(buf), "%Y%m%d-%H%M%S", &tm);
-    return buf;
-}
 
 int run_trial(Context& ctx, TrialOptions o) {
     if (o.number == 0) {
@@ -67,28 +57,16 @@ int run_trial(Context& ctx, TrialOptions o) {
         std::lock_guard lock(m);
         return latest.has_value() && view.status().has_value();
     };
-    for (int i = 0; i < 100 && !found() && !ctx.shutdown->requested(); ++i) {
-        ctx.shutdown->wait_for(std::chrono::milliseconds(50));
-    }
-    if (!found()) {
+    if (!wait_for_vehicle(ctx, found)) {
         return fail(ctx, std::string("no vehicle: ") + (view.status() ? "no sim/ground_truth" : "no propulsion/status") +
                              " on vehicle '" + ctx.dds.vehicle + "' within 5 s");
     }
-    const bool simulated = control.matched_readers() > 0;
     std::string scenario_found;
     {
         std::lock_guard lock(m);
         scenario_found = latest->scenario().to_string();
     }
-    if (simulated) {
-        msg::SimControl c;
-        c.reset(true);
-        c.scenario(o.waves ? "waves" : "still");
-        control.publish(c);
-        control.wait_acknowledged(std::chrono::seconds(1));
-    } else if (o.waves) {
-        std::cout << "no simulator in the data space: make the waves in the pool yourself\n";
-    }
+    const bool simulated = set_up_water(control, o.waves);
 
     msg::PilotCommand cmd;
     cmd.gain(1.0f);
@@ -159,10 +137,7 @@ int run_trial(Context& ctx, TrialOptions o) {
     const std::string scenario_used = o.waves ? "waves" : "still";
     if (simulated && !scenario_found.empty() && scenario_found != scenario_used) {
         // Leave the simulator as the trial found it: a pilot flying next expects that water.
-        msg::SimControl c;
-        c.scenario(scenario_found);
-        control.publish(c);
-        control.wait_acknowledged(std::chrono::seconds(1));
+        set_scenario(control, scenario_found);
         std::cout << "simulator back to scenario '" << scenario_found << "'\n";
     }
     if (!disarmed.ok()) {
@@ -181,7 +156,7 @@ int run_trial(Context& ctx, TrialOptions o) {
 
     std::filesystem::create_directories(o.out_dir);
     const std::string stem =
-        o.out_dir + "/trial-" + std::to_string(o.number) + (o.waves ? "-waves-" : "-still-") + file_stamp();
+        o.out_dir + "/trial-" + std::to_string(o.number) + (o.waves ? "-waves-" : "-still-") + trial_file_stamp();
     write_trial_csv(stem + ".csv", series);
     write_trial_png(stem + ".png", series,
                     "TritonZ surge trial " + label + (simulated ? ", simulator" : ", vehicle"), r);
