@@ -20,6 +20,7 @@ constexpr auto kNoticeShown = std::chrono::seconds(4);
 constexpr auto kSensingStale = std::chrono::seconds(5);
 constexpr auto kPropulsionStale = std::chrono::seconds(1);
 constexpr auto kNavigationStale = std::chrono::seconds(1);  // depth at 25 Hz, attitude at 50 Hz
+constexpr auto kGainShown = std::chrono::seconds(3);        // the gain's page after a step
 
 std::string short_failsafe(msg::FailsafeReason r) {
     switch (r) {
@@ -169,6 +170,7 @@ void GatewayNode::on_frame(const serial::Frame& frame) {
     }
     if (in.gain_changed) {
         spdlog::info("handheld gain {:.1f}", in.gain);
+        gain_shown_until_ = now + kGainShown;
     }
     if (in.disarm || in.arm) {
         request({in.arm ? msg::ARM_ACTION_ARM : msg::ARM_ACTION_DISARM}, in.arm ? "arm" : "disarm");
@@ -228,7 +230,7 @@ void GatewayNode::send_lcd() {
     }
     // Pages take turns every 2 s (4 frames at 2 Hz) where the vehicle has the sensors at all.
     const bool has_navigation = depth_.value() || attitude_.value();
-    in.navigation_page = has_navigation && (lcd_frames_++ / 4) % 2 == 1;
+    in.navigation_page = has_navigation && (lcd_frames_++ / 4) % 2 == 1 && clock_.now() >= gain_shown_until_;
     in.link_quality_pct = receiver_.quality().snapshot(clock_.now()).quality_pct();
     in.gain = receiver_.gain();
     {

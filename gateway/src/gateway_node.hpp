@@ -56,6 +56,7 @@ private:
     std::future<void> pending_request_;
     bool was_connected_ = false;
     std::uint64_t lcd_frames_ = 0;  // LcdText frames sent: which page the first line shows
+    TimePoint gain_shown_until_{};  // after a gain step, the page with the gain stays
     std::optional<TimePoint> reboot_logged_;
     // The answer to the handheld's last refused request, for the LCD; set by the request thread.
     std::mutex notice_mutex_;

@@ -80,7 +80,7 @@ say "tap arm"
 check "a refused handheld arm: the LCD shows the reason" \
     eventually 5 bash -c "grep -F 'lcd |pilot input is  |not centred     |' '$TMP/handheld.log' | grep -q 'notice=1'"
 check "  and then the live lines again" \
-    eventually 6 bash -c "grep '^lcd ' '$TMP/handheld.log' | tail -1 | grep -qE '^lcd \|T.. H.. B.. G0.5\|DISARM  HND L'"
+    eventually 6 bash -c "grep '^lcd |T' '$TMP/handheld.log' | tail -1 | grep -qE '^lcd \|T.. H.. B.. G0.5\|DISARM  HND L'"
 say "release all"
 say "tap arm"
 check "handheld arm: armed by the gateway" eventually 5 bash -c "status | grep -q '\"armed\":true'"
@@ -114,6 +114,7 @@ check "  the LCD names it" eventually 5 bash -c "grep '^lcd ' '$TMP/handheld.log
 say "tap heading_hold"
 check "  heading hold as well: STABILIZE" eventually 5 bash -c "status | grep -q '\"mode\":\"VEHICLE_MODE_STABILIZE\"'"
 say "tap depth_hold"
+check "  depth hold off: HEADING_HOLD" eventually 5 bash -c "status | grep -q '\"mode\":\"VEHICLE_MODE_HEADING_HOLD\"'"
 say "tap heading_hold"
 check "  both off again: MANUAL" eventually 5 bash -c "status | grep -q '\"mode\":\"VEHICLE_MODE_MANUAL\"'"
 check "tritonz status shows the handheld link" eventually 6 bash -c "'$CLI' status --once | grep -qE '^handheld +connected  loss [0-9]+ %  rssi -55 dBm'"

@@ -163,8 +163,9 @@ check "  depth and heading from sensing, large, and the attitude drawn" \
     answered_ok "wait 10 /^-?[0-9]+\\.[0-9]{2} m$/.test(document.querySelector('#depth').textContent) && /^[0-9]{3}$/.test(document.querySelector('#heading').textContent) && window.tritonz.attitudeDrawn !== null"
 check "a click on Stabilize" answered_ok "click [data-mode=stabilize]"
 check "  propulsion holds both" bash -c "for i in \$(seq 30); do status | grep -q '\"mode\":\"VEHICLE_MODE_STABILIZE\"' && exit 0; sleep 0.2; done; exit 1"
-check "  the page marks the mode and shows the targets" \
-    answered_ok "wait 5 document.querySelector('[data-mode=stabilize]').classList.contains('active') && /^holding [0-9.]+ m/.test(document.querySelector('#depth-target').textContent) && /^holding [0-9]{3}/.test(document.querySelector('#heading-target').textContent)"
+# Disarmed, nothing holds yet: the arm engages the holds where the vehicle is then.
+check "  the page marks the mode; disarmed, its holds engage at the arm (no target shown as held)" \
+    answered_ok "wait 5 document.querySelector('[data-mode=stabilize]').classList.contains('active') && document.querySelector('#depth-target').textContent === 'engages at the arm' && document.querySelector('#heading-target').textContent === 'engages at the arm'"
 check "key 1: manual" answered_ok "key 1"
 check "  on the page and in propulsion" \
     answered_ok "wait 5 document.querySelector('[data-mode=manual]').classList.contains('active') && document.querySelector('#depth-target').textContent === ''"
@@ -205,6 +206,11 @@ check "  the page shows ARMED" answered_ok "wait 10 document.querySelector('#sta
 check "  and the tether as the topside sees it" answered_ok "wait 10 /^telemetry \\d+ ms ago, loss [0-9.]+ %/.test(document.querySelector('#tether').textContent)"
 check "  and so does propulsion" bash -c "status | grep -q '\"armed\":true' && grep -q \"armed by 'tritonz-web'\" '$TMP/prop.log'"
 check "  no failsafe while the page is open" bash -c "sleep 1; status | grep -q '\"failsafe_active\":false'"
+check "key 4, armed: stabilize" answered_ok "key 4"
+check "  the page shows the targets held and their errors" \
+    answered_ok "wait 5 /^holding [0-9.]+ m \\([-+][0-9.]+\\)$/.test(document.querySelector('#depth-target').textContent) && /^holding [0-9]{3} \\([-0-9.]+ deg\\)$/.test(document.querySelector('#heading-target').textContent)"
+check "key 1: manual again, for the drive below" answered_ok "key 1"
+check "  on the page" answered_ok "wait 5 document.querySelector('[data-mode=manual]').classList.contains('active')"
 "$CLI" topic echo propulsion/thrusters --json --max-rate 20 > "$TMP/thrusters.json" 2>&1 &
 rec_pid=$!
 sleep 1

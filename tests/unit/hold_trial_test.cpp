@@ -1,7 +1,7 @@
 // The depth and heading trials' analysis, and the default gains against the targets on
 // the simulator's physics: propulsion's controller closing the loop through the simulated
 // MS5837 and BNO055 at sensing's rates, without DDS (the live trial, `tritonz trial depth`, adds
-// the transport; tests/system/safety_actions_test.sh runs it).
+// the transport; tests/system/hold_trial_test.sh runs it).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -47,8 +47,10 @@ TEST(HoldTrial, AStepGivesItsOvershootSettlingAndHeldError) {
     EXPECT_NEAR(*step.settle_s, 4.0, 1e-9);  // 1.57 at t = 13 was the last sample outside
     EXPECT_NEAR(step.held_max_error.value_or(-1), 0.03, 1e-9);
     EXPECT_NEAR(step.peak_rate, 0.3, 1e-9);  // 1.0 to 1.3 in the first second
-    // Settled after the last 5 s began: an approach, not a hold.
-    EXPECT_FALSE(analyze_hold_trial(s, 0.05, false, 5.0).phases[1].held_max_error.has_value());
+    // Over the last 5 s the approach's 1.57 counts: not a hold yet.
+    EXPECT_NEAR(analyze_hold_trial(s, 0.05, false, 5.0).phases[1].held_max_error.value_or(-1), 0.07, 1e-9);
+    // A phase shorter than the window has no hold to measure.
+    EXPECT_FALSE(analyze_hold_trial(s, 0.05, false, 8.0).phases[1].held_max_error.has_value());
 }
 
 TEST(HoldTrial, AStepDownCountsOvershootBelowTheTargetAndAnUnsettledPhaseHasNoSettlingTime) {

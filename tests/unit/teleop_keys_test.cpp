@@ -130,6 +130,9 @@ TEST(TeleopScreen, DepthAndHeadingAreNeverShownStaleAsLive) {
               "depth STALE (1.0 s old) hdg 045");
     EXPECT_EQ(TeleopScreen::navigation_text({1.234, 100ms, 45, 2500ms}), "depth 1.23 m hdg STALE (2.5 s old)");
     EXPECT_EQ(TeleopScreen::navigation_text({}), "no depth no hdg");
+    NavigationSeen failed{1.234, 100ms, 45, 20ms};
+    failed.depth_valid = false;
+    EXPECT_EQ(TeleopScreen::navigation_text(failed), "depth INVALID hdg 045");
 }
 
 TEST(TeleopScreen, TheHoldAndItsTargetsFollowTheArmState) {

@@ -57,16 +57,16 @@ HoldTrialResult analyze_hold_trial(const std::vector<HoldTrialSample>& samples, 
         const std::size_t settled_at = last_outside ? *last_outside + 1 : begin;
         if (settled_at < end) {
             p.settle_s = samples[settled_at].time_s - samples[begin].time_s;
-            const double window_start = samples[end - 1].time_s - hold_window_s;
-            if (samples[settled_at].time_s <= window_start) {
-                double held = 0;
-                for (std::size_t i = settled_at; i < end; ++i) {
-                    if (samples[i].time_s >= window_start) {
-                        held = std::max(held, std::abs(difference(samples[i].measured, p.to, angular)));
-                    }
+        }
+        const double window_start = samples[end - 1].time_s - hold_window_s;
+        if (samples[begin].time_s <= window_start) {
+            double held = 0;
+            for (std::size_t i = begin; i < end; ++i) {
+                if (samples[i].time_s >= window_start) {
+                    held = std::max(held, std::abs(difference(samples[i].measured, p.to, angular)));
                 }
-                p.held_max_error = held;
             }
+            p.held_max_error = held;
         }
         for (std::size_t i = begin, j = begin; i < end; ++i) {
             while (j < end && samples[j].time_s < samples[i].time_s + 0.5) {

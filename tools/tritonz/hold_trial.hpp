@@ -24,8 +24,8 @@ struct HoldPhase {
     double overshoot = 0;      // past `to`, away from `from`, in the unit; 0 when it never passed
     double overshoot_percent = 0;  // of the step's size
     std::optional<double> settle_s;  // from start_s until the error stayed within the tolerance
-    // The largest |error| over the phase's last `hold_window_s`, when it had settled before
-    // that window began (a hold, not the end of an approach).
+    // The largest |error| over the phase's last `hold_window_s` (settled or not: a hold that
+    // wanders out of the band counts); empty for a phase shorter than the window.
     std::optional<double> held_max_error;
     // The fastest the measured value moved toward `to`, over half a second: what bounds the
     // settling time of a vehicle whose thrust is at its limit (unit per second).

@@ -181,13 +181,23 @@ std::string render_text(const Context& ctx, const Snapshot& snap) {
                            s->saturated() ? "yes" : "no", dofs.empty() ? "-" : dofs, s->rejected_commands(),
                            s->last_refusal().to_string().empty() ? "-" : s->last_refusal().to_string());
         if (s->mode() != msg::VEHICLE_MODE_MANUAL || s->holding_depth_on_pilot_loss()) {
+            // A hold runs only armed and outside a failsafe; a target before the arm is not the
+            // one it will hold (arming holds where the vehicle is).
+            const bool running = s->armed() && (!s->failsafe_active() || s->holding_depth_on_pilot_loss());
             std::string hold;
-            if (s->mode() == msg::VEHICLE_MODE_DEPTH_HOLD || s->mode() == msg::VEHICLE_MODE_STABILIZE) {
-                hold += fmt::format("depth target {:.2f} m, error {:+.2f} m   ", s->depth_target_m(), s->depth_error_m());
-            }
-            if (s->mode() == msg::VEHICLE_MODE_HEADING_HOLD || s->mode() == msg::VEHICLE_MODE_STABILIZE) {
-                hold += fmt::format("heading target {:03d} deg, error {:+.1f} deg   ", compass_deg(s->heading_target_rad()),
-                                    s->heading_error_rad() * 180.0 / M_PI);
+            if (!s->armed()) {
+                hold = "engages at the arm, where the vehicle is   ";
+            } else if (!running) {
+                hold = "paused by the failsafe   ";
+            } else {
+                if (s->mode() == msg::VEHICLE_MODE_DEPTH_HOLD || s->mode() == msg::VEHICLE_MODE_STABILIZE ||
+                    s->holding_depth_on_pilot_loss()) {
+                    hold += fmt::format("depth target {:.2f} m, error {:+.2f} m   ", s->depth_target_m(), s->depth_error_m());
+                }
+                if (s->mode() == msg::VEHICLE_MODE_HEADING_HOLD || s->mode() == msg::VEHICLE_MODE_STABILIZE) {
+                    hold += fmt::format("heading target {:03d} deg, error {:+.1f} deg   ", compass_deg(s->heading_target_rad()),
+                                        s->heading_error_rad() * 180.0 / M_PI);
+                }
             }
             out += fmt::format("            hold: {}heave feed-forward {:+.2f}{}\n", hold, s->heave_feed_forward(),
                                s->holding_depth_on_pilot_loss() ? "   PILOT LOST: HOLDING DEPTH until the disarm" : "");

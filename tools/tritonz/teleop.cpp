@@ -46,10 +46,13 @@ std::optional<PropulsionSeen> seen_of(const std::optional<msg::PropulsionStatus>
     std::string hold;
     if (s->mode() != msg::VEHICLE_MODE_MANUAL) {
         hold = msg::enum_short_name(s->mode());
-        if (s->mode() == msg::VEHICLE_MODE_DEPTH_HOLD || s->mode() == msg::VEHICLE_MODE_STABILIZE) {
+        // Targets only while a hold runs: before the arm they are not the ones it will hold
+        // (arming holds where the vehicle is), in a failsafe nothing holds.
+        const bool running = s->armed() && !s->failsafe_active();
+        if (running && (s->mode() == msg::VEHICLE_MODE_DEPTH_HOLD || s->mode() == msg::VEHICLE_MODE_STABILIZE)) {
             hold += fmt::format(" {:.2f} m", s->depth_target_m());
         }
-        if (s->mode() == msg::VEHICLE_MODE_HEADING_HOLD || s->mode() == msg::VEHICLE_MODE_STABILIZE) {
+        if (running && (s->mode() == msg::VEHICLE_MODE_HEADING_HOLD || s->mode() == msg::VEHICLE_MODE_STABILIZE)) {
             hold += fmt::format(" {:03d}", compass_deg(s->heading_target_rad()));
         }
     }
@@ -138,13 +141,15 @@ int run_teleop(Context& ctx, std::uint32_t strength) {
         std::string line =
             screen.propulsion_text(seen_of(pilot.propulsion().status(), strength), pilot.propulsion().status_age(), c.gain);
         NavigationSeen nav;
-        if (const auto d = depth.value(); d && d->valid()) {
+        if (const auto d = depth.value()) {
             nav.depth_m = d->depth_m();
             nav.depth_age = depth.age();
+            nav.depth_valid = d->valid();
         }
-        if (const auto a = attitude.value(); a && a->valid()) {
+        if (const auto a = attitude.value()) {
             nav.heading_deg = compass_deg(a->heading_rad());
             nav.heading_age = attitude.age();
+            nav.heading_valid = a->valid();
         }
         line += " | " + TeleopScreen::navigation_text(nav);
         line += fmt::format(" | surge {:+.0f} sway {:+.0f} heave {:+.0f} yaw {:+.0f} gain {:.1f}", c.surge, c.sway, c.heave,

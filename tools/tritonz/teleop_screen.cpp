@@ -38,17 +38,19 @@ std::string TeleopScreen::propulsion_text(const std::optional<PropulsionSeen>& s
 }
 
 std::string TeleopScreen::navigation_text(const NavigationSeen& nav) {
-    const auto part = [](const char* name, bool have, std::optional<Duration> age, const std::string& value) {
+    const auto part = [](const char* name, bool have, std::optional<Duration> age, bool valid, const std::string& value) {
         if (!have || !age) {
             return fmt::format("no {}", name);
         }
         if (*age >= kNavigationStaleAfter) {
             return fmt::format("{} STALE ({:.1f} s old)", name, to_seconds(*age));
         }
-        return fmt::format("{} {}", name, value);
+        return valid ? fmt::format("{} {}", name, value) : fmt::format("{} INVALID", name);
     };
-    return part("depth", nav.depth_m.has_value(), nav.depth_age, nav.depth_m ? fmt::format("{:.2f} m", *nav.depth_m) : "") + " " +
-           part("hdg", nav.heading_deg.has_value(), nav.heading_age, nav.heading_deg ? fmt::format("{:03d}", *nav.heading_deg) : "");
+    return part("depth", nav.depth_m.has_value(), nav.depth_age, nav.depth_valid, nav.depth_m ? fmt::format("{:.2f} m", *nav.depth_m) : "") +
+           " " +
+           part("hdg", nav.heading_deg.has_value(), nav.heading_age, nav.heading_valid,
+                nav.heading_deg ? fmt::format("{:03d}", *nav.heading_deg) : "");
 }
 
 std::string TeleopScreen::answer_text(TimePoint now) const {

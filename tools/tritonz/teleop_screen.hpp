@@ -15,13 +15,13 @@ namespace tritonz::cli {
 struct PropulsionSeen {
     bool armed = false;
     bool failsafe = false;
-    std::string failsafe_reason;  // "PILOT_LOSS"
-    std::string in_control;       // "TOPSIDE 'tritonz-teleop' (strength 40)"
+    std::string failsafe_reason{};  // "PILOT_LOSS"
+    std::string in_control{};       // "TOPSIDE 'tritonz-teleop' (strength 40)"
     double gain = 0;              // as applied: a safety action may cap the pilot's
-    std::string outranked_by;     // a stronger writer drives ("WEB 'tritonz-web' (strength 50) is in control"), or ""
-    std::string armed_state_by;   // who armed or disarmed last ("tritonz-gateway"), or ""
-    std::string last_event;       // why it stopped, until the next arm ("PILOT_LOSS: pilot input lost ..."), or ""
-    std::string hold;             // the mode and its targets ("DEPTH_HOLD 1.50 m"), "" in MANUAL
+    std::string outranked_by{};     // a stronger writer drives ("WEB 'tritonz-web' (strength 50) is in control"), or ""
+    std::string armed_state_by{};   // who armed or disarmed last ("tritonz-gateway"), or ""
+    std::string last_event{};       // why it stopped, until the next arm ("PILOT_LOSS: pilot input lost ..."), or ""
+    std::string hold{};             // the mode and its targets ("DEPTH_HOLD 1.50 m"), "" in MANUAL
 };
 
 // Depth and heading, what a pilot looks at first after the arm state.
@@ -30,6 +30,7 @@ struct NavigationSeen {
     std::optional<Duration> depth_age;
     std::optional<int> heading_deg;  // 0-359, as a compass reads
     std::optional<Duration> heading_age;
+    bool depth_valid = true, heading_valid = true;  // false: the sensor's last read failed
 };
 
 class TeleopScreen {

@@ -42,6 +42,18 @@ struct Targets {
 constexpr Targets kDepthTargets{10.0, 6.0, 0.05, 0.03};
 constexpr Targets kHeadingTargets{5.0, 4.0, 2.0, 3.0};
 
+// A step of `lo` to `hi` either way: no step at all is no trial.
+CLI::Validator step_size(double lo, double hi) {
+    return CLI::Validator(
+        [lo, hi](std::string& text) -> std::string {
+            const auto v = parse_finite(text);
+            return v && std::abs(*v) >= lo && std::abs(*v) <= hi
+                       ? std::string()
+                       : fmt::format("must be {:g} to {:g} either way (+ or -), not '{}'", lo, hi, text);
+        },
+        "");
+}
+
 double degrees(double rad) { return std::fmod(rad * 180 / std::numbers::pi + 360.0, 360.0); }
 
 int run_hold_trial(Context& ctx, const HoldTrialOptions& o) {
@@ -124,6 +136,12 @@ int run_hold_trial(Context& ctx, const HoldTrialOptions& o) {
         return fail(ctx, fmt::format("trial cannot start: {}; the trial drives at strength {} (stop that pilot first)",
                                      *outranked_by(*s, pilot.strength()), pilot.strength()));
     }
+    // MANUAL first: arming in a hold mode engages it where the vehicle is, a target the trial
+    // never asked for.
+    if (const auto manual = pilot.set_mode(msg::VEHICLE_MODE_MANUAL, std::chrono::seconds(3), ctx.shutdown); !manual.ok()) {
+        stop_sending();
+        return fail(ctx, "trial cannot start: mode manual " + manual.message);
+    }
     const auto armed = pilot.arm(std::chrono::seconds(3), ctx.shutdown);
     if (!armed.ok()) {
         stop_sending();
@@ -137,15 +155,15 @@ int run_hold_trial(Context& ctx, const HoldTrialOptions& o) {
     double first = o.first;
     if (!o.depth) {
         std::lock_guard lock(m);
+        if (!measured) {
+            stop_sending();
+            return fail(ctx, "trial cannot start: no valid heading from sensing/attitude");
+        }
         first = std::round(*measured);
     }
     const double second = o.depth ? first + o.step : std::fmod(first + o.step + 360.0, 360.0);
     std::cout << fmt::format("{} trial{}: hold {:g} {}, step to {:g} {} and back{}\n", what, o.waves ? " (waves)" : " (still water)",
                              first, unit, second, unit, simulated ? ", on the simulator" : "");
-    {
-        std::lock_guard lock(m);
-        recording = true;
-    }
     std::optional<std::string> problem;
     const auto sleep_for = [&](double seconds) {
         const auto end = std::chrono::steady_clock::now() + from_seconds(seconds);
@@ -162,6 +180,9 @@ int run_hold_trial(Context& ctx, const HoldTrialOptions& o) {
     };
     if (const auto r = set_target(first); !r.ok()) {
         problem = fmt::format("{} hold at {:g} {}: {}", what, first, unit, r.message);
+    } else {
+        std::lock_guard lock(m);
+        recording = true;  // from the trial's own first target on
     }
     // Settled at the first target: within the band for 3 s, then held for hold_s.
     const auto settle_end = std::chrono::steady_clock::now() + from_seconds(o.settle_timeout_s);
@@ -289,9 +310,14 @@ void add_trial_holds(CLI::App& trial, Context& ctx) {
         cmd->add_flag("--waves", o->waves, "the wave scenario");
         if (depth) {
             cmd->add_option("--depth", o->first, "the first target, metres")->check(checks::in_range(0.2, 100.0))->capture_default_str();
-            cmd->add_option("--step", o->step, "the step, metres (+ down)")->check(checks::in_range(-10.0, 10.0))->capture_default_str();
+            cmd->add_option("--step", o->step, "the step, metres (+ down), 0.1 to 10 either way")
+                ->check(step_size(0.1, 10.0))
+                ->capture_default_str();
         } else {
-            cmd->add_option("--step", o->step, "the step, degrees (+ clockwise)")->check(checks::in_range(-180.0, 180.0))->capture_default_str();
+            // Up to 170: at 180 either way round is the short way, and noise picks.
+            cmd->add_option("--step", o->step, "the step, degrees (+ clockwise), 10 to 170 either way")
+                ->check(step_size(10.0, 170.0))
+                ->capture_default_str();
         }
         cmd->add_option("--hold", o->hold_s, "seconds held at the first target once settled")->check(checks::in_range(1.0, 600.0))->capture_default_str();
         cmd->add_option("--step-time", o->step_s, "seconds of each step")->check(checks::in_range(2.0, 600.0))->capture_default_str();

@@ -43,8 +43,11 @@ std::string render_json(const std::string& vehicle, int domain, const Snapshot& 
     part("depth", snap.depth);
     part("attitude", snap.attitude);
     part("navigation", snap.navigation);
-    // As a compass reads it, so that no page converts the radians its own way: the vehicle's IMU.
-    out += ",\"heading_deg\":" + (snap.attitude.value ? std::to_string(compass_deg(snap.attitude.value->heading_rad())) : "null");
+    // As a compass reads it, so that no page converts the radians its own way: the vehicle's IMU,
+    // null unless the reading is fresh and valid.
+    const auto& a = snap.attitude;
+    out += ",\"heading_deg\":" +
+           (a.value && a.value->valid() && !a.stale() ? std::to_string(compass_deg(a.value->heading_rad())) : std::string("null"));
     const auto& t = snap.tether;
     const auto opt = [](const auto& v, auto f) { return v ? fmt::format("{:.1f}", f(*v)) : std::string("null"); };
     out += fmt::format(",\"tether\":{{\"lost\":{},\"propulsion_silent\":{},\"loss_pct\":{},\"telemetry_age_ms\":{},\"clock_offset_ms\":{},\"clock_offset_warning\":{}}}",

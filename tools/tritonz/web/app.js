@@ -198,11 +198,16 @@ function renderInstruments(doc) {
   const d = reading(doc, "depth");
   $("depth").textContent = d.live ? d.r.depth_m.toFixed(2) + " m" : d.text;
   $("depth").classList.toggle("stale", !d.live && d.text !== "-");
-  $("depth-target").textContent = p && holdsDepth(p.mode) ? `holding ${p.depth_target_m.toFixed(2)} m (${p.depth_error_m >= 0 ? "+" : ""}${p.depth_error_m.toFixed(2)})` : "";
+  // A hold runs armed and outside a failsafe; before the arm it engages where the vehicle is then.
+  const running = p && p.armed && (!p.failsafe_active || p.holding_depth_on_pilot_loss);
+  const idle = p && !p.armed ? "engages at the arm" : "paused (failsafe)";
+  $("depth-target").textContent = !p || !holdsDepth(p.mode) ? ""
+    : running ? `holding ${p.depth_target_m.toFixed(2)} m (${p.depth_error_m >= 0 ? "+" : ""}${p.depth_error_m.toFixed(2)})` : idle;
   const a = reading(doc, "attitude");
   $("heading").textContent = a.live ? compass(a.r.heading_rad) : a.text;
   $("heading").classList.toggle("stale", !a.live && a.text !== "-");
-  $("heading-target").textContent = p && holdsHeading(p.mode) ? `holding ${compass(p.heading_target_rad)} (${(p.heading_error_rad * 180 / Math.PI).toFixed(1)} deg)` : "";
+  $("heading-target").textContent = !p || !holdsHeading(p.mode) ? ""
+    : running ? `holding ${compass(p.heading_target_rad)} (${(p.heading_error_rad * 180 / Math.PI).toFixed(1)} deg)` : idle;
   drawAttitude(a.live ? a.r : null);
 }
 // An artificial horizon: the sky and water split by the horizon line, rolled and pitched as
