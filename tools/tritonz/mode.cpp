@@ -1,5 +1,6 @@
 // tritonz mode NAME: asks propulsion for a control mode; it refuses what the vehicle cannot do.
 #include "request_verb.hpp"
+#include "vehicle_modes.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -15,11 +16,7 @@ void add_mode(CLI::App& app, Context& ctx) {
     auto heading_deg = std::make_shared<std::optional<double>>();
     auto* cmd = add_request_verb(app, ctx, "mode", "request a control mode: manual, depth-hold, heading-hold or stabilize (both holds)",
                                  [name, depth_m, heading_deg] {
-        const msg::VehicleMode mode = *name == "depth-hold"     ? msg::VEHICLE_MODE_DEPTH_HOLD
-                                      : *name == "heading-hold" ? msg::VEHICLE_MODE_HEADING_HOLD
-                                      : *name == "stabilize"    ? msg::VEHICLE_MODE_STABILIZE
-                                                                : msg::VEHICLE_MODE_MANUAL;
-        PilotRequest r{msg::ARM_ACTION_SET_MODE, mode};
+        PilotRequest r{msg::ARM_ACTION_SET_MODE, mode_from_name(*name).value_or(msg::VEHICLE_MODE_MANUAL)};
         r.depth_target_m = *depth_m;
         if (*heading_deg) {
             r.heading_target_rad = **heading_deg * std::numbers::pi / 180;

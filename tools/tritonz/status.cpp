@@ -11,6 +11,7 @@
 #include <map>
 
 #include "context.hpp"
+#include "vehicle_modes.hpp"
 #include "vehicle_snapshot.hpp"
 #include "tritonz/runtime/latest.hpp"
 #include "tritonz/runtime/message_codec.hpp"
@@ -190,11 +191,10 @@ std::string render_text(const Context& ctx, const Snapshot& snap) {
             } else if (!running) {
                 hold = "paused by the failsafe   ";
             } else {
-                if (s->mode() == msg::VEHICLE_MODE_DEPTH_HOLD || s->mode() == msg::VEHICLE_MODE_STABILIZE ||
-                    s->holding_depth_on_pilot_loss()) {
+                if (holds_depth(s->mode()) || s->holding_depth_on_pilot_loss()) {
                     hold += fmt::format("depth target {:.2f} m, error {:+.2f} m   ", s->depth_target_m(), s->depth_error_m());
                 }
-                if (s->mode() == msg::VEHICLE_MODE_HEADING_HOLD || s->mode() == msg::VEHICLE_MODE_STABILIZE) {
+                if (holds_heading(s->mode())) {
                     hold += fmt::format("heading target {:03d} deg, error {:+.1f} deg   ", compass_deg(s->heading_target_rad()),
                                         s->heading_error_rad() * 180.0 / M_PI);
                 }

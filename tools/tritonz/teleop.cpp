@@ -11,6 +11,7 @@
 #include "raw_terminal.hpp"
 #include "teleop_keys.hpp"
 #include "teleop_screen.hpp"
+#include "vehicle_modes.hpp"
 #include "compass.hpp"
 #include "tritonz/runtime/latest.hpp"
 #include "tritonz/runtime/message_fields.hpp"
@@ -49,10 +50,10 @@ std::optional<PropulsionSeen> seen_of(const std::optional<msg::PropulsionStatus>
         // Targets only while a hold runs: before the arm they are not the ones it will hold
         // (arming holds where the vehicle is), in a failsafe nothing holds.
         const bool running = s->armed() && !s->failsafe_active();
-        if (running && (s->mode() == msg::VEHICLE_MODE_DEPTH_HOLD || s->mode() == msg::VEHICLE_MODE_STABILIZE)) {
+        if (running && holds_depth(s->mode())) {
             hold += fmt::format(" {:.2f} m", s->depth_target_m());
         }
-        if (running && (s->mode() == msg::VEHICLE_MODE_HEADING_HOLD || s->mode() == msg::VEHICLE_MODE_STABILIZE)) {
+        if (running && holds_heading(s->mode())) {
             hold += fmt::format(" {:03d}", compass_deg(s->heading_target_rad()));
         }
     }

@@ -14,6 +14,7 @@
 #include "hold_trial.hpp"
 #include "trial_plot.hpp"
 #include "trial_support.hpp"
+#include "vehicle_modes.hpp"
 #include "tritonz/runtime/latest.hpp"
 #include "tritonz/runtime/pilot_client.hpp"
 
@@ -76,8 +77,7 @@ int run_hold_trial(Context& ctx, const HoldTrialOptions& o) {
         measured = value;
         const auto s = view.status();
         const auto target = !s ? std::optional<double>() : o.depth ? s->depth_target_m() : s->heading_target_rad();
-        const bool held = s && (o.depth ? s->mode() == msg::VEHICLE_MODE_DEPTH_HOLD || s->mode() == msg::VEHICLE_MODE_STABILIZE
-                                        : s->mode() == msg::VEHICLE_MODE_HEADING_HOLD || s->mode() == msg::VEHICLE_MODE_STABILIZE);
+        const bool held = s && (o.depth ? holds_depth(s->mode()) : holds_heading(s->mode()));
         if (recording && held && target) {
             samples.push_back({static_cast<double>(stamp_ns) * 1e-9, o.depth ? *target : degrees(*target), value});
         }

@@ -13,6 +13,7 @@
 
 #include "context.hpp"
 #include "tritonz/runtime/message_codec.hpp"
+#include "vehicle_modes.hpp"
 #include "vehicle_snapshot.hpp"
 #include "video_receiver.hpp"
 #include "web_assets.hpp"
@@ -220,11 +221,7 @@ void add_web(CLI::App& app, Context& ctx) {
                 return;
             }
             const std::string name = req.get_param_value("mode");
-            const auto mode = name == "manual"         ? std::optional(msg::VEHICLE_MODE_MANUAL)
-                              : name == "depth-hold"   ? std::optional(msg::VEHICLE_MODE_DEPTH_HOLD)
-                              : name == "heading-hold" ? std::optional(msg::VEHICLE_MODE_HEADING_HOLD)
-                              : name == "stabilize"    ? std::optional(msg::VEHICLE_MODE_STABILIZE)
-                                                       : std::nullopt;
+            const auto mode = mode_from_name(name);
             if (!mode) {
                 return reply_json(res, 400, "{\"ok\":false,\"message\":\"mode must be manual, depth-hold, heading-hold or stabilize\"}");
             }
