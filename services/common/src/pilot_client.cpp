@@ -326,8 +326,11 @@ RequestResult PilotClient::request(PilotRequest request, const RequestWait& wait
     req.set_heading_target(request.heading_target_rad.has_value());
     req.heading_target_rad(request.heading_target_rad.value_or(0));
     // Every matched propulsion gets it (reliable) and must answer: a second one on the vehicle
-    // is a fault that no request may paper over.
-    const int propulsions = std::max(1, arm_writer_.matched_readers());
+    // is a fault that no request may paper over. A reader of propulsion/arm is not always a
+    // propulsion (tritonz record, tritonz-recorder, topic echo read it too): the ones that also
+    // report a live status are.
+    const int propulsions =
+        std::max(1, std::min(arm_writer_.matched_readers(), static_cast<int>(view_.live_statuses().size())));
     arm_writer_.publish(req);
     // Our answer, from propulsion's recent answers: another requester's request may follow ours
     // before our status reader sees the one that answered it.
