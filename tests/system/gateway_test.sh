@@ -83,7 +83,11 @@ check "  and then the live lines again" \
     eventually 6 bash -c "grep '^lcd |T' '$TMP/handheld.log' | tail -1 | grep -qE '^lcd \|T.. H.. B.. G0.5\|DISARM  HND L'"
 say "release all"
 say "tap arm"
-check "handheld arm: armed by the gateway" eventually 5 bash -c "status | grep -q '\"armed\":true'"
+check "handheld arm: armed by the gateway" eventually 5 bash -c "status | grep -q '\"armed\":true'" || {
+    grep -E "arm|failsafe|pilot" "$TMP/prop.log" | tail -8
+    grep -E "^lcd " "$TMP/handheld.log" | uniq | tail -6
+    give_up "the rest drives an armed vehicle"
+}
 check "  propulsion/status names who armed it: the gateway's participant" bash -c "status | grep -q '\"armed_state_by\":\"tritonz-gateway\"'"
 n0=$(north)
 say "press forward"

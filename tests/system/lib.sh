@@ -81,6 +81,14 @@ finish() {
     fi
     test "$failures" -eq 0
 }
+# give_up WHY: a check that everything after depends on failed (an arm, say): what follows would
+# only fail in turn and run into ctest's timeout before finish prints the services' logs. Ends
+# the test now, with them.
+give_up() {
+    echo "giving up: $1"
+    finish
+    exit 1
+}
 # Re-runs the calling script (with its arguments) in its own mount namespace with a private
 # /dev/shm, when this is root: with a profile that uses shared memory (neither of ours does now),
 # Fast DDS processes that abort or are killed leave files there that can break later tests on the
