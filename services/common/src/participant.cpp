@@ -16,6 +16,8 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <typeinfo>
 #include <fastdds/rtps/flowcontrol/FlowControllerDescriptor.hpp>
 #include <fastrtps/utils/IPLocator.h>
 #include <tinyxml2.h>
@@ -332,6 +334,14 @@ struct ParticipantCore::Impl {
 
     Topic* topic_for(DomainParticipant* p, std::string_view name, TopicDataType* type) {
         TypeSupport support(type);  // owns `type` from here on
+        // One participant registers a type name once, and every endpoint of that name then uses
+        // that registration's (de)serializer: a decoded type and its serialized form
+        // (serialized_type.hpp) in one participant would hand one's samples to the other's code.
+        if (const auto existing = p->find_type(support.get_type_name());
+            !existing.empty() && typeid(*existing.get()) != typeid(*type)) {
+            throw DdsError("type " + support.get_type_name() +
+                           " is registered in this participant in its other form (decoded or serialized): give the other a participant of its own");
+        }
         if (auto it = topics.find(name); it != topics.end()) {
             if (it->second->get_type_name() != support.get_type_name()) {
                 throw DdsError("topic '" + std::string(name) + "' is already used with type " +

@@ -1,6 +1,7 @@
 #include "tritonz/runtime/topic_registry.hpp"
 
 #include "tritonz/runtime/message_codec.hpp"
+#include "tritonz/runtime/serialized_type.hpp"
 
 namespace tritonz {
 
@@ -59,7 +60,86 @@ public:
         return to_text(sample);
     }
 
+    std::unique_ptr<AnySubscription> subscribe_serialized(Participant& p, OnSerialized cb) const override {
+        struct Sub final : AnySubscription {
+            Reader<SerializedSample> reader;
+            int matched_writers() const override { return reader.matched_writers(); }
+        };
+        auto sub = std::make_unique<Sub>();
+        sub->reader = p.make_reader(serialized_spec(), [cb = std::move(cb)](const SerializedSample& s, const SampleMeta& info) {
+            cb(s.bytes, info);
+        });
+        return sub;
+    }
+
+    std::unique_ptr<SerializedPublication> serialized_publication(Participant& p, const WriterOptions& options) const override {
+        struct Pub final : SerializedPublication {
+            Writer<SerializedSample> writer;
+            SerializedSample sample;
+            bool write(std::span<const std::uint8_t> cdr) override {
+                sample.bytes.assign(cdr.begin(), cdr.end());
+                return writer.publish(sample);
+            }
+            int matched_readers() const override { return writer.matched_readers(); }
+            bool wait_acknowledged(Duration timeout) override { return writer.wait_acknowledged(timeout); }
+        };
+        auto pub = std::make_unique<Pub>();
+        pub->writer = p.make_writer(serialized_spec(), options);
+        return pub;
+    }
+
+    std::string decode_json(std::span<const std::uint8_t> cdr) const override {
+        T sample;
+        if (!decode(cdr, sample)) {
+            throw ValueError("a " + std::to_string(cdr.size()) + "-byte sample that does not decode as " + type_name_);
+        }
+        return to_json(sample);
+    }
+
+    std::vector<std::pair<std::string, std::string>> decode_fields(std::span<const std::uint8_t> cdr) const override {
+        T sample;
+        if (!decode(cdr, sample)) {
+            throw ValueError("a " + std::to_string(cdr.size()) + "-byte sample that does not decode as " + type_name_);
+        }
+        return to_fields(sample);
+    }
+
+    bool restamp(std::vector<std::uint8_t>& cdr, std::uint64_t stamp_ns) const override {
+        T sample;
+        if (!decode(cdr, sample)) {
+            return false;
+        }
+        sample.hdr().stamp_ns(stamp_ns);
+        typename Spec::Support support;
+        eprosima::fastrtps::rtps::SerializedPayload_t payload(support.getSerializedSizeProvider(&sample)());
+        if (!support.serialize(&sample, &payload)) {
+            return false;
+        }
+        cdr.assign(payload.data, payload.data + payload.length);
+        return true;
+    }
+
 private:
+    static bool decode(std::span<const std::uint8_t> cdr, T& sample) {
+        if (cdr.size() < 4) {
+            return false;
+        }
+        eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(cdr.size()));
+        std::copy(cdr.begin(), cdr.end(), payload.data);
+        payload.length = static_cast<std::uint32_t>(cdr.size());
+        typename Spec::Support support;
+        return support.deserialize(&payload, &sample);
+    }
+
+    struct SerializedSpec {
+        using Type = SerializedSample;
+        using Support = SerializedPubSubType<typename Spec::Support>;
+        std::string_view name;
+        QosClass qos;
+        Writers writers;
+    };
+    SerializedSpec serialized_spec() const { return {spec_.name, spec_.qos, spec_.writers}; }
+
     Spec spec_;
     std::string type_name_;
 };

@@ -162,6 +162,32 @@ struct TextWriter {
     }
 };
 
+// Every scalar as (path, value): "thrusters[0].effort" -> "0.25", for CSV columns and plots.
+struct FieldLister {
+    std::string prefix;
+    std::vector<std::pair<std::string, std::string>> out;
+
+    template <class F> void operator()(std::string_view name, F& value, Range = {}) {
+        write(prefix + std::string(name), value);
+    }
+
+    template <class F> void write(const std::string& path, F& value) {
+        if constexpr (is_scalar_v<F>) {
+            out.emplace_back(path, scalar_text(value, false));
+        } else if constexpr (std::is_same_v<F, std::vector<std::uint8_t>>) {
+            out.emplace_back(path, "<" + std::to_string(value.size()) + " bytes>");
+        } else if constexpr (is_list_v<F>) {
+            for (std::size_t i = 0; i < value.size(); ++i) {
+                write(path + "[" + std::to_string(i) + "]", value[i]);
+            }
+        } else {
+            FieldLister nested{path + ".", {}};
+            visit_fields(nested, value);
+            out.insert(out.end(), nested.out.begin(), nested.out.end());
+        }
+    }
+};
+
 template <class E> E parse_enum(const std::string& path, const std::string& text) {
     const auto names = enum_names(E{});
     auto upper = text;
@@ -313,6 +339,12 @@ template <class T> std::string to_text(const T& sample) {
     codec_detail::TextWriter w;
     visit_fields(w, const_cast<T&>(sample));
     return w.out;
+}
+
+template <class T> std::vector<std::pair<std::string, std::string>> to_fields(const T& sample) {
+    codec_detail::FieldLister w;
+    visit_fields(w, const_cast<T&>(sample));
+    return std::move(w.out);
 }
 
 // Applies the fields given in `text` (YAML, usually a flow mapping) on top of `sample`.
