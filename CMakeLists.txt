@@ -48,6 +48,7 @@ add_subdirectory(services/manipulation)
 add_subdirectory(services/sensing)
 add_subdirectory(services/video)
 add_subdirectory(gateway)
+add_subdirectory(services/recorder)
 add_subdirectory(tools)
 
 if(TRITONZ_BUILD_TESTS)

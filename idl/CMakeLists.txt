@@ -2,6 +2,7 @@
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 set(TRITONZ_IDL_FILES common pilot propulsion manipulation sensing vehicle video link health)
+set(TRITONZ_IDL_FILES ${TRITONZ_IDL_FILES} PARENT_SCOPE)  # the recorder embeds them as schemas
 set(gen_dir "${CMAKE_CURRENT_BINARY_DIR}/generated/tritonz/msg")
 
 set(idl_paths "")

@@ -53,6 +53,9 @@ tritonz_test(unit_teleop 14 LABELS unit
 tritonz_test(unit_codec 12 LABELS unit
   SOURCES unit/message_codec_test.cpp unit/idl_contract_test.cpp
   LIBS tritonz_runtime)
+tritonz_test(unit_recording 24 LABELS unit
+  SOURCES unit/mcap_test.cpp
+  LIBS tritonz_recording tritonz_runtime)
 tritonz_test(unit_systemd 22 LABELS unit
   SOURCES unit/systemd_notify_test.cpp
   LIBS tritonz_runtime)
@@ -90,6 +93,10 @@ set_tests_properties(system_gateway PROPERTIES LABELS system ENVIRONMENT "TRITON
 
 add_test(NAME system_video_web COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/video_web_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(system_video_web PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=42" TIMEOUT 180)
+
+# Issue 25: tritonz record, bag, play and tritonz-recorder against the demo stack.
+add_test(NAME system_recording COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/recording_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(system_recording PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=43" TIMEOUT 240)
 
 add_test(NAME system_mcu COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/mcu_test.sh ${CMAKE_BINARY_DIR} ${TRITONZ_DEPLOY_DIR})
 set_tests_properties(system_mcu PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=39" TIMEOUT 180)

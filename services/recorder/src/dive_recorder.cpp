@@ -1,0 +1,106 @@
+#include "tritonz/recording/dive_recorder.hpp"
+
+#include "tritonz/recording/idl_schemas.hpp"
+
+namespace tritonz::recording {
+
+DiveRecorder::DiveRecorder(DiveOptions options) : options_(std::move(options)) { open_file(); }
+
+DiveRecorder::~DiveRecorder() {
+    try {
+        close();
+    } catch (const McapError&) {
+    }
+}
+
+void DiveRecorder::open_file() {
+    const auto path = options_.file_name(next_index_++);
+    sink_ = std::make_unique<FileSink>(path);
+    writer_ = std::make_unique<Writer>(*sink_, options_.mcap);
+    schema_ids_.clear();
+    channel_ids_.clear();
+    file_first_log_.reset();
+    files_.push_back({path, 0, 0});
+    // Each file stands alone: the vehicle's state as last heard opens it.
+    for (const auto& [key, latest] : carried_) {
+        writer_->write(channel_for(latest.info), latest.log_time, latest.publish_time, latest.bytes);
+        ++files_.back().messages;
+    }
+}
+
+void DiveRecorder::close_file() {
+    if (!writer_) {
+        return;
+    }
+    auto writer = std::move(writer_);
+    auto sink = std::move(sink_);
+    files_.back().bytes = writer->size();
+    writer->close();
+    sink->close();
+}
+
+std::uint16_t DiveRecorder::channel_for(const ChannelInfo& info) {
+    const Key key{info.topic, info.partition};
+    if (const auto it = channel_ids_.find(key); it != channel_ids_.end()) {
+        return it->second;
+    }
+    auto schema = schema_ids_.find(info.type_name);
+    if (schema == schema_ids_.end()) {
+        const auto* idl = idl_schema(info.type_name);
+        const auto id = idl ? writer_->add_schema(info.type_name, "omgidl", *idl) : writer_->add_schema(info.type_name, "", "");
+        schema = schema_ids_.emplace(info.type_name, id).first;
+    }
+    std::map<std::string, std::string> metadata{{"partition", info.partition}, {"qos_class", info.qos_class}};
+    if (!info.writer.empty()) {
+        metadata["writer"] = info.writer;
+    }
+    const auto id = writer_->add_channel(schema->second, info.topic, "cdr", metadata);
+    channel_ids_.emplace(key, id);
+    return id;
+}
+
+void DiveRecorder::record(const ChannelInfo& channel, std::span<const std::uint8_t> cdr, std::uint64_t log_time_ns,
+                          std::uint64_t publish_time_ns) {
+    if (!writer_) {
+        throw McapError("the recording is closed");
+    }
+    const bool full_by_size = options_.split_bytes != 0 && writer_->size() >= options_.split_bytes;
+    const bool full_by_time = options_.split_span_ns != 0 && file_first_log_ && log_time_ns > *file_first_log_ &&
+                              log_time_ns - *file_first_log_ >= options_.split_span_ns;
+    if (full_by_size || full_by_time) {
+        close_file();
+        open_file();
+    }
+    if (!file_first_log_) {
+        file_first_log_ = log_time_ns;
+    }
+    writer_->write(channel_for(channel), log_time_ns, publish_time_ns, cdr);
+    ++files_.back().messages;
+    if (channel.carry_over) {
+        auto& latest = carried_[Key{channel.topic, channel.partition}];
+        latest.info = channel;
+        latest.bytes.assign(cdr.begin(), cdr.end());
+        latest.log_time = log_time_ns;
+        latest.publish_time = publish_time_ns;
+    }
+}
+
+void DiveRecorder::flush() {
+    if (writer_) {
+        writer_->flush();
+    }
+}
+
+void DiveRecorder::close() { close_file(); }
+
+std::uint64_t DiveRecorder::messages() const {
+    std::uint64_t n = 0;
+    for (const auto& f : files_) {
+        n += f.messages;
+    }
+    return n;
+}
+
+std::uint64_t DiveRecorder::current_file_bytes() const { return writer_ ? writer_->size() : 0; }
+
+}  // namespace tritonz::recording
