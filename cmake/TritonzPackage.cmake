@@ -3,7 +3,7 @@
 # services/common/src/shipped_files.cpp), configs and the environment file in /etc/tritonz
 # (conffiles: an upgrade keeps the administrator's edits), the units in /usr/lib/systemd/system,
 # and the system user from sysusers.d, made on install.
-set(_services tritonz-propulsion tritonz-manipulation tritonz-sensing tritonz-video tritonz-gateway tritonz-sim)
+set(_services tritonz-propulsion tritonz-manipulation tritonz-sensing tritonz-video tritonz-gateway tritonz-sim tritonz-recorder)
 install(TARGETS ${_services} tritonz tritonz-imaging RUNTIME DESTINATION bin)
 install(DIRECTORY deploy/profiles DESTINATION share/tritonz)
 # Configs resolve the files they name (frame.yaml, scenarios/) beside themselves, so all go to /etc.
@@ -12,7 +12,7 @@ install(FILES deploy/systemd/tritonz.env deploy/firewall/tritonz.nft DESTINATION
 install(FILES deploy/systemd/tritonz.target deploy/systemd/nft-tritonz.service
   deploy/systemd/tritonz-propulsion.service deploy/systemd/tritonz-manipulation.service
   deploy/systemd/tritonz-sensing.service deploy/systemd/tritonz-video.service deploy/systemd/tritonz-gateway.service
-  deploy/systemd/tritonz-sim.service
+  deploy/systemd/tritonz-sim.service deploy/systemd/tritonz-recorder.service
   DESTINATION lib/systemd/system)
 install(DIRECTORY deploy/systemd/tritonz-.service.d DESTINATION lib/systemd/system)
 install(FILES deploy/systemd/tritonz.sysusers DESTINATION lib/sysusers.d RENAME tritonz.conf)

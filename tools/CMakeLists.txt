@@ -28,11 +28,12 @@ target_link_libraries(tritonz_cli_shell PUBLIC tritonz_runtime tritonz_video_fee
 add_executable(tritonz
   tritonz/main.cpp tritonz/imaging_noun.cpp tritonz/topic_list.cpp tritonz/topic_info.cpp tritonz/topic_type.cpp tritonz/topic_endpoints.cpp tritonz/topic_echo.cpp tritonz/topic_hz.cpp tritonz/topic_pub.cpp
   tritonz/request_verb.cpp tritonz/arm.cpp tritonz/disarm.cpp tritonz/gripper.cpp tritonz/mode.cpp tritonz/status.cpp tritonz/vehicle_snapshot.cpp tritonz/teleop.cpp
-  tritonz/handheld.cpp tritonz/mcu_emulator.cpp tritonz/web.cpp tritonz/keys.cpp ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp)
-target_link_libraries(tritonz PRIVATE tritonz_cli_shell tritonz_cli_logic tritonz_hardware ${CPP_HTTPLIB_LIBRARY} tritonz_warnings)
+  tritonz/handheld.cpp tritonz/mcu_emulator.cpp tritonz/web.cpp tritonz/keys.cpp tritonz/record.cpp tritonz/play.cpp ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp)
+target_link_libraries(tritonz PRIVATE tritonz_cli_shell tritonz_cli_logic tritonz_hardware tritonz_recorder_capture ${CPP_HTTPLIB_LIBRARY} tritonz_warnings)
 
-add_executable(tritonz-imaging tritonz/imaging_main.cpp tritonz/trial_surge.cpp tritonz/trial_hold.cpp tritonz/trial_support.cpp tritonz/trial_plot.cpp tritonz/video_save.cpp tritonz/video_view.cpp)
-target_link_libraries(tritonz-imaging PRIVATE tritonz_cli_shell tritonz_cli_logic tritonz::opencv_videoio tritonz::opencv_highgui
+add_executable(tritonz-imaging tritonz/imaging_main.cpp tritonz/trial_surge.cpp tritonz/trial_hold.cpp tritonz/trial_support.cpp tritonz/trial_plot.cpp tritonz/video_save.cpp tritonz/video_view.cpp
+  tritonz/bag_info.cpp tritonz/bag_export.cpp tritonz/bag_plot.cpp tritonz/bag_repair.cpp)
+target_link_libraries(tritonz-imaging PRIVATE tritonz_cli_shell tritonz_cli_logic tritonz_recording tritonz::opencv_videoio tritonz::opencv_highgui
   tritonz::opencv_imgcodecs tritonz::opencv_imgproc tritonz::opencv_core tritonz_warnings)
 # `tritonz trial` and `tritonz video` run it: building the CLI builds both.
 add_dependencies(tritonz tritonz-imaging)

@@ -8,7 +8,7 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev libtinyxml2-dev fastddsgen fastdds-tools
   default-jre-headless
   libeigen3-dev libspdlog-dev libyaml-cpp-dev libcli11-dev
-  libgpiod-dev libsystemd-dev libssl-dev
+  libgpiod-dev libsystemd-dev libssl-dev libzstd-dev zlib1g-dev
   libgtest-dev libgmock-dev
   cyclonedds-tools
   clang libclang-rt-14-dev
@@ -32,12 +32,22 @@ for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 
+# Node.js and npm for tools/mcap-check (the recording test's reader that is not ours). A machine
+# with Node.js from elsewhere (NodeSource's package carries its own npm) keeps it.
+command -v npm >/dev/null || missing+=(nodejs npm)
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#PACKAGES[@]} packages present"
-  exit 0
+else
+  echo "install-deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -q
+  $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-echo "install-deps: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -q
-$SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+# The MCAP project's own readers, at the versions package-lock.json pins, from the npm registry.
+mcap_check="$(cd "$(dirname "$0")" && pwd)/mcap-check"
+if [ ! -f "$mcap_check/node_modules/@mcap/core/package.json" ] || [ "$mcap_check/package-lock.json" -nt "$mcap_check/node_modules" ]; then
+  echo "install-deps: npm ci in $mcap_check"
+  npm ci --prefix "$mcap_check" --no-audit --no-fund --loglevel=error
+fi

@@ -68,7 +68,7 @@ check "system user tritonz made on install, no login shell" \
     bash -c "chroot '$ROOT' getent passwd tritonz | grep -qE ':/usr/sbin/nologin$|:/sbin/nologin$'"
 check "the device groups the units name exist (i2c, gpio, dialout, video)" \
     bash -c "for g in i2c gpio dialout video; do chroot '$ROOT' getent group \$g > /dev/null || exit 1; done"
-units="tritonz.target nft-tritonz.service tritonz-propulsion.service tritonz-manipulation.service tritonz-sensing.service tritonz-video.service tritonz-gateway.service tritonz-sim.service"
+units="tritonz.target nft-tritonz.service tritonz-propulsion.service tritonz-manipulation.service tritonz-sensing.service tritonz-video.service tritonz-gateway.service tritonz-sim.service tritonz-recorder.service"
 # verify exits 0 on some findings (an unknown key is only a warning): any output is a failure.
 chroot "$ROOT" sh -c "cd /usr/lib/systemd/system && systemd-analyze verify $units" > "$TMP/verify.log" 2>&1
 verify_rc=$?
@@ -121,6 +121,14 @@ VCLI status --once > "$TMP/status0.txt" 2>&1
 check "tritonz status on the vehicle: every service reports OK or DEGRADED (the gateway has no radio)" bash -c \
     "for s in propulsion manipulation sensing video simulator; do grep -qE \"^  \$s +OK \" '$TMP/status0.txt' || exit 1; done;
      grep -qE '^  gateway +(OK|DEGRADED) ' '$TMP/status0.txt'" || cat "$TMP/status0.txt"
+
+# The recorder: off until enabled; enabled, it records as user tritonz into its state directory.
+check "tritonz-recorder is not started by the target" bash -c "! nsenter -t $SYSD -m -p -n -r -w systemctl is-active -q tritonz-recorder"
+IN systemctl enable --now tritonz-recorder.service > "$TMP/recorder-enable.log" 2>&1
+dive_written() { IN sh -c 'stat -c %U /var/lib/tritonz/dives/dive-*.mcap 2>/dev/null' | grep -q '^tritonz$'; }
+check "  enabled, it writes a dive into /var/lib/tritonz/dives as user tritonz" eventually 15 dive_written ||
+    IN journalctl -u tritonz-recorder --no-pager | tail -5
+IN systemctl disable --now tritonz-recorder.service > /dev/null 2>&1  # the rest of this test measures the flying services alone
 
 # --- flying ---------------------------------------------------------------------------------
 VCLI topic echo propulsion/thrusters --json > "$TMP/thrusters.json" 2>&1 &

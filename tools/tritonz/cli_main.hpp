@@ -13,6 +13,7 @@ namespace tritonz::cli {
 // The nouns tritonz-imaging holds, described once for both executables' help.
 inline constexpr const char* kTrialDescription = "pool trials: the paper's surge, depth and heading hold";
 inline constexpr const char* kVideoDescription = "the camera's frames: save them, or view them in a window";
+inline constexpr const char* kBagDescription = "recordings (MCAP): info, export, plot, repair";
 
 // Parses argv with the global options and the verbs `add_verbs` registers, runs the verb and
 // returns the exit status; usage errors name the verbs there are.

@@ -60,5 +60,11 @@ void add_mcu_emulator(CLI::App& app, Context& ctx);
 void add_web(CLI::App& app, Context& ctx);
 void add_video_save(CLI::App& video, Context& ctx);
 void add_video_view(CLI::App& video, Context& ctx);
+void add_record(CLI::App& app, Context& ctx);
+void add_play(CLI::App& app, Context& ctx);
+void add_bag_info(CLI::App& bag, Context& ctx);
+void add_bag_export(CLI::App& bag, Context& ctx);
+void add_bag_plot(CLI::App& bag, Context& ctx);
+void add_bag_repair(CLI::App& bag, Context& ctx);
 
 }  // namespace tritonz::cli

@@ -10,5 +10,11 @@ int main(int argc, char** argv) {
         video->require_subcommand(1);
         add_video_save(*video, ctx);
         add_video_view(*video, ctx);
+        auto* bag = app.add_subcommand("bag", kBagDescription);
+        bag->require_subcommand(1);
+        add_bag_info(*bag, ctx);
+        add_bag_export(*bag, ctx);
+        add_bag_plot(*bag, ctx);
+        add_bag_repair(*bag, ctx);
     });
 }

@@ -25,5 +25,8 @@ int main(int argc, char** argv) {
         add_mcu_emulator(app, ctx);
         add_web(app, ctx);
         add_imaging_noun(app, ctx, "video", kVideoDescription, argv);
+        add_record(app, ctx);
+        add_play(app, ctx);
+        add_imaging_noun(app, ctx, "bag", kBagDescription, argv);
     });
 }

@@ -156,6 +156,38 @@ void write_hold_trial_png(const std::string& path, const std::vector<HoldTrialSa
     }
 }
 
+void write_series_png(const std::string& path, const std::string& title, const std::vector<PlotSeries>& series) {
+    const int panel_h = 300;
+    cv::Mat img(60 + panel_h * static_cast<int>(std::max<std::size_t>(series.size(), 1)), 900, CV_8UC3, cv::Scalar(255, 255, 255));
+    cv::putText(img, title, cv::Point(20, 30), cv::FONT_HERSHEY_SIMPLEX, 0.65, kInk, 2, cv::LINE_AA);
+    double tmax = 1.0;
+    for (const auto& s : series) {
+        for (const auto& [t, v] : s.points) {
+            tmax = std::max(tmax, t);
+        }
+    }
+    for (std::size_t i = 0; i < series.size(); ++i) {
+        std::vector<cv::Point2d> points;
+        double lo = 1e300;
+        double hi = -1e300;
+        for (const auto& [t, v] : series[i].points) {
+            points.emplace_back(t, v);
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+        }
+        if (points.empty()) {
+            lo = 0;
+            hi = 1;
+        }
+        const double margin = std::max(0.05 * (hi - lo), 1e-3);
+        panel(img, cv::Rect(0, 50 + panel_h * static_cast<int>(i), 900, panel_h), {{points, cv::Scalar(180, 90, 20)}},
+              series[i].name, tmax, lo - margin, hi + margin, 0);
+    }
+    if (!cv::imwrite(path, img)) {
+        throw std::runtime_error("cannot write plot " + path);
+    }
+}
+
 void write_trial_csv(const std::string& path, const std::vector<TrialSample>& samples) {
     std::ofstream out(path);
     if (!out) {
