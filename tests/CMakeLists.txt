@@ -96,7 +96,7 @@ set_tests_properties(system_video_web PROPERTIES LABELS system ENVIRONMENT "TRIT
 
 # Issue 25: tritonz record, bag, play and tritonz-recorder against the demo stack.
 add_test(NAME system_recording COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/recording_test.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(system_recording PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=43" TIMEOUT 240)
+set_tests_properties(system_recording PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=25" TIMEOUT 240)
 
 add_test(NAME system_mcu COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/mcu_test.sh ${CMAKE_BINARY_DIR} ${TRITONZ_DEPLOY_DIR})
 set_tests_properties(system_mcu PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=39" TIMEOUT 180)

@@ -200,4 +200,25 @@ check "below the free-space floor: the oldest dives removed, then recording stop
     eventually 10 bash -c "grep -q 'removed the oldest dive $TMP/dives/dive-20200101-000000.mcap' '$TMP/floor.log' &&
         recorder_health | grep -q 'HEALTH_DEGRADED.*not recording: free space'"
 check "  and keeps running" kill -0 "$rec_pid"
+kill "$rec_pid"; wait "$rec_pid" 2>/dev/null  # one recorder per vehicle: the next would yield to it
+
+# A full disk: recording stops with health DEGRADED saying why, and the file still closes with its
+# summary (the chunk that did not fit is dropped, which makes room for it).
+mkdir -p "$TMP/full"
+if mount -t tmpfs -o size=3m tmpfs "$TMP/full" 2>/dev/null; then
+    cleanup_hooks+=("umount '$TMP/full'")
+    sed "s|^free_space_floor_mb: .*|free_space_floor_mb: 0|" "$DEPLOY/config/recorder.yaml" > "$TMP/full.yaml"
+    "$REC" --config "$TMP/full.yaml" --directory "$TMP/full" > "$TMP/full.log" 2>&1 &
+    rec_pid=$!
+    pids+=($rec_pid)
+    check "a full disk (3 MB): recording stops with health DEGRADED naming it" \
+        eventually 20 bash -c "recorder_health | grep -q 'HEALTH_DEGRADED.*not recording: cannot write .*No space left on device'"
+    full=$(ls "$TMP/full"/dive-*.mcap 2>/dev/null | head -1)
+    "$CLI" bag info "$full" > "$TMP/full-info.txt" 2>&1
+    check "  the file it was writing closed with its summary ($(awk '/^messages:/ { print $2 }' "$TMP/full-info.txt") messages)" \
+        bash -c "grep -q '^summary:   yes' '$TMP/full-info.txt' && awk '/^messages:/ { exit !(\$2 > 100) }' '$TMP/full-info.txt'"
+    check "  and the recorder keeps running" kill -0 "$rec_pid"
+else
+    check "a tmpfs for the full-disk case (mount needs root)" false
+fi
 finish

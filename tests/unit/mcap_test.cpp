@@ -229,6 +229,76 @@ TEST(McapWriter, ClosesAChunkAfterItsLogTimeSpanSoACutLosesAtMostThat) {
     EXPECT_EQ(r.summary().chunks.size(), 6u);
 }
 
+// A disk that fills: what a write cannot hold, it refuses whole.
+class FullDisk final : public ByteSink {
+public:
+    explicit FullDisk(std::size_t capacity) : capacity_(capacity) {}
+    void write(std::span<const std::uint8_t> b) override {
+        const auto room = capacity_ - bytes.size();
+        bytes.insert(bytes.end(), b.begin(), b.begin() + static_cast<std::ptrdiff_t>(std::min(room, b.size())));
+        if (b.size() > room) {
+            throw McapError("cannot write: No space left on device");
+        }
+    }
+    bool truncate(std::uint64_t size) override {
+        bytes.resize(std::min<std::uint64_t>(size, bytes.size()));
+        return true;
+    }
+    Bytes bytes;
+
+private:
+    std::size_t capacity_;
+};
+
+TEST(McapWriter, AFullDiskLosesTheChunkThatDidNotFitAndTheFileStillClosesWithItsSummary) {
+    FullDisk disk(60'000);
+    WriterOptions o;
+    o.chunk_size = 8'000;
+    o.compression = Compression::None;
+    Writer w(disk, o);
+    const auto ch = w.add_channel(0, "video/frame", "cdr", {});
+    std::uint64_t written = 0;
+    EXPECT_THROW(
+        for (int i = 0; i < 1000; ++i) {
+            w.write(ch, static_cast<std::uint64_t>(i), 0, Bytes(1000, 1));
+            ++written;
+        },
+        McapError);
+    EXPECT_LT(disk.bytes.size(), 60'000u);  // the half-written chunk is gone again
+    w.close();
+    Reader r = Reader::from_bytes(disk.bytes);
+    const auto& s = r.summary();
+    ASSERT_TRUE(s.has_summary) << s.cut_reason;
+    EXPECT_GT(s.statistics.message_count, 40u);
+    EXPECT_LT(s.statistics.message_count, written);
+    std::uint64_t read = 0;
+    r.for_each_message([&](const Channel&, const Message& m) {
+        EXPECT_EQ(m.log_time, read++);
+        return true;
+    });
+    EXPECT_EQ(read, s.statistics.message_count);
+}
+
+TEST(McapWriter, NoRoomEvenForTheSummaryLeavesAFileThatReadsBackToItsLastChunk) {
+    // Three chunks of four 1480-byte messages (6172 bytes each) after 61 bytes of magic, header
+    // and channel, and 100 bytes to spare: the fourth chunk does not fit, nor does the summary.
+    FullDisk disk(61 + 3 * 6172 + 100);
+    WriterOptions o;
+    o.chunk_size = 6'000;
+    o.compression = Compression::None;
+    Writer w(disk, o);
+    const auto ch = w.add_channel(0, "t", "cdr", {});
+    EXPECT_THROW(
+        for (int i = 0; i < 100; ++i) { w.write(ch, static_cast<std::uint64_t>(i), 0, Bytes(1480, 2)); }, McapError);
+    EXPECT_THROW(w.close(), McapError);
+    EXPECT_EQ(disk.bytes.size(), 61u + 3 * 6172);  // ends where the third chunk ended
+    Reader r = Reader::from_bytes(disk.bytes);
+    const auto& s = r.summary();
+    EXPECT_FALSE(s.has_summary);
+    EXPECT_NE(s.cut_reason.find("without its data end and footer"), std::string::npos) << s.cut_reason;
+    EXPECT_EQ(s.statistics.message_count, 12u);
+}
+
 TEST(McapReader, ACutFileReadsBackUpToItsLastCompleteChunkAndRepairs) {
     Fixture f;
     const auto whole = sample_file(500);

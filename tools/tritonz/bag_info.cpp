@@ -28,13 +28,13 @@ int run_bag_info(Context& ctx, const std::string& file) {
         return fail(ctx, file + ": " + e.what());
     }
     const auto& st = s.statistics;
-    const double duration = st.message_count > 0 ? (st.message_end_time - st.message_start_time) / 1e9 : 0.0;
-    std::cout << fmt::format("file:      {} ({:.2f} MB)\n", file, s.file_bytes / 1e6);
+    const double duration = st.message_count > 0 ? static_cast<double>(st.message_end_time - st.message_start_time) / 1e9 : 0.0;
+    std::cout << fmt::format("file:      {} ({:.2f} MB)\n", file, static_cast<double>(s.file_bytes) / 1e6);
     if (s.has_summary) {
         std::cout << "summary:   yes\n";
     } else {
         std::cout << fmt::format("summary:   none: the file was cut ({}); {:.2f} MB of it read back. `tritonz bag repair` writes one\n",
-                                 s.cut_reason, s.readable_bytes / 1e6);
+                                 s.cut_reason, static_cast<double>(s.readable_bytes) / 1e6);
     }
     std::cout << fmt::format("library:   {}\n", s.library.empty() ? "(not given)" : s.library);
     if (st.message_count > 0) {
@@ -63,7 +63,7 @@ int run_bag_info(Context& ctx, const std::string& file) {
             return it == c.metadata.end() ? std::string() : it->second;
         };
         std::cout << fmt::format("  {:<{}}  {:>7} msgs  {:>7.2f} Hz  {}  [{}{}{}]\n", c.topic, width, n,
-                                 duration > 0 ? n / duration : 0.0,
+                                 duration > 0 ? static_cast<double>(n) / duration : 0.0,
                                  schema == s.schemas.end() ? std::string("(no schema)") : schema->second.name, meta("partition"),
                                  meta("qos_class").empty() ? "" : ", " + meta("qos_class"),
                                  meta("writer").empty() ? "" : ", " + meta("writer"));

@@ -34,9 +34,17 @@ void DiveRecorder::close_file() {
     }
     auto writer = std::move(writer_);
     auto sink = std::move(sink_);
+    std::string error;
+    try {
+        writer->close();
+    } catch (const McapError& e) {
+        error = e.what();
+    }
     files_.back().bytes = writer->size();
-    writer->close();
     sink->close();
+    if (!error.empty()) {
+        throw McapError(error);
+    }
 }
 
 std::uint16_t DiveRecorder::channel_for(const ChannelInfo& info) {

@@ -65,6 +65,11 @@ void FileSink::flush() {
     buffer_.clear();
 }
 
+bool FileSink::truncate(std::uint64_t size) {
+    buffer_.clear();
+    return ::ftruncate(fd_, static_cast<off_t>(size)) == 0 && ::lseek(fd_, static_cast<off_t>(size), SEEK_SET) >= 0;
+}
+
 void FileSink::close() {
     if (fd_ < 0) {
         return;
@@ -91,6 +96,26 @@ Writer::Writer(ByteSink& sink, WriterOptions options) : sink_(sink), options_(st
     h.str(options_.profile);
     h.str(options_.library);
     emit(record(Opcode::Header, h));
+    commit();
+}
+
+void Writer::commit() {
+    committed_offset_ = offset_;
+    committed_crc_ = data_crc_;
+    committed_stats_ = stats_;
+    committed_schemas_ = schemas_.size();
+    committed_channels_ = channels_.size();
+}
+
+void Writer::rollback() {
+    sink_.truncate(committed_offset_);
+    offset_ = committed_offset_;
+    data_crc_ = committed_crc_;
+    stats_ = committed_stats_;
+    schemas_.resize(committed_schemas_);
+    channels_.resize(committed_channels_);
+    chunk_.clear();
+    chunk_index_entries_.clear();
 }
 
 Writer::~Writer() = default;
@@ -124,19 +149,42 @@ Out channel_content(const Channel& c) {
 std::uint16_t Writer::add_schema(const std::string& name, const std::string& encoding, const std::string& data) {
     // Ids start at 1: a schema id of 0 means "no schema" in a channel.
     Schema s{static_cast<std::uint16_t>(schemas_.size() + 1), name, encoding, data};
-    emit(record(Opcode::Schema, schema_content(s)));
+    // Into the file at once, so it comes before the chunk of the first message that uses it: the
+    // open chunk's messages are already counted, so only this record's bytes may roll back.
     schemas_.push_back(s);
     stats_.schema_count = static_cast<std::uint16_t>(schemas_.size());
+    try {
+        emit(record(Opcode::Schema, schema_content(s)));
+        sink_.flush();
+    } catch (const McapError&) {
+        rollback();
+        throw;
+    }
+    committed_offset_ = offset_;
+    committed_crc_ = data_crc_;
+    committed_schemas_ = schemas_.size();
+    committed_stats_.schema_count = stats_.schema_count;
     return s.id;
 }
 
 std::uint16_t Writer::add_channel(std::uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
                                   const std::map<std::string, std::string>& metadata) {
     Channel c{static_cast<std::uint16_t>(channels_.size()), schema_id, topic, message_encoding, metadata};
-    emit(record(Opcode::Channel, channel_content(c)));
     channels_.push_back(c);
     stats_.channel_count = static_cast<std::uint32_t>(channels_.size());
     stats_.channel_message_counts[c.id] = 0;
+    try {
+        emit(record(Opcode::Channel, channel_content(c)));
+        sink_.flush();
+    } catch (const McapError&) {
+        rollback();
+        throw;
+    }
+    committed_offset_ = offset_;
+    committed_crc_ = data_crc_;
+    committed_channels_ = channels_.size();
+    committed_stats_.channel_count = stats_.channel_count;
+    committed_stats_.channel_message_counts[c.id] = 0;
     return c.id;
 }
 
@@ -212,25 +260,31 @@ void Writer::close_chunk() {
     index.compression = compression;
     index.compressed_size = packed.size();
     index.uncompressed_size = chunk_.size();
-    emit(chunk_record);
-    const auto indexes_start = offset_;
-    for (const auto& [channel, entries] : chunk_index_entries_) {
-        Out mi;
-        mi.u16(channel);
-        mi.u32(static_cast<std::uint32_t>(entries.size() * 16));
-        for (const auto& [time, at] : entries) {
-            mi.u64(time);
-            mi.u64(at);
+    try {
+        emit(chunk_record);
+        const auto indexes_start = offset_;
+        for (const auto& [channel, entries] : chunk_index_entries_) {
+            Out mi;
+            mi.u16(channel);
+            mi.u32(static_cast<std::uint32_t>(entries.size() * 16));
+            for (const auto& [time, at] : entries) {
+                mi.u64(time);
+                mi.u64(at);
+            }
+            index.message_index_offsets[channel] = offset_;
+            emit(record(Opcode::MessageIndex, mi));
         }
-        index.message_index_offsets[channel] = offset_;
-        emit(record(Opcode::MessageIndex, mi));
+        index.message_index_length = offset_ - indexes_start;
+        sink_.flush();
+    } catch (const McapError&) {
+        rollback();  // this chunk's messages are lost; the file ends with the one before
+        throw;
     }
-    index.message_index_length = offset_ - indexes_start;
     chunk_indexes_.push_back(std::move(index));
     stats_.chunk_count = static_cast<std::uint32_t>(chunk_indexes_.size());
     chunk_.clear();
     chunk_index_entries_.clear();
-    sink_.flush();
+    commit();
 }
 
 void Writer::flush() {
@@ -245,7 +299,20 @@ void Writer::close() {
         return;
     }
     closed_ = true;
-    close_chunk();
+    try {
+        close_chunk();
+    } catch (const McapError&) {
+        // The open chunk did not fit: the summary of what did may still.
+    }
+    try {
+        write_summary();
+    } catch (const McapError&) {
+        rollback();  // no summary: the file reads back to its last chunk (bag repair)
+        throw;
+    }
+}
+
+void Writer::write_summary() {
     Out de;
     de.u32(data_crc_);
     emit(record(Opcode::DataEnd, de));

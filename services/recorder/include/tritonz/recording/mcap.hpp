@@ -95,11 +95,17 @@ public:
     virtual ~ByteSink() = default;
     virtual void write(std::span<const std::uint8_t> bytes) = 0;  // throws McapError (a full disk)
     virtual void flush() {}
+    // Drops everything from `size` on (what a failed write left half written); false if it cannot.
+    virtual bool truncate(std::uint64_t size) = 0;
 };
 
 class VectorSink final : public ByteSink {
 public:
     void write(std::span<const std::uint8_t> bytes) override { bytes_.insert(bytes_.end(), bytes.begin(), bytes.end()); }
+    bool truncate(std::uint64_t size) override {
+        bytes_.resize(std::min<std::uint64_t>(size, bytes_.size()));
+        return true;
+    }
     const std::vector<std::uint8_t>& bytes() const { return bytes_; }
 
 private:
@@ -116,6 +122,7 @@ public:
     FileSink& operator=(const FileSink&) = delete;
     void write(std::span<const std::uint8_t> bytes) override;
     void flush() override;
+    bool truncate(std::uint64_t size) override;
     void close();  // throws McapError when the last bytes cannot be written
 
 private:
@@ -160,6 +167,12 @@ public:
 private:
     void emit(std::span<const std::uint8_t> bytes);
     void close_chunk();
+    // What reached the sink whole is committed; a write that fails (a full disk) is rolled back
+    // to the last commit, so the file ends on a record boundary and its summary can still follow
+    // in the room the half-written chunk took.
+    void commit();
+    void rollback();
+    void write_summary();
 
     ByteSink& sink_;
     WriterOptions options_;
@@ -170,6 +183,10 @@ private:
     std::vector<Channel> channels_;
     std::map<std::uint16_t, std::uint32_t> sequences_;
     Statistics stats_;
+    std::uint64_t committed_offset_ = 0;
+    std::uint32_t committed_crc_ = 0;
+    Statistics committed_stats_;
+    std::size_t committed_schemas_ = 0, committed_channels_ = 0;
     std::vector<ChunkIndex> chunk_indexes_;
     // The open chunk: its records, uncompressed, and each channel's (log time, offset) entries.
     std::vector<std::uint8_t> chunk_;
