@@ -171,6 +171,9 @@ if(TRITONZ_FUZZ)
   # The serial frame decoder (radio and I/O board links), 30 s from PROTOCOL.md's worked examples.
   add_test(NAME fuzz_serial_frame COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh ${CMAKE_BINARY_DIR} 30 serial_frame_fuzz)
   set_tests_properties(fuzz_serial_frame PROPERTIES LABELS fuzz TIMEOUT 300)
+  # The MCAP reader (issue 25), 30 s from unit_recording's sample files.
+  add_test(NAME fuzz_mcap_reader COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh ${CMAKE_BINARY_DIR} 30 mcap_reader_fuzz)
+  set_tests_properties(fuzz_mcap_reader PROPERTIES LABELS fuzz TIMEOUT 300)
 endif()
 
 # The benchmark runs end to end (figures are read from its output, not asserted here: exit 3

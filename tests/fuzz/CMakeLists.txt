@@ -22,3 +22,14 @@ add_executable(serial_frame_fuzz serial_frame_fuzz.cpp ${COMMON}/src/serial_fram
 target_include_directories(serial_frame_fuzz PRIVATE ${COMMON}/include)
 target_compile_options(serial_frame_fuzz PRIVATE ${FUZZ_FLAGS})
 target_link_options(serial_frame_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+
+# The MCAP reader (tritonz bag, play): files from anywhere. zstd and zlib from Debian.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZSTD REQUIRED IMPORTED_TARGET libzstd)
+find_package(ZLIB REQUIRED)
+set(RECORDER ${CMAKE_CURRENT_SOURCE_DIR}/../../services/recorder)
+add_executable(mcap_reader_fuzz mcap_reader_fuzz.cpp ${RECORDER}/src/mcap_reader.cpp ${RECORDER}/src/mcap_writer.cpp)
+target_include_directories(mcap_reader_fuzz PRIVATE ${RECORDER}/include ${RECORDER}/src)
+target_compile_options(mcap_reader_fuzz PRIVATE ${FUZZ_FLAGS})
+target_link_options(mcap_reader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(mcap_reader_fuzz PRIVATE PkgConfig::LIBZSTD ZLIB::ZLIB)

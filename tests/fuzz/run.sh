@@ -3,6 +3,7 @@
 #   rtps_guard_fuzz    the RTPS guard, Fast DDS behind it, from the recorded corpus (tests/fuzz/corpus)
 #                      and the CVE shapes of unit_common (RtpsGuardCves)
 #   serial_frame_fuzz  the serial frame decoder, from gateway/PROTOCOL.md's worked examples
+#   mcap_reader_fuzz   the MCAP reader (tritonz bag, play), from unit_recording's sample files
 # Exit 0: no crash, abort, sanitizer report or hang (an input taking over 10 s). A finding is
 # written under BUILD/fuzz/findings and its path printed: add it to the unit tests once fixed.
 # Every run also starts from tests/fuzz/seeds/TARGET: inputs earlier long runs found that add
@@ -40,6 +41,9 @@ case $TARGET in
             printf '%b' "\\x${hex// /\\x}" > "$work/corpus/protocol-$n"
         done < <(sed -n 's/^    wire: //p' "$HERE/../../gateway/PROTOCOL.md")
         [ "$n" -gt 0 ] || { echo "fuzz: no worked examples found in gateway/PROTOCOL.md" >&2; exit 1; } ;;
+    mcap_reader_fuzz)
+        TRITONZ_FUZZ_SEEDS_OUT="$work/corpus" "$BUILD/tests/unit_recording" --gtest_filter='McapSeeds.*' > /dev/null ||
+            { echo "fuzz: $BUILD/tests/unit_recording did not write the MCAP seeds (build it first)" >&2; exit 1; } ;;
     *) echo "fuzz: unknown target $TARGET" >&2; exit 2 ;;
 esac
 [ -d "$SEEDS" ] && cp "$SEEDS"/* "$work/corpus/" 2>/dev/null

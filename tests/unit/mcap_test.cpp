@@ -378,6 +378,39 @@ TEST(McapReader, ScansACutFileWhoseLastRecordHeadIsCutShort) {
     }
 }
 
+// The fuzzer's seeds (tests/fuzz/run.sh, mcap_reader_fuzz): with TRITONZ_FUZZ_SEEDS_OUT=DIR, a
+// whole file, the same uncompressed, and cut ones, so mutations start from every record type.
+TEST(McapSeeds, AreWrittenWhenAsked) {
+    const char* dir = std::getenv("TRITONZ_FUZZ_SEEDS_OUT");
+    if (dir == nullptr) {
+        GTEST_SKIP() << "TRITONZ_FUZZ_SEEDS_OUT not set";
+    }
+    VectorSink plain;
+    {
+        WriterOptions o;
+        o.compression = Compression::None;
+        o.chunk_size = 300;
+        Writer w(plain, o);
+        const auto sc = w.add_schema("tritonz::msg::Leak", "omgidl", "struct Leak { boolean wet; };");
+        const auto a = w.add_channel(sc, "sensing/leak", "cdr", {{"partition", "tritonz/v"}});
+        const auto b = w.add_channel(0, "other", "json", {});
+        for (int i = 0; i < 12; ++i) {
+            w.write(i % 2 ? a : b, static_cast<std::uint64_t>(i) * 100, 1, Bytes{0, 1, 0, 0, static_cast<std::uint8_t>(i)});
+        }
+        w.close();
+    }
+    const auto zstd = sample_file(20, 600);
+    const std::vector<std::pair<std::string, Bytes>> seeds{
+        {"plain", plain.bytes()},
+        {"zstd", zstd},
+        {"plain-cut", Bytes(plain.bytes().begin(), plain.bytes().begin() + static_cast<std::ptrdiff_t>(plain.bytes().size() / 2))},
+        {"zstd-cut", Bytes(zstd.begin(), zstd.begin() + static_cast<std::ptrdiff_t>(zstd.size() * 2 / 3))},
+    };
+    for (const auto& [name, bytes] : seeds) {
+        write_file(fs::path(dir) / ("seed-" + name), bytes);
+    }
+}
+
 // Every topic type's schema: its IDL with what it uses inlined and no preprocessor lines.
 TEST(IdlSchemas, EveryTopicTypeHasItsIdlWithEveryTypeItUsesDefined) {
     // A member's type: "    Header hdr;" or "    sequence<Detection, 16> detections;" (enum values

@@ -122,13 +122,21 @@ std::vector<std::uint8_t> chunk_records(In& in, std::uint64_t offset, ChunkIndex
     const auto packed = in.take(in.u64());
     ci.compressed_size = packed.size();
     ci.chunk_start_offset = offset;
-    if (ci.uncompressed_size > (std::uint64_t{1} << 32)) {
-        throw McapError("chunk" + at(offset) + " claims " + std::to_string(ci.uncompressed_size) + " bytes uncompressed");
+    // Ours are about 1 MB; a chunk of 256 MB would be a video-only writer's at most. Larger is a
+    // damaged or hostile file, not memory to hand out.
+    if (ci.uncompressed_size > (std::uint64_t{256} << 20)) {
+        throw McapError("chunk" + at(offset) + " claims " + std::to_string(ci.uncompressed_size) +
+                        " bytes uncompressed, over the 256 MB this reader takes");
     }
     std::vector<std::uint8_t> out;
     if (ci.compression.empty()) {
         out.assign(packed.begin(), packed.end());
     } else if (ci.compression == "zstd") {
+        const auto declared = ZSTD_getFrameContentSize(packed.data(), packed.size());
+        if (declared == ZSTD_CONTENTSIZE_ERROR || (declared != ZSTD_CONTENTSIZE_UNKNOWN && declared != ci.uncompressed_size)) {
+            throw McapError("chunk" + at(offset) + ": its zstd frame does not hold the " + std::to_string(ci.uncompressed_size) +
+                            " bytes the chunk says");
+        }
         out.resize(ci.uncompressed_size);
         const auto n = ZSTD_decompress(out.data(), out.size(), packed.data(), packed.size());
         if (ZSTD_isError(n) || n != out.size()) {
