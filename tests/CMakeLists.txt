@@ -190,6 +190,10 @@ add_test(NAME bench_video_smoke COMMAND bash -c "\"$0\" video --seconds 2 --samp
 # measures only on idle CPUs (tritonz-video runs at SCHED_IDLE), so tools/test.sh runs it alone
 # after the sanitizer build, which compiles beside the other tests.
 set_tests_properties(bench_video_smoke PROPERTIES LABELS "bench;idle" ENVIRONMENT "TRITONZ_DOMAIN=43" TIMEOUT 180 RUN_SERIAL TRUE)
+# The recorder beside the demo stack (issue 25): serial and idle for the video's reason.
+add_test(NAME bench_recorder_smoke COMMAND bash -c "\"$0\" recorder --seconds 3 --samples 50; rc=$?; test $rc -eq 0 -o $rc -eq 3"
+  $<TARGET_FILE:tritonz-bench>)
+set_tests_properties(bench_recorder_smoke PROPERTIES LABELS "bench;idle" ENVIRONMENT "TRITONZ_DOMAIN=26" TIMEOUT 180 RUN_SERIAL TRUE)
 
 add_test(NAME bench_secure_smoke COMMAND bash -c "\"$0\" secure --samples 50; rc=$?; test $rc -eq 0 -o $rc -eq 3"
   $<TARGET_FILE:tritonz-bench>)

@@ -38,9 +38,12 @@ target_link_libraries(tritonz-imaging PRIVATE tritonz_cli_shell tritonz_cli_logi
 # `tritonz trial` and `tritonz video` run it: building the CLI builds both.
 add_dependencies(tritonz tritonz-imaging)
 
-add_executable(tritonz-bench bench/bench_command.cpp bench/bench_support.cpp bench/bench_gateway.cpp bench/bench_video.cpp bench/bench_tether.cpp bench/bench_secure.cpp)
+add_executable(tritonz-bench bench/bench_command.cpp bench/bench_support.cpp bench/bench_gateway.cpp bench/bench_video.cpp bench/bench_tether.cpp bench/bench_secure.cpp
+  bench/bench_recorder.cpp)
 target_compile_definitions(tritonz-bench PRIVATE TRITONZ_PROPULSION_BIN="$<TARGET_FILE:tritonz-propulsion>"
+  TRITONZ_RECORDER_BIN="$<TARGET_FILE:tritonz-recorder>" TRITONZ_SENSING_BIN="$<TARGET_FILE:tritonz-sensing>"
+  TRITONZ_SIM_BIN="$<TARGET_FILE:tritonz-sim>"
   TRITONZ_GATEWAY_BIN="$<TARGET_FILE:tritonz-gateway>" TRITONZ_VIDEO_BIN="$<TARGET_FILE:tritonz-video>"
   TRITONZ_CLI_BIN="$<TARGET_FILE:tritonz>" TRITONZ_DEPLOY_DIR="${TRITONZ_DEPLOY_DIR}"
   TRITONZ_RTPS_CORPUS_DIR="${CMAKE_SOURCE_DIR}/tests/fuzz/corpus")
-target_link_libraries(tritonz-bench PRIVATE tritonz_cli_shell tritonz_hardware tritonz_video tritonz_cdp tritonz_cli_logic tritonz_warnings)
+target_link_libraries(tritonz-bench PRIVATE tritonz_cli_shell tritonz_hardware tritonz_video tritonz_cdp tritonz_cli_logic tritonz_recording tritonz_warnings)

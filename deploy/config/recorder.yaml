@@ -8,3 +8,7 @@ split_minutes: 30
 # (when_full: delete-oldest), or recording stops with health DEGRADED (when_full: stop).
 free_space_floor_mb: 500
 when_full: delete-oldest
+# Behind the control path on the Pi's few cores, as the video is: any other thread preempts the
+# recorder's (tritonz-bench recorder: command p99 with it running against without).
+cpu_policy: idle         # normal, or idle
+nice: 10                 # under cpu_policy normal

@@ -287,12 +287,22 @@ int main(int argc, char** argv) {
     int secure_samples = 1000;
     sec->add_option("--samples", secure_samples, "round trips per path")->check(CLI::Range(10, 1000000))->capture_default_str();
     sec->add_option("--propulsion", propulsion, "tritonz-propulsion binary")->capture_default_str();
+    auto* recorder = app.add_subcommand("recorder", "tritonz-recorder beside the demo stack: CPU against video, losses, command latency, play spacing");
+    double recorder_seconds = 20;
+    int recorder_samples = 1000;
+    recorder->add_option("--seconds", recorder_seconds, "recording window for CPU and losses")->check(CLI::Range(2.0, 600.0))->capture_default_str();
+    recorder->add_option("--samples", recorder_samples, "command round trips per block")->check(CLI::Range(10, 100000))->capture_default_str();
     auto* tether = app.add_subcommand("tether-pilot", "the topside half of tests/system/tether.sh: a steady pilot, timed arm/disarm, telemetry age");
     double tether_seconds = 60, tether_every = 3;
     tether->add_option("--seconds", tether_seconds, "how long")->check(CLI::Range(1.0, 7200.0))->capture_default_str();
     tether->add_option("--request-every", tether_every, "seconds between arm/disarm requests")->check(CLI::Range(0.5, 600.0))->capture_default_str();
     CLI11_PARSE(app, argc, argv);
     try {
+        if (recorder->parsed()) {
+            return tritonz::bench::run_recorder_bench(recorder_seconds, recorder_samples,
+                                                      {TRITONZ_RECORDER_BIN, TRITONZ_VIDEO_BIN, propulsion, TRITONZ_SENSING_BIN,
+                                                       TRITONZ_SIM_BIN, TRITONZ_CLI_BIN, TRITONZ_DEPLOY_DIR});
+        }
         if (sec->parsed()) {
             return tritonz::bench::run_secure_bench(secure_samples, propulsion);
         }

@@ -5,9 +5,13 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <unistd.h>
+
 #include <algorithm>
-#include <cstring>
 #include <atomic>
+#include <cstring>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -90,6 +94,63 @@ RequestResult arm_through(Participant& p, RoundTrip& through) {
     }
     KeepAlive alive(through);
     return arming.arm(std::chrono::seconds(5));
+}
+
+// CPU seconds (user + system) a process has used, from /proc/PID/stat.
+double cpu_seconds(pid_t pid) {
+    std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
+    std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    const auto close = text.rfind(')');
+    if (close == std::string::npos) {
+        return 0;
+    }
+    std::istringstream rest(text.substr(close + 2));
+    std::string field;
+    double utime = 0, stime = 0;
+    for (int i = 3; rest >> field; ++i) {  // fields 14 and 15, counting from 1
+        if (i == 14) {
+            utime = std::stod(field);
+        } else if (i == 15) {
+            stime = std::stod(field);
+            break;
+        }
+    }
+    return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+// The share of CPU time no process wanted over `window`, from /proc/stat's first line (idle and
+// iowait over all fields).
+double idle_share(Duration window) {
+    const auto read = [] {
+        std::ifstream f("/proc/stat");
+        std::string cpu;
+        f >> cpu;
+        std::vector<double> v;
+        for (double x; v.size() < 8 && f >> x;) {
+            v.push_back(x);
+        }
+        double total = 0;
+        for (const double x : v) {
+            total += x;
+        }
+        return std::pair{v.size() > 4 ? v[3] + v[4] : 0.0, total};
+    };
+    const auto [idle0, total0] = read();
+    std::this_thread::sleep_for(window);
+    const auto [idle1, total1] = read();
+    return total1 > total0 ? (idle1 - idle0) / (total1 - total0) : 1.0;
+}
+
+// One round trip at a time, 2 ms apart, alternating two tiny surges (each one a change).
+Stats measure_commands(RoundTrip& through, int samples) {
+    std::vector<double> v;
+    std::size_t lost = 0;
+    for (int i = 0; i < samples; ++i) {
+        const auto l = through.once(i % 2 ? 0.02 : 0.0);
+        l ? v.push_back(*l) : void(++lost);
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    return summarise(v, lost);
 }
 
 }  // namespace tritonz::bench

@@ -120,6 +120,13 @@ private:
     std::thread thread_;
 };
 
+// CPU seconds (user + system) a process has used, from /proc/PID/stat.
+double cpu_seconds(pid_t pid);
+// The share of CPU time no process wanted over `window`, from /proc/stat.
+double idle_share(Duration window);
+// Command latency through propulsion, `samples` round trips 2 ms apart.
+Stats measure_commands(RoundTrip& through, int samples);
+
 // Arms propulsion: it needs live, centred input, which `through`'s own writer provides meanwhile.
 RequestResult arm_through(Participant& p, RoundTrip& through);
 // One round trip on each path in turn, so both see the same machine noise (bench_command.cpp).
@@ -136,6 +143,12 @@ struct VideoBenchBinaries {
     std::string video, propulsion, cli, deploy_dir;
 };
 int run_video_bench(double seconds, int samples, const VideoBenchBinaries& bins);
+
+// tritonz-bench recorder (bench_recorder.cpp).
+struct RecorderBenchBinaries {
+    std::string recorder, video, propulsion, sensing, sim, cli, deploy_dir;
+};
+int run_recorder_bench(double seconds, int samples, const RecorderBenchBinaries& bins);
 
 // tritonz-bench tether-pilot (bench_tether.cpp).
 int run_tether_pilot(double seconds, double request_every_s);

@@ -30,28 +30,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-// CPU seconds (user + system) a process has used, from /proc/PID/stat.
-double cpu_seconds(pid_t pid) {
-    std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
-    std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    const auto close = text.rfind(')');
-    if (close == std::string::npos) {
-        return 0;
-    }
-    std::istringstream rest(text.substr(close + 2));
-    std::string field;
-    double utime = 0, stime = 0;
-    for (int i = 3; rest >> field; ++i) {  // fields 14 and 15, counting from 1
-        if (i == 14) {
-            utime = std::stod(field);
-        } else if (i == 15) {
-            stime = std::stod(field);
-            break;
-        }
-    }
-    return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
-}
-
 struct ReceiptFigures {
     Stats latency_ms;
     double fps = 0;
@@ -60,29 +38,6 @@ struct ReceiptFigures {
     double encode_ms = 0;
     double bytes_per_s = 0;
 };
-
-// The share of CPU time no process wanted over `window`, from /proc/stat's first line (idle and
-// iowait over all fields).
-double idle_share(Duration window) {
-    const auto read = [] {
-        std::ifstream f("/proc/stat");
-        std::string cpu;
-        f >> cpu;
-        std::vector<double> v;
-        for (double x; v.size() < 8 && f >> x;) {
-            v.push_back(x);
-        }
-        double total = 0;
-        for (const double x : v) {
-            total += x;
-        }
-        return std::pair{v.size() > 4 ? v[3] + v[4] : 0.0, total};
-    };
-    const auto [idle0, total0] = read();
-    std::this_thread::sleep_for(window);
-    const auto [idle1, total1] = read();
-    return total1 > total0 ? (idle1 - idle0) / (total1 - total0) : 1.0;
-}
 
 // Frames as the bench's own receiver gets them, over `window`.
 ReceiptFigures measure_receipt(const cli::VideoReceiver& rx, const Latest<msg::VideoSetting>& setting, pid_t video,
@@ -167,17 +122,6 @@ BrowserFigures measure_browser(const std::string& cli, const std::string& log, i
     stop(web);
     std::filesystem::remove_all(profile);
     return b;
-}
-
-Stats measure_commands(RoundTrip& through, int samples) {
-    std::vector<double> v;
-    std::size_t lost = 0;
-    for (int i = 0; i < samples; ++i) {
-        const auto l = through.once(i % 2 ? 0.02 : 0.0);
-        l ? v.push_back(*l) : void(++lost);
-        std::this_thread::sleep_for(2ms);
-    }
-    return summarise(v, lost);
 }
 
 }  // namespace

@@ -48,10 +48,10 @@ void DiveRecorder::close_file() {
 }
 
 std::uint16_t DiveRecorder::channel_for(const ChannelInfo& info) {
-    const Key key{info.topic, info.partition};
-    if (const auto it = channel_ids_.find(key); it != channel_ids_.end()) {
+    if (const auto it = channel_ids_.find(info); it != channel_ids_.end()) {
         return it->second;
     }
+    const Key key{info.topic, info.partition};
     auto schema = schema_ids_.find(info.type_name);
     if (schema == schema_ids_.end()) {
         const auto* idl = idl_schema(info.type_name);
@@ -85,7 +85,11 @@ void DiveRecorder::record(const ChannelInfo& channel, std::span<const std::uint8
     writer_->write(channel_for(channel), log_time_ns, publish_time_ns, cdr);
     ++files_.back().messages;
     if (channel.carry_over) {
-        auto& latest = carried_[Key{channel.topic, channel.partition}];
+        auto it = carried_.find(channel);
+        if (it == carried_.end()) {
+            it = carried_.emplace(Key{channel.topic, channel.partition}, Latest{}).first;
+        }
+        auto& latest = it->second;
         latest.info = channel;
         latest.bytes.assign(cdr.begin(), cdr.end());
         latest.log_time = log_time_ns;

@@ -200,12 +200,6 @@ void Writer::write(std::uint16_t channel_id, std::uint64_t log_time, std::uint64
                             (log_time > chunk_start_time_ && log_time - chunk_start_time_ >= options_.chunk_span_ns))) {
         close_chunk();
     }
-    Out m;
-    m.u16(channel_id);
-    m.u32(++sequences_[channel_id]);
-    m.u64(log_time);
-    m.u64(publish_time);
-    m.raw(data);
     if (chunk_.empty()) {
         chunk_start_time_ = log_time;
         chunk_end_time_ = log_time;
@@ -213,8 +207,16 @@ void Writer::write(std::uint16_t channel_id, std::uint64_t log_time, std::uint64
     chunk_start_time_ = std::min(chunk_start_time_, log_time);
     chunk_end_time_ = std::max(chunk_end_time_, log_time);
     chunk_index_entries_[channel_id].emplace_back(log_time, chunk_.size());
-    const auto rec = record(Opcode::Message, m);
-    chunk_.insert(chunk_.end(), rec.begin(), rec.end());
+    // Straight into the chunk: a video frame is copied once here, not through a record of its own.
+    Out head;
+    head.u8(static_cast<std::uint8_t>(Opcode::Message));
+    head.u64(2 + 4 + 8 + 8 + data.size());
+    head.u16(channel_id);
+    head.u32(++sequences_[channel_id]);
+    head.u64(log_time);
+    head.u64(publish_time);
+    chunk_.insert(chunk_.end(), head.bytes.begin(), head.bytes.end());
+    chunk_.insert(chunk_.end(), data.begin(), data.end());
 
     if (stats_.message_count == 0) {
         stats_.message_start_time = log_time;
@@ -234,7 +236,7 @@ void Writer::close_chunk() {
     std::string compression;
     if (options_.compression == Compression::Zstd) {
         packed.resize(ZSTD_compressBound(chunk_.size()));
-        const auto n = ZSTD_compress(packed.data(), packed.size(), chunk_.data(), chunk_.size(), 3);
+        const auto n = ZSTD_compress(packed.data(), packed.size(), chunk_.data(), chunk_.size(), 1);
         if (ZSTD_isError(n)) {
             throw McapError(std::string("zstd: ") + ZSTD_getErrorName(n));
         }

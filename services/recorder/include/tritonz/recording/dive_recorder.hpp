@@ -10,6 +10,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <tuple>
 #include <vector>
 
@@ -65,6 +66,13 @@ private:
         std::string topic, partition;
         auto operator<=>(const Key&) const = default;
     };
+    // Looked up once a sample: compared as views, not copied into a Key.
+    struct KeyLess {
+        using is_transparent = void;
+        static std::pair<std::string_view, std::string_view> view(const Key& k) { return {k.topic, k.partition}; }
+        static std::pair<std::string_view, std::string_view> view(const ChannelInfo& c) { return {c.topic, c.partition}; }
+        template <class A, class B> bool operator()(const A& a, const B& b) const { return view(a) < view(b); }
+    };
     struct Latest {
         ChannelInfo info;
         std::vector<std::uint8_t> bytes;
@@ -78,8 +86,8 @@ private:
     std::unique_ptr<FileSink> sink_;
     std::unique_ptr<Writer> writer_;
     std::map<std::string, std::uint16_t> schema_ids_;
-    std::map<Key, std::uint16_t> channel_ids_;
-    std::map<Key, Latest> carried_;
+    std::map<Key, std::uint16_t, KeyLess> channel_ids_;
+    std::map<Key, Latest, KeyLess> carried_;
     std::vector<DiveFile> files_;
     std::optional<std::uint64_t> file_first_log_;
     int next_index_ = 0;
