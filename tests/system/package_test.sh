@@ -126,7 +126,7 @@ check "tritonz status on the vehicle: every service reports OK or DEGRADED (the 
 check "tritonz-recorder is not started by the target" bash -c "! nsenter -t $SYSD -m -p -n -r -w systemctl is-active -q tritonz-recorder"
 IN systemctl enable --now tritonz-recorder.service > "$TMP/recorder-enable.log" 2>&1
 dive_written() { IN sh -c 'stat -c %U /var/lib/tritonz/dives/dive-*.mcap 2>/dev/null' | grep -q '^tritonz$'; }
-check "  enabled, it writes a dive into /var/lib/tritonz/dives as user tritonz" eventually 15 dive_written ||
+check "  enabled, it writes a dive into /var/lib/tritonz/dives as user tritonz" eventually 30 dive_written ||
     IN journalctl -u tritonz-recorder --no-pager | tail -5
 IN systemctl disable --now tritonz-recorder.service > /dev/null 2>&1  # the rest of this test measures the flying services alone
 

@@ -37,7 +37,11 @@ pids+=($!)
 pids+=($!)
 "$SENS" > "$TMP/sensing.log" 2>&1 &
 pids+=($!)
-"$VIDEO" --config "$DEPLOY/config/video.yaml" > "$TMP/video.log" 2>&1 &
+# The video and the recorders at cpu_policy normal (shipped: idle, behind the control path): an
+# idle-class process beside two CPU hogs gets no time at all, by design (video_web_test.sh).
+sed 's|^cpu_policy: .*|cpu_policy: normal|' "$DEPLOY/config/video.yaml" > "$TMP/video.yaml"
+sed 's|^cpu_policy: .*|cpu_policy: normal|' "$DEPLOY/config/recorder.yaml" > "$TMP/recorder-normal.yaml"
+"$VIDEO" --config "$TMP/video.yaml" > "$TMP/video.log" 2>&1 &
 pids+=($!)
 "$CLI" topic pub pilot/command '{gain: 0.5, source: TOPSIDE}' --rate 20 --strength 40 --quiet &
 pilot_pid=$!
@@ -176,7 +180,7 @@ check "bag export of a topic not in the file: exit 1, naming those that are" \
 
 # tritonz-recorder: split by size, the floor kept, a kill -9 leaves a readable file.
 sed "s|^split_size_mb: .*|split_size_mb: 1|; s|^free_space_floor_mb: .*|free_space_floor_mb: 1|" \
-    "$DEPLOY/config/recorder.yaml" > "$TMP/recorder.yaml"
+    "$TMP/recorder-normal.yaml" > "$TMP/recorder.yaml"
 "$REC" --config "$TMP/recorder.yaml" --directory "$TMP/dives" > "$TMP/recorder.log" 2>&1 &
 rec_pid=$!
 pids+=($rec_pid)
@@ -192,7 +196,7 @@ first=$(ls "$TMP/dives"/dive-*.mcap | sort | head -1)
 check "  a full file has its summary; the one cut by kill -9 reads back to its last chunk" \
     bash -c "grep -q '^summary:   yes' '$TMP/first.txt' && test $rc -eq 0 && grep -q '^summary:   none' '$TMP/last.txt'"
 touch "$TMP/dives/dive-20200101-000000.mcap" "$TMP/dives/dive-20200102-000000.mcap"
-sed "s|^free_space_floor_mb: .*|free_space_floor_mb: 5000000|" "$DEPLOY/config/recorder.yaml" > "$TMP/floor.yaml"
+sed "s|^free_space_floor_mb: .*|free_space_floor_mb: 5000000|" "$TMP/recorder-normal.yaml" > "$TMP/floor.yaml"
 "$REC" --config "$TMP/floor.yaml" --directory "$TMP/dives" > "$TMP/floor.log" 2>&1 &
 rec_pid=$!
 pids+=($rec_pid)
@@ -207,7 +211,7 @@ kill "$rec_pid"; wait "$rec_pid" 2>/dev/null  # one recorder per vehicle: the ne
 mkdir -p "$TMP/full"
 if mount -t tmpfs -o size=3m tmpfs "$TMP/full" 2>/dev/null; then
     cleanup_hooks+=("umount '$TMP/full'")
-    sed "s|^free_space_floor_mb: .*|free_space_floor_mb: 0|" "$DEPLOY/config/recorder.yaml" > "$TMP/full.yaml"
+    sed "s|^free_space_floor_mb: .*|free_space_floor_mb: 0|" "$TMP/recorder-normal.yaml" > "$TMP/full.yaml"
     "$REC" --config "$TMP/full.yaml" --directory "$TMP/full" > "$TMP/full.log" 2>&1 &
     rec_pid=$!
     pids+=($rec_pid)
