@@ -108,6 +108,15 @@ if [ -d "$MCAP_CHECK/node_modules/@mcap/core" ]; then
     check "  omgidl schemas named by type, cdr channels with the partition" \
         bash -c "grep -q '\"tritonz::msg::PropulsionStatus\":{\"encoding\":\"omgidl\"' '$TMP/check.json' &&
                  grep -q '\"topic\":\"propulsion/status\",\"messageEncoding\":\"cdr\",\"schema\":\"tritonz::msg::PropulsionStatus\",\"metadata\":{\"partition\":\"tritonz/rec$$\",\"qos_class\":\"state\"' '$TMP/check.json'"
+    # What Foxglove does with the file: each channel's omgidl schema parsed and every message
+    # decoded from its CDR by Foxglove's own libraries.
+    topics_obj=$(grep -oE '"topics":\{[^}]*\}' "$TMP/check.json" | sed 's/^"topics"//')
+    decoded_obj=$(grep -oE '"decoded":\{[^}]*\}' "$TMP/check.json" | sed 's/^"decoded"//')
+    last_status=$(tail -1 "$TMP/status.jsonl" | grep -oE '"seq":[0-9]+' | head -1 | cut -d: -f2)
+    check "  Foxglove's omgidl parser and CDR deserializer decode every message, none refused" \
+        bash -c "grep -q '\"decodeErrors\":\[\]' '$TMP/check.json' && test -n '$topics_obj' && test '$topics_obj' = '$decoded_obj'"
+    check "  and read the same values: the last status decoded is seq $last_status, as bag export says" \
+        bash -c "grep -oE '\"lastSeq\":\{[^}]*\}' '$TMP/check.json' | grep -q '\"propulsion/status\":$last_status[,}]'"
 else
     check "tools/mcap-check is installed (tools/install-deps.sh installs it)" false
 fi
