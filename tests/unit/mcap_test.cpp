@@ -52,6 +52,11 @@ struct Fixture {
     ~Fixture() { fs::remove_all(dir); }
 };
 
+Bytes read_file(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return Bytes(std::istreambuf_iterator<char>(in), {});
+}
+
 void write_file(const fs::path& p, const Bytes& b) {
     std::ofstream out(p, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
@@ -360,10 +365,36 @@ TEST(McapReader, NamesWhatIsWrongAndWhere) {
     const auto chunk = good.summary().chunks[1];
     damaged[chunk.chunk_start_offset + chunk.chunk_length - 10] ^= 0x5A;
     expect_error(damaged, "chunk at byte " + std::to_string(chunk.chunk_start_offset));
-    // A damaged summary: the footer's CRC catches it.
-    auto bad_summary = sample_file(50);
-    bad_summary[bad_summary.size() - 8 - 29 - 20] ^= 0x01;
-    expect_error(bad_summary, "does not match the footer's CRC");
+}
+
+TEST(McapReader, ADamagedSummaryIsCaughtByItsCrcAndTheFileReadByAScan) {
+    auto bytes = sample_file(50);
+    bytes[bytes.size() - 8 - 29 - 20] ^= 0x01;  // inside the summary offsets
+    Reader r = Reader::from_bytes(bytes);
+    const auto& s = r.summary();
+    EXPECT_FALSE(s.has_summary);
+    EXPECT_NE(s.cut_reason.find("does not match the footer's CRC"), std::string::npos) << s.cut_reason;
+    EXPECT_EQ(s.statistics.message_count, 50u);
+    std::uint64_t n = 0;
+    r.for_each_message([&](const Channel&, const Message&) { return ++n, true; });
+    EXPECT_EQ(n, 50u);
+}
+
+TEST(FileSink, CutsBackOnlyWhatReachedTheFile) {
+    Fixture f;
+    const auto path = (f.dir / "s.mcap").string();
+    FileSink sink(path);
+    sink.write(Bytes(100, 1));
+    sink.flush();
+    sink.write(Bytes(50, 2));  // still in the buffer
+    EXPECT_FALSE(sink.truncate(120));  // past what the file holds: it would grow with zeros
+    EXPECT_TRUE(sink.truncate(60));
+    sink.write(Bytes(10, 3));
+    sink.close();
+    const auto b = read_file(path);
+    ASSERT_EQ(b.size(), 70u);
+    EXPECT_EQ(b[59], 1);
+    EXPECT_EQ(b[60], 3);
 }
 
 TEST(McapReader, ScansACutFileWhoseLastRecordHeadIsCutShort) {
@@ -521,7 +552,8 @@ TEST(DiveRecorder, SplitsBySizeAndOpensEachFileWithTheLatestState) {
         if (first) {
             EXPECT_EQ(c.topic, "propulsion/status");
             EXPECT_EQ(m.data, (Bytes{0, 1, 0, 0, 1}));
-            EXPECT_EQ(m.log_time, 1u);  // when it arrived, not when it was copied
+            EXPECT_GE(m.log_time, 10u);  // logged as the file opened, not minutes before its first sample
+            EXPECT_EQ(m.publish_time, 1u);  // and published when it was
         }
         first = false;
         return true;
@@ -588,6 +620,21 @@ TEST(DiveDirectory, NamesFilesByUtcStampWithoutClobbering) {
     EXPECT_EQ(fs::path(first).filename(), "dive-20251222-080000.mcap");
     write_file(first, Bytes{});
     EXPECT_EQ(fs::path(d.next_file(t)).filename(), "dive-20251222-080000-1.mcap");
+    write_file(d.next_file(t), Bytes{});
+    for (int i = 0; i < 9; ++i) {
+        write_file(d.next_file(t), Bytes{});
+    }
+    write_file(d.next_file(t - 1'000'000'000), Bytes{});
+    // Oldest first: by stamp, then by count (as text "-1" and "-10" would come before ".mcap").
+    std::vector<std::string> names;
+    for (const auto& p : d.dives()) {
+        names.push_back(fs::path(p).filename().string());
+    }
+    ASSERT_EQ(names.size(), 12u);
+    EXPECT_EQ(names[0], "dive-20251222-075959.mcap");
+    EXPECT_EQ(names[1], "dive-20251222-080000.mcap");
+    EXPECT_EQ(names[2], "dive-20251222-080000-1.mcap");
+    EXPECT_EQ(names[11], "dive-20251222-080000-10.mcap");
 }
 
 // The serialized type keeps the real type's key: one instance per health service, as the real

@@ -13,6 +13,7 @@ struct ExportOptions {
     std::string file;
     std::string topic;
     bool csv = false;
+    std::string from;
 };
 
 std::string csv_cell(const std::string& v) {
@@ -41,9 +42,10 @@ int run_bag_export(Context& ctx, const ExportOptions& o) {
         if (topic == nullptr) {
             return fail(ctx, o.topic + " is not a topic of this build: its samples cannot be decoded");
         }
+        const auto channels = select_channels(s, *topic, o.from);
         if (!o.csv) {
             reader.for_each_message([&](const recording::Channel& c, const recording::Message& m) {
-                if (c.topic == o.topic) {
+                if (channels.count(c.id)) {
                     std::cout << fmt::format("{{\"log_time_ns\":{},\"publish_time_ns\":{},\"sample\":{}}}\n", m.log_time,
                                              m.publish_time, topic->decode_json(m.data));
                 }
@@ -54,7 +56,7 @@ int run_bag_export(Context& ctx, const ExportOptions& o) {
         // Columns: every field any sample has (sequences vary in length), in the order first seen.
         std::vector<std::string> columns;
         std::map<std::string, std::size_t> column_of;
-        for_each_sample(reader, *topic, [&](double, std::uint64_t, std::uint64_t, const Fields& fields) {
+        for_each_sample(reader, *topic, channels, [&](double, std::uint64_t, std::uint64_t, const Fields& fields) {
             for (const auto& [k, v] : fields) {
                 if (column_of.emplace(k, columns.size()).second) {
                     columns.push_back(k);
@@ -66,7 +68,7 @@ int run_bag_export(Context& ctx, const ExportOptions& o) {
             std::cout << ',' << csv_cell(c);
         }
         std::cout << '\n';
-        for_each_sample(reader, *topic, [&](double t, std::uint64_t log, std::uint64_t pub, const Fields& fields) {
+        for_each_sample(reader, *topic, channels, [&](double t, std::uint64_t log, std::uint64_t pub, const Fields& fields) {
             std::vector<std::string> row(columns.size());
             for (const auto& [k, v] : fields) {
                 row[column_of.at(k)] = csv_cell(v);
@@ -93,6 +95,7 @@ void add_bag_export(CLI::App& bag, Context& ctx) {
     cmd->add_option("file", o->file, "an MCAP file")->required();
     cmd->add_option("--topic", o->topic, "the topic to export")->required();
     cmd->add_flag("--csv", o->csv, "CSV: time_s, log_time_ns, publish_time_ns, then one column per field");
+    cmd->add_option("--from", o->from, "the recorded vehicle, when the file holds several");
     cmd->callback([&ctx, o] { run_bag_export(ctx, *o); });
 }
 

@@ -16,6 +16,7 @@ struct PlotOptions {
     std::string file;
     std::vector<std::string> fields;
     std::string out;
+    std::string from;
 };
 
 std::optional<double> number(const std::string& v) {
@@ -60,7 +61,8 @@ int run_bag_plot(Context& ctx, const PlotOptions& o) {
             std::vector<std::string> numeric_fields;
             bool seen = false;
             std::string not_numeric;
-            for_each_sample(reader, *topic, [&](double t, std::uint64_t, std::uint64_t, const Fields& fields) {
+            const auto channels = select_channels(s, *topic, o.from);
+            for_each_sample(reader, *topic, channels, [&](double t, std::uint64_t, std::uint64_t, const Fields& fields) {
                 if (numeric_fields.empty()) {
                     for (const auto& [k, v] : fields) {
                         if (number(v)) {
@@ -113,6 +115,7 @@ void add_bag_plot(CLI::App& bag, Context& ctx) {
     cmd->add_option("file", o->file, "an MCAP file")->required();
     cmd->add_option("fields", o->fields, "TOPIC.FIELD ...")->required();
     cmd->add_option("-o,--output", o->out, "the PNG (default FILE's name with .png, here)");
+    cmd->add_option("--from", o->from, "the recorded vehicle, when the file holds several");
     cmd->callback([&ctx, o] { run_bag_plot(ctx, *o); });
 }
 

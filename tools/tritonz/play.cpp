@@ -20,6 +20,7 @@ struct PlayOptions {
     double end_s = 0;  // 0: to the end
     std::vector<std::string> topics;
     bool commands = false;
+    std::string from;  // the recorded vehicle to play, when the file holds several
 };
 
 struct PlayChannel {
@@ -96,11 +97,24 @@ int run_play(Context& ctx, const PlayOptions& o, bool vehicle_given) {
             return fail(ctx, t + " is a pilot's topic: it is played only with --commands, into a simulated vehicle");
         }
     }
-    if (!vehicle_given) {
-        if (vehicles.size() != 1) {
-            return fail(ctx, o.file + " holds " + std::to_string(vehicles.size()) + " vehicles: name the one to play into with --vehicle");
+    std::string source_vehicle = o.from;
+    if (source_vehicle.empty()) {
+        if (vehicles.size() > 1) {
+            std::string names;
+            for (const auto& v : vehicles) {
+                names += (names.empty() ? "" : ", ") + v;
+            }
+            return fail(ctx, o.file + " holds vehicles " + names + ": name the one to play with --from");
         }
-        ctx.dds.vehicle = *vehicles.begin();
+        source_vehicle = vehicles.empty() ? "" : *vehicles.begin();
+    } else if (!vehicles.count(source_vehicle)) {
+        return fail(ctx, "no vehicle '" + source_vehicle + "' in " + o.file);
+    }
+    if (!vehicle_given) {
+        if (source_vehicle.empty()) {
+            return fail(ctx, o.file + " names no vehicle: name the one to play into with --vehicle");
+        }
+        ctx.dds.vehicle = source_vehicle;
     }
     const std::string& target = ctx.dds.vehicle;
 
@@ -109,6 +123,9 @@ int run_play(Context& ctx, const PlayOptions& o, bool vehicle_given) {
     std::map<std::uint16_t, PlayChannel> channels;
     std::vector<std::string> skipped;
     for (const auto& [id, c] : summary.channels) {
+        if (!source_vehicle.empty() && vehicle_of(c) != source_vehicle) {
+            continue;  // another vehicle's
+        }
         const AnyTopic* topic = find_topic(c.topic);
         const auto schema = summary.schemas.find(c.schema_id);
         if (topic == nullptr || schema == summary.schemas.end() || schema->second.name != topic->type_name() ||
@@ -128,6 +145,7 @@ int run_play(Context& ctx, const PlayOptions& o, bool vehicle_given) {
 
     const auto who = census(ctx.dds, *ctx.shutdown);
     if (ctx.shutdown->requested()) {
+        ctx.exit_code = 1;
         return 1;
     }
     if (o.commands) {
@@ -183,7 +201,9 @@ int run_play(Context& ctx, const PlayOptions& o, bool vehicle_given) {
     SteadyClock clock;
     const auto began = clock.now();
     try {
+        std::uint64_t before_pass = 0;
         do {
+            before_pass = played;
             const auto pass_start = std::chrono::steady_clock::now();
             reader->for_each_message([&](const recording::Channel& c, const recording::Message& m) {
                 if (ctx.shutdown->requested()) {
@@ -213,6 +233,9 @@ int run_play(Context& ctx, const PlayOptions& o, bool vehicle_given) {
                 ++played;
                 return true;
             });
+            if (played == before_pass) {
+                break;  // a pass that played nothing would only spin: --loop needs samples in the window
+            }
         } while (o.loop && !ctx.shutdown->requested());
     } catch (const recording::McapError& e) {
         return fail(ctx, o.file + ": " + e.what() + fmt::format(" (after {} messages played)", played));
@@ -240,9 +263,14 @@ void add_play(CLI::App& app, Context& ctx) {
     cmd->add_option("--start", o->start_s, "seconds into the recording to start at")->check(CLI::Range(0.0, 1e7));
     cmd->add_option("--end", o->end_s, "seconds into the recording to stop at")->check(CLI::Range(0.0, 1e7));
     cmd->add_option("--topics", o->topics, "only these topics");
+    cmd->add_option("--from", o->from, "the recorded vehicle to play, when the file holds several");
     cmd->add_flag("--commands", o->commands,
                   "play the pilot's topics (pilot/command, propulsion/arm, ...) instead, only into a vehicle whose propulsion runs the sim backend");
     cmd->callback([&ctx, &app, o] {
+        if (o->end_s > 0 && o->end_s <= o->start_s) {
+            usage_fail(ctx, fmt::format("play: --end {} s is not after --start {} s", o->end_s, o->start_s));
+            return;
+        }
         const bool given = app.get_option("--vehicle")->count() > 0 || std::getenv("TRITONZ_VEHICLE") != nullptr;
         run_play(ctx, *o, given);
     });

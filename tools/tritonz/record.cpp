@@ -66,6 +66,7 @@ int run_record(Context& ctx, const RecordOptions& o) {
     std::mutex mutex;
     std::string error;
     std::size_t files_told = 1;
+    const std::string first_file = recorder->files().front().path;  // before the capture's threads start
     recording::TopicCapture capture(ctx.dds, topics,
                                     [&](const recording::ChannelInfo& c, std::span<const std::uint8_t> cdr, std::uint64_t log_ns,
                                         std::uint64_t publish_ns) {
@@ -80,7 +81,7 @@ int run_record(Context& ctx, const RecordOptions& o) {
                                         }
                                     });
     std::cout << "recording " << topics.size() << " topic" << (topics.size() == 1 ? "" : "s") << " of vehicle '"
-              << ctx.dds.vehicle << "' to " << recorder->files().front().path
+              << ctx.dds.vehicle << "' to " << first_file
               << (o.duration_s > 0 ? fmt::format(" for {} s", o.duration_s) : std::string(" until Ctrl-C")) << std::endl;
     SteadyClock clock;
     const auto start = clock.now();

@@ -4,6 +4,7 @@
 #include <sys/statvfs.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 
@@ -47,7 +48,18 @@ std::vector<std::string> DiveDirectory::dives() const {
             out.push_back(e.path().string());
         }
     }
-    std::sort(out.begin(), out.end());
+    // dive-STAMP.mcap, then dive-STAMP-1.mcap, -2 ...: by stamp, then by that count (as text,
+    // "-1" would sort before ".mcap").
+    const auto key = [](const std::string& path) {
+        auto stem = fs::path(path).stem().string();  // dive-20261222-062253[-N]
+        long n = 0;
+        if (const auto dash = stem.rfind('-'); dash != std::string::npos && stem.size() - dash <= 4 && dash > 14) {
+            n = std::strtol(stem.c_str() + dash + 1, nullptr, 10);
+            stem.resize(dash);
+        }
+        return std::pair{stem, n};
+    };
+    std::sort(out.begin(), out.end(), [&](const std::string& a, const std::string& b) { return key(a) < key(b); });
     return out;
 }
 

@@ -4,7 +4,7 @@
 
 namespace tritonz::recording {
 
-DiveRecorder::DiveRecorder(DiveOptions options) : options_(std::move(options)) { open_file(); }
+DiveRecorder::DiveRecorder(DiveOptions options) : options_(std::move(options)) { open_file(0); }
 
 DiveRecorder::~DiveRecorder() {
     try {
@@ -13,7 +13,7 @@ DiveRecorder::~DiveRecorder() {
     }
 }
 
-void DiveRecorder::open_file() {
+void DiveRecorder::open_file(std::uint64_t log_time_ns) {
     const auto path = options_.file_name(next_index_++);
     sink_ = std::make_unique<FileSink>(path);
     writer_ = std::make_unique<Writer>(*sink_, options_.mcap);
@@ -21,11 +21,13 @@ void DiveRecorder::open_file() {
     channel_ids_.clear();
     file_first_log_.reset();
     files_.push_back({path, 0, 0});
-    // Each file stands alone: the vehicle's state as last heard opens it.
+    // Each file stands alone: the vehicle's state as last heard opens it, logged as the file opens
+    // (a status from minutes ago would stretch the file's span back to then) and published when it
+    // was.
     for (const auto& [key, latest] : carried_) {
-        writer_->write(channel_for(latest.info), latest.log_time, latest.publish_time, latest.bytes);
-        ++files_.back().messages;
+        writer_->write(channel_for(latest.info), log_time_ns, latest.publish_time, latest.bytes);
     }
+    files_.back().messages = writer_->statistics().message_count;
 }
 
 void DiveRecorder::close_file() {
@@ -41,6 +43,7 @@ void DiveRecorder::close_file() {
         error = e.what();
     }
     files_.back().bytes = writer->size();
+    files_.back().messages = writer->statistics().message_count;  // what the file holds, after any rollback
     sink->close();
     if (!error.empty()) {
         throw McapError(error);
@@ -77,13 +80,13 @@ void DiveRecorder::record(const ChannelInfo& channel, std::span<const std::uint8
                               log_time_ns - *file_first_log_ >= options_.split_span_ns;
     if (full_by_size || full_by_time) {
         close_file();
-        open_file();
+        open_file(log_time_ns);
     }
     if (!file_first_log_) {
         file_first_log_ = log_time_ns;
     }
     writer_->write(channel_for(channel), log_time_ns, publish_time_ns, cdr);
-    ++files_.back().messages;
+    files_.back().messages = writer_->statistics().message_count;
     if (channel.carry_over) {
         auto it = carried_.find(channel);
         if (it == carried_.end()) {
@@ -92,7 +95,6 @@ void DiveRecorder::record(const ChannelInfo& channel, std::span<const std::uint8
         auto& latest = it->second;
         latest.info = channel;
         latest.bytes.assign(cdr.begin(), cdr.end());
-        latest.log_time = log_time_ns;
         latest.publish_time = publish_time_ns;
     }
 }

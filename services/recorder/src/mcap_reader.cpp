@@ -179,7 +179,9 @@ bool walk_chunk(const std::vector<std::uint8_t>& records, std::uint64_t chunk_of
         In in(std::span<const std::uint8_t>(records).subspan(pos + kRecordHead, len), where, chunk_offset);
         if (op == Opcode::Schema) {
             auto sc = parse_schema(in);
-            s.schemas[sc.id] = std::move(sc);
+            if (sc.id != 0) {  // the specification: a schema of id 0 is invalid, readers ignore it
+                s.schemas[sc.id] = std::move(sc);
+            }
         } else if (op == Opcode::Channel) {
             auto c = parse_channel(in);
             s.channels[c.id] = std::move(c);
@@ -277,7 +279,9 @@ bool scan(const Reader::Source& src, Summary& s, const Visit* visit) {
                 s.library = in.str();
             } else if (op == Opcode::Schema) {
                 auto sc = parse_schema(in);
-                s.schemas[sc.id] = std::move(sc);
+                if (sc.id != 0) {
+                    s.schemas[sc.id] = std::move(sc);
+                }
             } else if (op == Opcode::Channel) {
                 auto c = parse_channel(in);
                 s.channels[c.id] = std::move(c);
@@ -367,7 +371,9 @@ bool read_summary(const Reader::Source& src, Summary& s) {
         In in(std::span<const std::uint8_t>(bytes).subspan(pos + kRecordHead, len), "summary record", summary_start + pos);
         if (op == Opcode::Schema) {
             auto sc = parse_schema(in);
-            s.schemas[sc.id] = std::move(sc);
+            if (sc.id != 0) {  // the specification: a schema of id 0 is invalid, readers ignore it
+                s.schemas[sc.id] = std::move(sc);
+            }
         } else if (op == Opcode::Channel) {
             auto c = parse_channel(in);
             s.channels[c.id] = std::move(c);
@@ -394,7 +400,8 @@ bool read_summary(const Reader::Source& src, Summary& s) {
             ci.compression = in.str();
             ci.compressed_size = in.u64();
             ci.uncompressed_size = in.u64();
-            if (ci.chunk_start_offset >= summary_start || ci.chunk_length > summary_start - ci.chunk_start_offset) {
+            if (ci.chunk_start_offset >= summary_start || ci.chunk_length < kRecordHead ||
+                ci.chunk_length > summary_start - ci.chunk_start_offset) {
                 throw McapError("a chunk index" + at(summary_start + pos) + " points outside the data section");
             }
             s.chunks.push_back(std::move(ci));
@@ -438,7 +445,14 @@ const Summary& Reader::summary() {
             }
         }
     }
-    if (read_summary(*source_, s)) {
+    std::string summary_error;
+    bool whole = false;
+    try {
+        whole = read_summary(*source_, s);
+    } catch (const McapError& e) {
+        summary_error = e.what();  // a damaged summary: the chunks may still be whole
+    }
+    if (whole) {
         s.has_summary = true;
     } else {
         const auto profile = s.profile;
@@ -448,6 +462,9 @@ const Summary& Reader::summary() {
         scan(*source_, s, nullptr);
         s.profile = profile;
         s.library = library;
+        if (!summary_error.empty()) {
+            s.cut_reason = summary_error + (s.cut_reason.empty() ? "" : "; " + s.cut_reason);
+        }
     }
     summary_ = std::move(s);
     return *summary_;

@@ -61,13 +61,21 @@ void FileSink::flush() {
             throw McapError("cannot write " + path_ + ": " + why);
         }
         done += static_cast<std::size_t>(n);
+        written_ += static_cast<std::uint64_t>(n);
     }
     buffer_.clear();
 }
 
 bool FileSink::truncate(std::uint64_t size) {
     buffer_.clear();
-    return ::ftruncate(fd_, static_cast<off_t>(size)) == 0 && ::lseek(fd_, static_cast<off_t>(size), SEEK_SET) >= 0;
+    if (size > written_) {
+        return false;  // those bytes never reached the file: cutting "back" would grow it with zeros
+    }
+    if (::ftruncate(fd_, static_cast<off_t>(size)) != 0 || ::lseek(fd_, static_cast<off_t>(size), SEEK_SET) < 0) {
+        return false;
+    }
+    written_ = size;
+    return true;
 }
 
 void FileSink::close() {
@@ -96,6 +104,7 @@ Writer::Writer(ByteSink& sink, WriterOptions options) : sink_(sink), options_(st
     h.str(options_.profile);
     h.str(options_.library);
     emit(record(Opcode::Header, h));
+    sink_.flush();  // committed means in the file: a rollback never cuts into the header
     commit();
 }
 
@@ -108,7 +117,10 @@ void Writer::commit() {
 }
 
 void Writer::rollback() {
-    sink_.truncate(committed_offset_);
+    if (!sink_.truncate(committed_offset_)) {
+        // What follows would land after half-written bytes, where no index points.
+        broken_ = true;
+    }
     offset_ = committed_offset_;
     data_crc_ = committed_crc_;
     stats_ = committed_stats_;
@@ -192,6 +204,9 @@ void Writer::write(std::uint16_t channel_id, std::uint64_t log_time, std::uint64
                    std::span<const std::uint8_t> data) {
     if (closed_) {
         throw McapError("write after close");
+    }
+    if (broken_) {
+        throw McapError("the file could not be cut back after a failed write: nothing more goes into it");
     }
     if (channel_id >= channels_.size()) {
         throw McapError("write to channel " + std::to_string(channel_id) + ", which was never added");
@@ -304,7 +319,10 @@ void Writer::close() {
     try {
         close_chunk();
     } catch (const McapError&) {
-        // The open chunk did not fit: the summary of what did may still.
+        rollback();  // the open chunk did not fit (or compress): the summary of what did may still
+    }
+    if (broken_) {
+        throw McapError("the file could not be cut back after a failed write: it reads back to its last whole chunk");
     }
     try {
         write_summary();

@@ -61,7 +61,10 @@ public:
         std::memcpy(payload.data, bytes.data(), bytes.size());
         payload.length = static_cast<std::uint32_t>(bytes.size());
         typename Support::type sample;
-        return real_.deserialize(&payload, &sample) && real_.getKey(&sample, handle, force_md5);
+        // A type support of its own: the real one keeps its key in members, and one registration
+        // serves every endpoint of the participant, from several threads.
+        Support support;
+        return support.deserialize(&payload, &sample) && support.getKey(&sample, handle, force_md5);
     }
 
 private:

@@ -76,9 +76,9 @@ private:
     struct Latest {
         ChannelInfo info;
         std::vector<std::uint8_t> bytes;
-        std::uint64_t log_time = 0, publish_time = 0;
+        std::uint64_t publish_time = 0;
     };
-    void open_file();
+    void open_file(std::uint64_t log_time_ns);  // carried state is logged at this time
     void close_file();
     std::uint16_t channel_for(const ChannelInfo& info);
 

@@ -128,6 +128,7 @@ public:
 private:
     std::string path_;
     int fd_ = -1;
+    std::uint64_t written_ = 0;  // bytes that reached the file
     std::vector<std::uint8_t> buffer_;
 };
 
@@ -177,6 +178,7 @@ private:
     ByteSink& sink_;
     WriterOptions options_;
     bool closed_ = false;
+    bool broken_ = false;  // a rollback could not cut the file back
     std::uint64_t offset_ = 0;
     std::uint32_t data_crc_ = 0;
     std::vector<Schema> schemas_;
