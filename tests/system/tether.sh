@@ -146,8 +146,14 @@ if [ "$keys" = 1 ]; then
 fi
 while [ "$(date +%s)" -lt "$fresh_until" ]; do
     t0=$(date +%s%N)
-    if on "$top" "${top_env[@]:0:${#top_env[@]}-1}" ${TETHER_TRACE:+TRITONZ_LOG_LEVEL=debug} -- "$CLI" "$verb" --timeout 5 \
-        >> "$TMP/fresh.log" 2>&1; then r=ok; else r=failed; fi
+    if fresh_out=$(on "$top" "${top_env[@]:0:${#top_env[@]}-1}" ${TETHER_TRACE:+TRITONZ_LOG_LEVEL=debug} -- "$CLI" "$verb" --timeout 5 2>&1); then
+        r=ok
+    else
+        r=failed
+        # What the failed one said, for the test's output (a failure must explain itself).
+        echo "tether: a fresh tritonz $verb failed after $(( ($(date +%s%N) - t0) / 1000000 )) ms: $(tail -1 <<< "$fresh_out")" >> "$TMP/fresh_failed.txt"
+    fi
+    echo "$fresh_out" >> "$TMP/fresh.log"
     echo "$verb $r $(( ($(date +%s%N) - t0) / 1000000 ))" >> "$TMP/fresh.txt"
     [ "$verb" = arm ] && verb=disarm || verb=arm
     sleep 1
@@ -197,6 +203,7 @@ if [ "$video" = 1 ]; then
     fps=$(awk -v f="$frames" -v s="$seconds" 'BEGIN { printf "%.1f", f / (s + 3) }')
 fi
 grep "not done" "$TMP/pilot.out" | head -5 | sed 's/^/tether: /'
+[ -f "$TMP/fresh_failed.txt" ] && cat "$TMP/fresh_failed.txt"
 echo "tether: packets rov dropped=$rov_dropped sent=$rov_sent second=$rov_second topside dropped=$top_dropped sent=$top_sent second=$top_second queue_dropped rov=$rov_queue topside=$top_queue"
 late=""
 [ -s "$TMP/late_viewer.txt" ] && late=" late_viewer=$(cut -d' ' -f1 "$TMP/late_viewer.txt") late_viewer_ms=$(cut -d' ' -f2 "$TMP/late_viewer.txt")"
