@@ -148,7 +148,11 @@ void GatewayNode::on_frame(const serial::Frame& frame) {
         return;  // a duplicate or a replay: acting on it would repeat an old command
     }
     const auto fresh = received->fresh_start;
-    if ((fresh == FreshStart::HandheldRebooted || fresh == FreshStart::SequenceRestarted) &&
+    // A silence too: a button already down in the frame after it is not a press (held across the
+    // outage, as far as the gateway can tell), so a press the pilot made then is dropped, and the
+    // log says why.
+    if ((fresh == FreshStart::HandheldRebooted || fresh == FreshStart::SequenceRestarted ||
+         fresh == FreshStart::AfterSilence) &&
         (!reboot_logged_ || now - *reboot_logged_ > std::chrono::seconds(1))) {
         spdlog::info("handheld: {} (seq {}, boot id {}): its buttons start afresh, gain {:.1f}", describe(fresh), frame.seq,
                      buttons->boot_id, receiver_.gain());

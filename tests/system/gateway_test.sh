@@ -82,8 +82,21 @@ check "a refused handheld arm: the LCD shows the reason" \
 check "  and then the live lines again" \
     eventually 6 bash -c "grep '^lcd |T' '$TMP/handheld.log' | tail -1 | grep -qE '^lcd \|T.. H.. B.. G0.5\|DISARM  HND L'"
 say "release all"
-say "tap arm"
-check "handheld arm: armed by the gateway" eventually 5 bash -c "status | grep -q '\"armed\":true'" || {
+# A tap in the frame after a silence of the radio (0.3 s without a frame: beside two CPU hogs the
+# emulator or the gateway can stall that long) is not a press, by design, and the gateway logs
+# "first frame after a silence". Only then is the tap made again, at most twice.
+armed_by_tap() {
+    local silences taps
+    for taps in 1 2 3; do
+        silences=$(grep -c 'first frame after a silence' "$TMP/gateway.log")
+        say "tap arm"
+        eventually 5 bash -c "status | grep -q '\"armed\":true'" && return 0
+        [ "$(grep -c 'first frame after a silence' "$TMP/gateway.log")" -gt "$silences" ] || return 1
+        echo "    (the radio fell silent during the tap: the gateway logged it; tapping again)"
+    done
+    return 1
+}
+check "handheld arm: armed by the gateway" armed_by_tap || {
     grep -E "arm|failsafe|pilot" "$TMP/prop.log" | tail -8
     grep -E "^lcd " "$TMP/handheld.log" | uniq | tail -6
     give_up "the rest drives an armed vehicle"

@@ -1,5 +1,8 @@
 #include "tritonz/recording/dive_recorder.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include "tritonz/recording/idl_schemas.hpp"
 
 namespace tritonz::recording {
@@ -16,6 +19,20 @@ DiveRecorder::~DiveRecorder() {
 void DiveRecorder::open_file(std::uint64_t log_time_ns) {
     const auto path = options_.file_name(next_index_++);
     sink_ = std::make_unique<FileSink>(path);
+    if (options_.reserve_bytes > 0) {
+        // Best effort: on a disk already too full for it, the file goes without.
+        const auto reserve = path + ".reserve";
+        const int fd = ::open(reserve.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+        if (fd >= 0) {
+            const bool held = ::posix_fallocate(fd, 0, static_cast<off_t>(options_.reserve_bytes)) == 0;
+            ::close(fd);
+            if (held) {
+                reserve_path_ = reserve;
+            } else {
+                ::unlink(reserve.c_str());
+            }
+        }
+    }
     writer_ = std::make_unique<Writer>(*sink_, options_.mcap);
     schema_ids_.clear();
     channel_ids_.clear();
@@ -36,6 +53,10 @@ void DiveRecorder::close_file() {
     }
     auto writer = std::move(writer_);
     auto sink = std::move(sink_);
+    if (!reserve_path_.empty()) {
+        ::unlink(reserve_path_.c_str());  // the room the summary may need on a full disk
+        reserve_path_.clear();
+    }
     std::string error;
     try {
         writer->close();

@@ -14,6 +14,12 @@ RecorderNode::RecorderNode(Participant& participant, const DdsOptions& capture, 
     if (ec) {
         throw std::runtime_error("cannot create the dive directory " + directory_.dir() + ": " + ec.message());
     }
+    // What a recorder killed while writing held for its summary.
+    for (const auto& e : std::filesystem::directory_iterator(directory_.dir(), ec)) {
+        if (e.path().extension() == ".reserve") {
+            std::filesystem::remove(e.path(), ec);
+        }
+    }
     {
         std::lock_guard lock(mutex_);
         const auto floor = directory_.keep_floor("");

@@ -33,6 +33,10 @@ struct DiveOptions {
     std::function<std::string(int index)> file_name;
     std::uint64_t split_bytes = 0;    // 0: no split by size
     std::uint64_t split_span_ns = 0;  // 0: no split by time (log time from a file's first message)
+    // Disk space held beside each open file (FILE.reserve) and given back as it closes, so that a
+    // full disk still leaves room for the summary (every schema's IDL and a chunk index a second:
+    // about 70 kB plus 90 bytes a second). 0: none.
+    std::uint64_t reserve_bytes = 1'000'000;
     WriterOptions mcap;
 };
 
@@ -84,6 +88,7 @@ private:
 
     DiveOptions options_;
     std::unique_ptr<FileSink> sink_;
+    std::string reserve_path_;  // "" when none is held
     std::unique_ptr<Writer> writer_;
     std::map<std::string, std::uint16_t> schema_ids_;
     std::map<Key, std::uint16_t, KeyLess> channel_ids_;
