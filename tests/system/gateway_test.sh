@@ -79,8 +79,11 @@ say "press forward"
 say "tap arm"
 check "a refused handheld arm: the LCD shows the reason" \
     eventually 5 bash -c "grep -F 'lcd |pilot input is  |not centred     |' '$TMP/handheld.log' | grep -q 'notice=1'"
+# The LCD's newest line, whichever page: a live line again once the notice is gone (seconds after
+# the tap, whose 0.3 s press is then long over; with the newest environment-page line instead,
+# one from before the notice passed at once, and the next tap merged into this one's press).
 check "  and then the live lines again" \
-    eventually 6 bash -c "grep '^lcd |T' '$TMP/handheld.log' | tail -1 | grep -qE '^lcd \|T.. H.. B.. G0.5\|DISARM  HND L'"
+    eventually 6 bash -c "grep '^lcd ' '$TMP/handheld.log' | tail -1 | grep -qE '^lcd \|(T.. H.. B.. G0.5|D *-?[0-9]+\.[0-9]{2}m  HDG [0-9]{3})\|DISARM  HND L'"
 say "release all"
 # A tap in the frame after a silence of the radio (0.3 s without a frame: beside two CPU hogs the
 # emulator or the gateway can stall that long) is not a press, by design, and the gateway logs
