@@ -158,15 +158,9 @@ Out channel_content(const Channel& c) {
 }
 }  // namespace
 
-std::uint16_t Writer::add_schema(const std::string& name, const std::string& encoding, const std::string& data) {
-    // Ids start at 1: a schema id of 0 means "no schema" in a channel.
-    Schema s{static_cast<std::uint16_t>(schemas_.size() + 1), name, encoding, data};
-    // Into the file at once, so it comes before the chunk of the first message that uses it: the
-    // open chunk's messages are already counted, so only this record's bytes may roll back.
-    schemas_.push_back(s);
-    stats_.schema_count = static_cast<std::uint16_t>(schemas_.size());
+void Writer::emit_outside_chunks(const std::vector<std::uint8_t>& rec) {
     try {
-        emit(record(Opcode::Schema, schema_content(s)));
+        emit(rec);
         sink_.flush();
     } catch (const McapError&) {
         rollback();
@@ -174,6 +168,16 @@ std::uint16_t Writer::add_schema(const std::string& name, const std::string& enc
     }
     committed_offset_ = offset_;
     committed_crc_ = data_crc_;
+}
+
+std::uint16_t Writer::add_schema(const std::string& name, const std::string& encoding, const std::string& data) {
+    // Ids start at 1: a schema id of 0 means "no schema" in a channel.
+    Schema s{static_cast<std::uint16_t>(schemas_.size() + 1), name, encoding, data};
+    // Into the file at once, so it comes before the chunk of the first message that uses it: the
+    // open chunk's messages are already counted, so only this record's bytes may roll back.
+    schemas_.push_back(s);
+    stats_.schema_count = static_cast<std::uint16_t>(schemas_.size());
+    emit_outside_chunks(record(Opcode::Schema, schema_content(s)));
     committed_schemas_ = schemas_.size();
     committed_stats_.schema_count = stats_.schema_count;
     return s.id;
@@ -185,15 +189,7 @@ std::uint16_t Writer::add_channel(std::uint16_t schema_id, const std::string& to
     channels_.push_back(c);
     stats_.channel_count = static_cast<std::uint32_t>(channels_.size());
     stats_.channel_message_counts[c.id] = 0;
-    try {
-        emit(record(Opcode::Channel, channel_content(c)));
-        sink_.flush();
-    } catch (const McapError&) {
-        rollback();
-        throw;
-    }
-    committed_offset_ = offset_;
-    committed_crc_ = data_crc_;
+    emit_outside_chunks(record(Opcode::Channel, channel_content(c)));
     committed_channels_ = channels_.size();
     committed_stats_.channel_count = stats_.channel_count;
     committed_stats_.channel_message_counts[c.id] = 0;

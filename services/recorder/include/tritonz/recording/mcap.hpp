@@ -174,6 +174,9 @@ private:
     void commit();
     void rollback();
     void write_summary();
+    // A schema or channel record straight into the file, rolled back whole if it does not fit;
+    // the caller commits what else it changed (the open chunk's messages stay uncommitted).
+    void emit_outside_chunks(const std::vector<std::uint8_t>& rec);
 
     ByteSink& sink_;
     WriterOptions options_;
