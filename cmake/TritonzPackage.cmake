@@ -4,7 +4,7 @@
 # (conffiles: an upgrade keeps the administrator's edits), the units in /usr/lib/systemd/system,
 # and the system user from sysusers.d, made on install.
 set(_services tritonz-propulsion tritonz-manipulation tritonz-sensing tritonz-video tritonz-gateway tritonz-sim tritonz-recorder)
-install(TARGETS ${_services} tritonz tritonz-imaging RUNTIME DESTINATION bin)
+install(TARGETS ${_services} tritonz tritonz-imaging tritonz-gamepad RUNTIME DESTINATION bin)
 install(DIRECTORY deploy/profiles DESTINATION share/tritonz)
 # Configs resolve the files they name (frame.yaml, scenarios/) beside themselves, so all go to /etc.
 install(DIRECTORY deploy/config/ DESTINATION /etc/tritonz)

@@ -48,8 +48,8 @@ tritonz_test(unit_video 19 LABELS unit
   SOURCES unit/video_test.cpp
   LIBS tritonz_video)
 tritonz_test(unit_teleop 14 LABELS unit
-  SOURCES unit/teleop_keys_test.cpp
-  LIBS tritonz_cli_logic)
+  SOURCES unit/teleop_keys_test.cpp unit/gamepad_test.cpp unit/gamepad_sdl_test.cpp
+  LIBS tritonz_cli_logic tritonz_gamepad_sdl)
 tritonz_test(unit_codec 12 LABELS unit
   SOURCES unit/message_codec_test.cpp unit/idl_contract_test.cpp
   LIBS tritonz_runtime)
@@ -97,6 +97,10 @@ set_tests_properties(system_video_web PROPERTIES LABELS system ENVIRONMENT "TRIT
 # Issue 25: tritonz record, bag, play and tritonz-recorder against the demo stack.
 add_test(NAME system_recording COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/recording_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(system_recording PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=25" TIMEOUT 240)
+
+# Domain 27: a gamepad (SDL's virtual pad) in teleop, and a scripted one on the web page.
+add_test(NAME system_gamepad COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/gamepad_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(system_gamepad PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=27" TIMEOUT 180)
 
 add_test(NAME system_mcu COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/mcu_test.sh ${CMAKE_BINARY_DIR} ${TRITONZ_DEPLOY_DIR})
 set_tests_properties(system_mcu PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=39" TIMEOUT 180)

@@ -1,7 +1,8 @@
 add_subdirectory(browser)
 
 # Teleop key handling: plain logic, unit-tested without a terminal.
-add_library(tritonz_cli_logic STATIC tritonz/hold_trial.cpp tritonz/teleop_keys.cpp tritonz/teleop_screen.cpp tritonz/handheld_script.cpp tritonz/mcu_board.cpp tritonz/keys_maker.cpp)
+add_library(tritonz_cli_logic STATIC tritonz/hold_trial.cpp tritonz/teleop_keys.cpp tritonz/teleop_screen.cpp tritonz/handheld_script.cpp tritonz/mcu_board.cpp tritonz/keys_maker.cpp
+  tritonz/gamepad_mapping.cpp tritonz/gamepad_pilot.cpp)
 target_include_directories(tritonz_cli_logic PUBLIC tritonz)
 find_package(OpenSSL REQUIRED)
 target_link_libraries(tritonz_cli_logic PUBLIC tritonz_common tritonz_gateway PRIVATE tritonz_runtime OpenSSL::Crypto tritonz_warnings)
@@ -20,10 +21,10 @@ find_library(CPP_HTTPLIB_LIBRARY cpp-httplib REQUIRED)
 
 # The CLI is two executables (see tritonz/cli_main.hpp): `tritonz`, which links no OpenCV and so
 # starts in a few milliseconds, and `tritonz-imaging` with the verbs that draw or decode pictures.
-add_library(tritonz_cli_shell STATIC tritonz/cli_main.cpp tritonz/video_receiver.cpp)
+add_library(tritonz_cli_shell STATIC tritonz/cli_main.cpp tritonz/video_receiver.cpp tritonz/teleop_session.cpp)
 target_compile_definitions(tritonz_cli_shell PRIVATE TRITONZ_VERSION="${PROJECT_VERSION}")
 target_include_directories(tritonz_cli_shell PUBLIC tritonz)
-target_link_libraries(tritonz_cli_shell PUBLIC tritonz_runtime tritonz_video_feedback PRIVATE tritonz_warnings)
+target_link_libraries(tritonz_cli_shell PUBLIC tritonz_runtime tritonz_video_feedback tritonz_cli_logic PRIVATE tritonz_warnings)
 
 add_executable(tritonz
   tritonz/main.cpp tritonz/imaging_noun.cpp tritonz/topic_list.cpp tritonz/topic_info.cpp tritonz/topic_type.cpp tritonz/topic_endpoints.cpp tritonz/topic_echo.cpp tritonz/topic_hz.cpp tritonz/topic_pub.cpp
@@ -35,8 +36,16 @@ add_executable(tritonz-imaging tritonz/imaging_main.cpp tritonz/trial_surge.cpp 
   tritonz/bag_info.cpp tritonz/bag_export.cpp tritonz/bag_plot.cpp tritonz/bag_repair.cpp)
 target_link_libraries(tritonz-imaging PRIVATE tritonz_cli_shell tritonz_cli_logic tritonz_recording tritonz::opencv_videoio tritonz::opencv_highgui
   tritonz::opencv_imgcodecs tritonz::opencv_imgproc tritonz::opencv_core tritonz_warnings)
-# `tritonz trial` and `tritonz video` run it: building the CLI builds both.
-add_dependencies(tritonz tritonz-imaging)
+# `tritonz teleop --gamepad`: SDL2's GameController API, in an executable of its own (SDL and the
+# fifty libraries it loads stay out of every other `tritonz` call).
+find_package(SDL2 REQUIRED)
+add_library(tritonz_gamepad_sdl STATIC tritonz/gamepad_sdl.cpp)
+target_include_directories(tritonz_gamepad_sdl PUBLIC tritonz)
+target_link_libraries(tritonz_gamepad_sdl PUBLIC tritonz_cli_logic SDL2::SDL2 PRIVATE tritonz_warnings)
+add_executable(tritonz-gamepad tritonz/gamepad_main.cpp)
+target_link_libraries(tritonz-gamepad PRIVATE tritonz_cli_shell tritonz_gamepad_sdl tritonz_warnings)
+# `tritonz trial`, `video`, `bag` and `teleop --gamepad` run them: building the CLI builds all.
+add_dependencies(tritonz tritonz-imaging tritonz-gamepad)
 
 add_executable(tritonz-bench bench/bench_command.cpp bench/bench_support.cpp bench/bench_gateway.cpp bench/bench_video.cpp bench/bench_tether.cpp bench/bench_secure.cpp
   bench/bench_recorder.cpp)

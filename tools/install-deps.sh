@@ -15,6 +15,7 @@ PACKAGES=(
   nftables iproute2
   libopencv-imgcodecs-dev libopencv-imgproc-dev libopencv-videoio-dev libopencv-highgui-dev libopencv-contrib-dev
   libcpp-httplib-dev chromium
+  libsdl2-dev
   procps tmux faketime
   # The package test: debootstrap for its root, file for CPack's shlibdeps; openssl's command
   # line for the security test. None of them is on a minimal Debian 12 (tools/fresh-check.sh).

@@ -195,8 +195,8 @@ std::optional<std::string> CdpBrowser::call(const std::string& method, const std
     return reply;
 }
 
-void CdpBrowser::open(const std::string& url) {
-    const auto created = call("Target.createTarget", "{\"url\":" + json_string(url) + "}", false);
+void CdpBrowser::open(const std::string& url, const std::string& preload) {
+    const auto created = call("Target.createTarget", "{\"url\":" + json_string(preload.empty() ? url : "about:blank") + "}", false);
     target_ = created ? string_field(*created, "targetId") : "";
     if (target_.empty()) {
         throw std::runtime_error("chromium could not open " + url);
@@ -205,6 +205,12 @@ void CdpBrowser::open(const std::string& url) {
     session_ = attached ? string_field(*attached, "sessionId") : "";
     if (session_.empty()) {
         throw std::runtime_error("cannot attach to the page at " + url);
+    }
+    if (!preload.empty()) {
+        if (!call("Page.enable", "{}", true) || !call("Page.addScriptToEvaluateOnNewDocument", "{\"source\":" + json_string(preload) + "}", true) ||
+            !call("Page.navigate", "{\"url\":" + json_string(url) + "}", true)) {
+            throw std::runtime_error("cannot open " + url + " with the preloaded script");
+        }
     }
 }
 

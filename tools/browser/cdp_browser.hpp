@@ -19,8 +19,9 @@ public:
     CdpBrowser(const CdpBrowser&) = delete;
     CdpBrowser& operator=(const CdpBrowser&) = delete;
 
-    // Opens a page (a tab) at `url` and attaches to it.
-    void open(const std::string& url);
+    // Opens a page (a tab) at `url` and attaches to it. `preload`, if not empty, runs in the page
+    // before any of its own scripts (a test's stand-in for a browser API, e.g. a scripted gamepad).
+    void open(const std::string& url, const std::string& preload = "");
     // Evaluates `js` in the page; the value as JSON text ("true", "3", "\"text\""), or nullopt
     // when it threw or the browser did not answer.
     std::optional<std::string> eval(const std::string& js);

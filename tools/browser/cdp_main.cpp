@@ -1,7 +1,8 @@
 // tritonz-cdp: a headless Chromium a test script drives one line at a time on stdin, with one
 // answer line on stdout for each (for tests/system/web_test.sh; not installed):
-//   open URL | eval JS | wait SECONDS JS | click SELECTOR | hold SECONDS SELECTOR | key KEY |
-//   viewport WIDTH HEIGHT | close | quit
+//   preload JS (run before the page's own scripts at the next open) | open URL | eval JS |
+//   wait SECONDS JS | click SELECTOR | hold SECONDS SELECTOR | key KEY | viewport WIDTH HEIGHT |
+//   close | quit
 // Answers: "ok", "ok <json value>", "timeout", "error <why>".
 #include <cstdio>
 #include <cstdlib>
@@ -17,14 +18,18 @@ int main(int argc, char** argv) {
     try {
         tritonz::browser::CdpBrowser browser(profile);
         std::cout << "ok ready" << std::endl;
-        std::string line;
+        std::string line, preload;
         while (std::getline(std::cin, line)) {
             const auto sp = line.find(' ');
             const std::string verb = line.substr(0, sp);
             const std::string rest = sp == std::string::npos ? "" : line.substr(sp + 1);
             try {
-                if (verb == "open") {
-                    browser.open(rest);
+                if (verb == "preload") {
+                    preload = rest;
+                    std::cout << "ok" << std::endl;
+                } else if (verb == "open") {
+                    browser.open(rest, preload);
+                    preload.clear();
                     std::cout << "ok" << std::endl;
                 } else if (verb == "eval") {
                     const auto v = browser.eval(rest);

@@ -23,4 +23,11 @@ int run_cli(int argc, char** argv, const std::function<void(CLI::App&, Context&)
 // the whole command line is handed to tritonz-imaging (next to this executable) by exec.
 void add_imaging_noun(CLI::App& app, Context& ctx, const std::string& noun, const std::string& description, char** argv);
 
+// Hands the whole command line to `executable`, installed next to this one (tritonz-imaging,
+// tritonz-gamepad); returns only when that fails, after saying so (`verbs`: what is there).
+void exec_sibling(Context& ctx, const std::string& executable, char** argv, const std::string& verbs);
+
+// `tritonz teleop`: the keyboard here; --gamepad hands over to tritonz-gamepad.
+void add_teleop(CLI::App& app, Context& ctx, char** argv);
+
 }  // namespace tritonz::cli

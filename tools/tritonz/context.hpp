@@ -52,7 +52,6 @@ void add_gripper(CLI::App& app, Context& ctx);
 void add_disarm(CLI::App& app, Context& ctx);
 void add_mode(CLI::App& app, Context& ctx);
 void add_status(CLI::App& app, Context& ctx);
-void add_teleop(CLI::App& app, Context& ctx);
 void add_trial(CLI::App& app, Context& ctx);
 void add_trial_holds(CLI::App& trial, Context& ctx);
 void add_handheld(CLI::App& app, Context& ctx);

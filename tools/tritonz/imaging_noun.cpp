@@ -15,14 +15,16 @@ void add_imaging_noun(CLI::App& app, Context& ctx, const std::string& noun, cons
     cmd->allow_extras();
     cmd->set_help_flag();
     cmd->fallthrough(false);
-    cmd->callback([&ctx, argv] {
-        std::error_code ec;
-        const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
-        const auto imaging = (ec ? std::filesystem::path(argv[0]).parent_path() : self.parent_path()) / "tritonz-imaging";
-        execv(imaging.c_str(), argv);
-        fail(ctx, "cannot run " + imaging.string() + ": " + std::strerror(errno) +
-                      " (it is built and installed with tritonz; the video and trial verbs are there)");
-    });
+    cmd->callback([&ctx, argv, noun] { exec_sibling(ctx, "tritonz-imaging", argv, noun); });
+}
+
+void exec_sibling(Context& ctx, const std::string& executable, char** argv, const std::string& verbs) {
+    std::error_code ec;
+    const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    const auto path = (ec ? std::filesystem::path(argv[0]).parent_path() : self.parent_path()) / executable;
+    execv(path.c_str(), argv);
+    fail(ctx, "cannot run " + path.string() + ": " + std::strerror(errno) + " (it is built and installed with tritonz; `tritonz " +
+                  verbs + "` is there)");
 }
 
 }  // namespace tritonz::cli

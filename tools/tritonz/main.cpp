@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
         add_gripper(app, ctx);
         add_mode(app, ctx);
         add_status(app, ctx);
-        add_teleop(app, ctx);
+        add_teleop(app, ctx, argv);
         add_imaging_noun(app, ctx, "trial", kTrialDescription, argv);
         add_handheld(app, ctx);
         add_keys(app, ctx);

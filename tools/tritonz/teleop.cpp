@@ -1,184 +1,53 @@
 // tritonz teleop: fly the vehicle from the terminal keyboard at 20 Hz, with a live status line.
-#include <poll.h>
-#include <unistd.h>
-
+// With --gamepad the command line goes to tritonz-gamepad, which links SDL2 (this executable
+// stays light: every `tritonz arm` loads it).
 #include <iostream>
-#include <mutex>
-#include <thread>
 
-#include "context.hpp"
-#include "tritonz/runtime/pilot_client.hpp"
-#include "raw_terminal.hpp"
+#include "cli_main.hpp"
+#include "gamepad_mapping.hpp"
 #include "teleop_keys.hpp"
-#include "teleop_screen.hpp"
-#include "vehicle_modes.hpp"
-#include "compass.hpp"
-#include "tritonz/runtime/latest.hpp"
-#include "tritonz/runtime/message_fields.hpp"
+#include "teleop_session.hpp"
 
 namespace tritonz::cli {
 
 namespace {
 
-// The arming thread's answers, taken by the screen loop.
-class Note {
+class KeyboardInput final : public TeleopInput {
 public:
-    void set(std::string text) {
-        std::lock_guard lock(mutex_);
-        text_ = std::move(text);
-    }
-    std::optional<std::string> take() {
-        std::lock_guard lock(mutex_);
-        auto out = std::move(text_);
-        text_.reset();
-        return out;
-    }
+    TeleopAction key(char c, TimePoint now) override { return keys_.press(c, now); }
+    std::optional<TeleopCommand> command(TimePoint now) override { return keys_.command(now); }
+    GripperKey gripper(TimePoint now) override { return keys_.gripper(now); }
+    double gain() const override { return keys_.gain(); }
 
 private:
-    std::mutex mutex_;
-    std::optional<std::string> text_;
+    TeleopKeys keys_;
 };
-
-std::optional<PropulsionSeen> seen_of(const std::optional<msg::PropulsionStatus>& s, std::uint32_t strength) {
-    if (!s) {
-        return std::nullopt;
-    }
-    const auto& e = s->last_event();
-    std::string hold;
-    if (s->mode() != msg::VEHICLE_MODE_MANUAL) {
-        hold = msg::enum_short_name(s->mode());
-        // Targets only while a hold runs: before the arm they are not the ones it will hold
-        // (arming holds where the vehicle is), in a failsafe nothing holds.
-        const bool running = s->armed() && !s->failsafe_active();
-        if (running && holds_depth(s->mode())) {
-            hold += fmt::format(" {:.2f} m", s->depth_target_m());
-        }
-        if (running && holds_heading(s->mode())) {
-            hold += fmt::format(" {:03d}", compass_deg(s->heading_target_rad()));
-        }
-    }
-    if (s->holding_depth_on_pilot_loss()) {
-        hold += " HOLDING DEPTH (pilot lost)";
-    }
-    return PropulsionSeen{s->armed(), s->failsafe_active(), msg::enum_short_name(s->failsafe_reason()),
-                          describe_in_control(*s), s->gain(), outranked_by(*s, strength).value_or(""),
-                          s->armed_state_by().to_string(),
-                          e.stamp_ns() == 0 ? std::string() : msg::enum_short_name(e.reason()) + ": " + e.detail().to_string(),
-                          hold};
-}
-
-int run_teleop(Context& ctx, std::uint32_t strength) {
-    Participant p(ctx.dds);
-    PilotClient pilot(p, msg::PILOT_SOURCE_TOPSIDE, "tritonz-teleop", strength);
-    GripperClient gripper(p, msg::PILOT_SOURCE_TOPSIDE, strength);
-    Latest<msg::Depth> depth(p, topics::sensing_depth);
-    Latest<msg::Attitude> attitude(p, topics::sensing_attitude);
-    GripperKey last_grip = GripperKey::Released;
-    RawTerminal terminal("teleop");
-    SteadyClock clock;
-    TeleopKeys keys;
-    std::cout << "tritonz teleop, vehicle '" << ctx.dds.vehicle << "' (strength " << strength << ")\n"
-              << TeleopKeys::help() << "\n";
-
-    Note note;
-    TeleopScreen screen;
-    std::thread arming;
-    const Duration period = std::chrono::milliseconds(50);
-    TimePoint next = clock.now();
-    bool quit = false;
-    while (!quit && !ctx.shutdown->requested()) {
-        pollfd pfd{STDIN_FILENO, POLLIN, 0};
-        const auto wait_ms = std::max<long>(0, std::chrono::duration_cast<std::chrono::milliseconds>(next - clock.now()).count());
-        if (poll(&pfd, 1, static_cast<int>(wait_ms)) > 0) {
-            char buf[32];
-            const ssize_t n = read(STDIN_FILENO, buf, sizeof(buf));
-            for (ssize_t i = 0; i < n; ++i) {
-                const auto action = keys.press(buf[i], clock.now());
-                if (action == TeleopAction::Quit) {
-                    quit = true;
-                } else if (action != TeleopAction::None) {
-                    // Answered off the loop thread, so commands keep flowing while propulsion decides.
-                    if (arming.joinable()) {
-                        arming.join();
-                    }
-                    arming = std::thread([&pilot, &ctx, &note, action] {
-                        const auto timeout = std::chrono::seconds(2);
-                        const auto mode = action == TeleopAction::ModeDepthHold     ? msg::VEHICLE_MODE_DEPTH_HOLD
-                                          : action == TeleopAction::ModeHeadingHold ? msg::VEHICLE_MODE_HEADING_HOLD
-                                          : action == TeleopAction::ModeStabilize   ? msg::VEHICLE_MODE_STABILIZE
-                                                                                    : msg::VEHICLE_MODE_MANUAL;
-                        const auto r = action == TeleopAction::Arm      ? pilot.arm(timeout, ctx.shutdown)
-                                       : action == TeleopAction::Disarm ? pilot.disarm(timeout, ctx.shutdown)
-                                                                        : pilot.set_mode(mode, timeout, ctx.shutdown);
-                        note.set(r.message);
-                    });
-                }
-            }
-        }
-        if (clock.now() < next) {
-            continue;
-        }
-        next += period;
-        const auto c = keys.command(clock.now());
-        msg::PilotCommand cmd;
-        cmd.surge(static_cast<float>(c.surge));
-        cmd.sway(static_cast<float>(c.sway));
-        cmd.heave(static_cast<float>(c.heave));
-        cmd.yaw(static_cast<float>(c.yaw));
-        cmd.gain(static_cast<float>(c.gain));
-        pilot.send(cmd);
-        const GripperKey grip = keys.gripper(clock.now());
-        if (grip != GripperKey::Released) {
-            gripper.send(grip == GripperKey::Open ? msg::GRIPPER_ACTION_OPEN : msg::GRIPPER_ACTION_CLOSE);
-        } else if (last_grip != GripperKey::Released) {
-            gripper.send(msg::GRIPPER_ACTION_STOP);  // key released: hold here now, not after the timeout
-        }
-        last_grip = grip;
-
-        const TimePoint now = clock.now();
-        if (auto answer = note.take()) {
-            screen.answer(std::move(*answer), now);
-        }
-        std::string line =
-            screen.propulsion_text(seen_of(pilot.propulsion().status(), strength), pilot.propulsion().status_age(), c.gain);
-        NavigationSeen nav;
-        if (const auto d = depth.value()) {
-            nav.depth_m = d->depth_m();
-            nav.depth_age = depth.age();
-            nav.depth_valid = d->valid();
-        }
-        if (const auto a = attitude.value()) {
-            nav.heading_deg = compass_deg(a->heading_rad());
-            nav.heading_age = attitude.age();
-            nav.heading_valid = a->valid();
-        }
-        line += " | " + TeleopScreen::navigation_text(nav);
-        line += fmt::format(" | surge {:+.0f} sway {:+.0f} heave {:+.0f} yaw {:+.0f} gain {:.1f}", c.surge, c.sway, c.heave,
-                            c.yaw, c.gain);
-        if (grip != GripperKey::Released) {
-            line += grip == GripperKey::Open ? " | gripper opening" : " | gripper closing";
-        }
-        if (const auto answer = screen.answer_text(now); !answer.empty()) {
-            line += " | " + answer;
-        }
-        std::cout << "\r\033[K" << line << std::flush;
-    }
-    // Neutral before leaving, so propulsion does not wait out the failsafe on a held key.
-    pilot.send_neutral(static_cast<float>(keys.gain()));
-    if (arming.joinable()) {
-        arming.join();
-    }
-    std::cout << "\nteleop ended; pilot input stops, propulsion goes neutral after its timeout\n";
-    return 0;
-}
 
 }  // namespace
 
-void add_teleop(CLI::App& app, Context& ctx) {
-    auto strength = std::make_shared<std::uint32_t>(ownership_strength(msg::PILOT_SOURCE_TOPSIDE));
-    auto* cmd = app.add_subcommand("teleop", "fly from the keyboard: " + TeleopKeys::help());
-    cmd->add_option("--strength", *strength, "ownership strength on pilot/command")->capture_default_str();
-    cmd->callback([&ctx, strength] { ctx.exit_code = run_teleop(ctx, *strength); });
+void add_teleop(CLI::App& app, Context& ctx, char** argv) {
+    auto o = std::make_shared<TeleopOptions>();
+    auto* cmd = add_teleop_command(app, *o, "fly from the keyboard (" + TeleopKeys::help() + "), or with --gamepad from a pad");
+    cmd->callback([&ctx, o, argv] {
+        if (o->show_mapping) {
+            try {
+                std::cout << GamepadMapping::find(o->mapping).yaml();
+            } catch (const ConfigError& e) {
+                fail(ctx, e.what());
+            }
+            return;
+        }
+        if (o->gamepad->count() > 0) {
+            exec_sibling(ctx, "tritonz-gamepad", argv, "teleop --gamepad");
+            return;
+        }
+        if (!o->virtual_pad.empty() || !o->mapping.empty()) {
+            usage_fail(ctx, "--virtual-pad and --mapping go with --gamepad (or --show-mapping)");
+            return;
+        }
+        KeyboardInput keys;
+        ctx.exit_code = run_teleop_session(ctx, o->strength, keys, "tritonz teleop", TeleopKeys::help());
+    });
 }
 
 }  // namespace tritonz::cli

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "context.hpp"
+#include "gamepad_mapping.hpp"
 #include "tritonz/runtime/message_codec.hpp"
 #include "vehicle_modes.hpp"
 #include "vehicle_snapshot.hpp"
@@ -65,13 +66,24 @@ void add_web(CLI::App& app, Context& ctx) {
     struct Options {
         std::string bind = "127.0.0.1";
         int port = 8080;
+        std::string mapping;
     };
     auto o = std::make_shared<Options>();
     auto* cmd = app.add_subcommand("web", "the pilot's web page: video with detections, telemetry, controls");
     cmd->add_option("--bind", o->bind, "address to listen on (another than localhost lets the network drive)")
         ->capture_default_str();
     cmd->add_option("--port", o->port, "TCP port")->check(checks::in_range(1, 65535))->capture_default_str();
+    cmd->add_option("--mapping", o->mapping,
+                    "the page's gamepad mapping, as teleop's (default: ~/.config/tritonz/gamepad.yaml, then "
+                    "/etc/tritonz/gamepad.yaml, else built in)");
     cmd->callback([&ctx, o] {
+        std::string mapping_json;
+        try {
+            mapping_json = GamepadMapping::find(o->mapping).json();
+        } catch (const ConfigError& e) {
+            fail(ctx, e.what());
+            return;
+        }
         if (ctx.dds.node.empty()) {
             ctx.dds.node = "web";  // its own identity under DDS Security
         }
@@ -94,6 +106,8 @@ void add_web(CLI::App& app, Context& ctx) {
             });
         }
         svr.Get("/", [](const httplib::Request&, httplib::Response& res) { res.set_redirect("/index.html"); });
+        // The same mapping as `tritonz teleop --gamepad`, in SDL's names (app.js translates them).
+        svr.Get("/api/gamepad", [&mapping_json](const httplib::Request&, httplib::Response& res) { reply_json(res, 200, mapping_json); });
 
         // Multipart JPEG, as the paper's Flask server sent it: an <img> shows it as it is, and the
         // page reads each part's X-Seq and X-Capture-Ns to match detections and time the display.

@@ -310,10 +310,110 @@ async function post(url) {
   }
 }
 
+// ---- gamepad ------------------------------------------------------------------------------
+// The browser's Gamepad API with teleop's mapping (GET /api/gamepad, in SDL's names) and its
+// rules: a pad that appears, or after its centre button, sends neutral until every stick has
+// been seen centred; NaN or out-of-range values make it ignored (one console line) until it
+// reports valid, centred sticks; a pad that disappears stops the page's commands, so
+// propulsion's pilot timeout acts, until the pad is back or a page control is used.
+const padAxisIndex = { leftx: 0, lefty: 1, rightx: 2, righty: 3 };        // standard layout's axes
+const padTriggerButton = { lefttrigger: 6, righttrigger: 7 };              // triggers are buttons there
+const padButtonIndex = { a: 0, b: 1, x: 2, y: 3, leftshoulder: 4, rightshoulder: 5, back: 8, start: 9,
+                         leftstick: 10, rightstick: 11, dpup: 12, dpdown: 13, dpleft: 14, dpright: 15, guide: 16 };
+const pad = { mapping: null, phase: "absent", values: { surge: 0, sway: 0, heave: 0, yaw: 0 }, buttons: {},
+              stopped: false, name: "", grip: null };
+window.tritonz.pad = pad;
+fetch("/api/gamepad", { cache: "no-store" }).then((r) => r.json()).then((m) => { pad.mapping = m; }).catch(() => {});
+
+function shapeAxis(raw, m) {
+  const v = m.invert ? -raw : raw, a = Math.min(1, Math.abs(v));
+  if (a <= m.deadband) return 0;
+  const x = (a - m.deadband) / (1 - m.deadband);
+  return Math.sign(v) * ((1 - m.expo) * x + m.expo * x * x * x);
+}
+function padRaw(gp, name) {
+  if (name in padAxisIndex) return { v: gp.axes[padAxisIndex[name]], low: -1 };
+  const b = gp.buttons[padTriggerButton[name]];
+  return { v: b ? b.value : 0, low: 0 };
+}
+function padCentred() { return Object.values(pad.values).every((v) => v === 0); }
+function padLost(why) {
+  if (pad.phase === "waiting" || pad.phase === "driving") pad.stopped = true;
+  if (pad.phase !== "absent") console.warn(`gamepad ${why}: commands stopped, propulsion goes neutral at its pilot timeout`);
+  pad.phase = "absent";
+  if (pad.grip) { gripHold(null); pad.grip = null; }
+}
+// Reads the pad; returns the functions whose buttons were pressed since the last read.
+function readPad() {
+  const m = pad.mapping;
+  const gp = m && [...(navigator.getGamepads ? navigator.getGamepads() : [])].find((g) => g && g.connected);
+  if (!gp) { padLost("lost"); return []; }
+  pad.name = gp.id;
+  const fresh = pad.phase === "absent" || pad.phase === "ignored";
+  const values = {};
+  for (const [axisName, am] of Object.entries(m.axes)) {
+    const r = padRaw(gp, am.axis);
+    if (typeof r.v !== "number" || !Number.isFinite(r.v) || r.v < r.low - 1e-3 || r.v > 1 + 1e-3) {
+      if (pad.phase !== "ignored") console.warn(`gamepad: axis ${am.axis} reports ${r.v} (expected ${r.low} to 1): ignored until it reports valid, centred sticks`);
+      if (pad.phase === "waiting" || pad.phase === "driving") pad.stopped = true;
+      pad.phase = "ignored";
+      if (pad.grip) { gripHold(null); pad.grip = null; }
+      return [];
+    }
+    values[axisName] = shapeAxis(r.v, am);
+  }
+  const down = {};
+  for (const [f, name] of Object.entries(m.buttons)) {
+    const b = gp.buttons[padButtonIndex[name]];
+    down[f] = !!(b && b.pressed);
+  }
+  // Back (or new): neutral goes out until the sticks are centred; a button held as it appears is not a press.
+  if (fresh) { pad.buttons = down; pad.phase = "waiting"; pad.stopped = false; }
+  pad.values = values;
+  if (pad.phase === "waiting" && padCentred()) { pad.phase = "driving"; pad.stopped = false; }
+  const pressed = Object.keys(down).filter((f) => down[f] && !pad.buttons[f]);
+  pad.buttons = down;
+  if (pressed.includes("centre") && pad.phase === "driving" && !padCentred()) pad.phase = "waiting";
+  return pressed;
+}
+function padRefusal() {
+  if (pad.phase === "ignored") return "arm refused: the gamepad reports invalid values";
+  if (pad.phase !== "waiting" && pad.phase !== "driving") return null;
+  for (const [name, v] of Object.entries(pad.values)) {
+    if (v !== 0) return `arm refused: the pad's ${name} stick is off centre; centre it first`;
+  }
+  return null;
+}
+function showPad() {
+  const el = $("pad");
+  if (pad.phase === "absent" && !pad.stopped) { el.hidden = true; return; }
+  el.hidden = false;
+  const v = pad.values, f = (x) => (x >= 0 ? "+" : "") + x.toFixed(2);
+  const values = `surge ${f(v.surge)} sway ${f(v.sway)} heave ${f(v.heave)} yaw ${f(v.yaw)}`;
+  el.textContent = pad.phase === "driving" ? `pad ${values}`
+    : pad.phase === "waiting" ? `pad: centre the sticks to drive (${values})`
+    : pad.phase === "ignored" ? "pad: IGNORED (invalid values), commands stopped"
+    : "pad: LOST, commands stopped";
+  el.className = pad.phase === "driving" ? "dim" : "stale";
+}
+const padActions = { arm: () => request("arm"), disarm: () => request("disarm"), manual: () => setMode("manual"),
+                     depth_hold: () => setMode("depth-hold"), heading_hold: () => setMode("heading-hold"),
+                     stabilize: () => setMode("stabilize"),
+                     gain_up: () => stepGain(pad.mapping.gain_step), gain_down: () => stepGain(-pad.mapping.gain_step) };
+
 setInterval(() => {
   if (document.hidden) return;  // a page nobody looks at does not drive
+  for (const f of readPad()) if (padActions[f]) padActions[f]();
+  showPad();
+  if (pad.phase === "driving") {
+    const want = pad.buttons.gripper_open === pad.buttons.gripper_close ? null : pad.buttons.gripper_open ? "open" : "close";
+    if (want !== pad.grip) { gripHold(want); pad.grip = want; }
+  }
+  if (held.size > 0) pad.stopped = false;  // a page control drives again
+  if (pad.stopped || pad.phase === "ignored") return;
+  const drive = (name) => Math.max(-1, Math.min(1, axis(name) + (pad.phase === "driving" ? pad.values[name] : 0)));
   const gain = $("gain").value;
-  post(`/api/drive?surge=${axis("surge")}&sway=${axis("sway")}&heave=${axis("heave")}&yaw=${axis("yaw")}&gain=${gain}`);
+  post(`/api/drive?surge=${drive("surge")}&sway=${drive("sway")}&heave=${drive("heave")}&yaw=${drive("yaw")}&gain=${gain}`);
   window.tritonz.commandsSent++;
   if (grip) post(`/api/gripper?action=${grip}`);
 }, 50);
@@ -360,6 +460,8 @@ window.addEventListener("keyup", (ev) => {
 window.addEventListener("blur", () => { held.clear(); gripHold(null); });
 
 async function request(what) {
+  const refused = what === "arm" && padRefusal();
+  if (refused) { $("answer").textContent = refused; return; }
   $("answer").textContent = what + "...";
   const r = await post("/api/" + what);
   $("answer").textContent = r.message || (r.ok ? "ok" : "failed");

@@ -1,0 +1,196 @@
+#!/usr/bin/env bash
+# System tier, in sim: flying from a gamepad. `tritonz teleop --gamepad` reads SDL's virtual pad
+# (SDL_JoystickAttachVirtualEx, driven from a FIFO) through SDL's GameController API, as it reads
+# a real one: a half stick gives the shaped, proportional command on the wire and the thrust that
+# follows; unplugging stops the commands and propulsion is neutral at its 0.5 s pilot timeout; a
+# pad plugged in with a stick held neither drives nor arms. Then the web page in headless
+# Chromium with a scripted pad (navigator.getGamepads replaced before the page loads): the same
+# half stick, the same loss.
+set -uo pipefail
+BUILD=$(cd "$1" && pwd)
+SIM=$BUILD/services/simulator/tritonz-sim
+PROP=$BUILD/services/propulsion/tritonz-propulsion
+CLI=$BUILD/tools/tritonz
+CDP=$BUILD/tools/browser/tritonz-cdp
+export TRITONZ_VEHICLE=pad$$
+source "$(dirname "$0")/lib.sh"
+run_with_private_shm "$@"
+
+command_now() { "$CLI" topic echo pilot/command --json --once --timeout 1; }  # 20 Hz while anything sends
+status() { "$CLI" topic echo propulsion/status --json --once --timeout 3; }
+thrusters() { "$CLI" topic echo propulsion/thrusters --json --once --timeout 3; }
+# The default mapping's surge at half stick: dead band 0.08, expo 0.3.
+half=$(awk 'BEGIN { x = (0.5 - 0.08) / 0.92; printf "%.4f", 0.7 * x + 0.3 * x * x * x }')
+near() { awk -v a="$1" -v b="$2" -v tol="${3:-0.002}" 'BEGIN { d = a - b; exit !(d < tol && d > -tol) }'; }
+export CLI half
+export -f command_now status thrusters json_field near
+
+# The mapping: shown as a file to start from, read back, a mistake named in one line.
+"$CLI" teleop --show-mapping > "$TMP/mapping.yaml" 2>&1
+check "teleop --show-mapping prints the built-in layout as a gamepad.yaml" \
+    bash -c "grep -q '^  surge: {axis: righty, invert: true, deadband: 0.08, expo: 0.3}' '$TMP/mapping.yaml' && grep -q '^  arm: start' '$TMP/mapping.yaml'"
+sed 's/^  yaw: {axis: leftx,/  yaw: {axis: lefx,/' "$TMP/mapping.yaml" > "$TMP/broken.yaml"
+"$CLI" teleop --gamepad --mapping "$TMP/broken.yaml" > "$TMP/broken.out" 2>&1 < /dev/null; rc=$?
+check "a broken mapping: exit 1, one line naming the file, line and key" \
+    bash -c "test $rc -eq 1 && test \$(wc -l < '$TMP/broken.out') -eq 1 && grep -q 'broken.yaml:[0-9]*.*axes.yaw.axis' '$TMP/broken.out'" ||
+    cat "$TMP/broken.out"
+
+"$SIM" > "$TMP/sim.log" 2>&1 &
+pids+=($!)
+"$PROP" > "$TMP/prop.log" 2>&1 &
+pids+=($!)
+
+# The virtual pad's script: a FIFO this shell holds open (read-write, so neither side blocks).
+mkfifo "$TMP/pad"
+exec 7<> "$TMP/pad"
+pad() { printf '%b' "$1" >&7; }
+sock=pad$$
+cleanup_hooks+=("tmux -L $sock kill-server 2>/dev/null")
+tmux -f /dev/null -L "$sock" new-session -d -s teleop -x 400 -y 40 \
+    env TRITONZ_DOMAIN="$TRITONZ_DOMAIN" TRITONZ_VEHICLE="$TRITONZ_VEHICLE" "$CLI" teleop --gamepad --virtual-pad "$TMP/pad"
+screen() { tmux -L "$sock" capture-pane -p -t teleop -S -40 2>&1; }
+status_line() { screen | grep -v '^$' | tail -1; }
+export -f screen status_line
+export sock
+check "teleop --gamepad opens SDL's virtual pad" eventually 15 bash -c "screen | grep -q 'gamepad: TritonZ virtual pad (index 0): centre the sticks to drive'" ||
+    { screen; give_up "teleop did not open the pad"; }
+check "  centred, it drives (neutral on the wire, gain 0.5)" \
+    eventually 10 bash -c "status_line | grep -q '| pad surge +0.00 sway +0.00 heave +0.00 yaw +0.00 |' &&
+                           c=\$(command_now) && near \$(json_field surge <<< \"\$c\") 0 && near \$(json_field gain <<< \"\$c\") 0.5" ||
+    status_line
+
+# Plugged in with the stick held forward: neutral, and the arm is refused.
+pad 'detach\nattach\naxis righty -0.5\n'
+check "a pad plugged in with the stick forward: neutral goes out, not forward" \
+    eventually 5 bash -c "status_line | grep -q 'pad: centre the sticks to drive (surge +0.35' && near \$(json_field surge <<< \"\$(command_now)\") 0" ||
+    status_line
+sleep 0.5
+check "  still neutral half a second on" bash -c "near \$(json_field surge <<< \"\$(command_now)\") 0"
+pad 'button start 1\n'; sleep 0.2; pad 'button start 0\n'
+check "  its start button does not arm: refused on the screen, the pad's reason" \
+    eventually 5 bash -c "status_line | grep -q 'arm refused: the pad.s surge stick is off centre (-0.50); centre it first'" || status_line
+check "  propulsion stays disarmed" bash -c "status | grep -q '\"armed\":false'"
+
+pad 'axis righty 0\n'
+check "centred: the pad drives" eventually 5 bash -c "status_line | grep -q '| pad surge +0.00'"
+armed=false
+for _ in 1 2 3 4 5; do
+    pad 'button start 1\n'; sleep 0.2; pad 'button start 0\n'
+    eventually 4 bash -c "status | grep -q '\"armed\":true'" && { armed=true; break; }
+done
+check "start arms" $armed || { status_line; give_up "the pad could not arm"; }
+
+pad 'axis righty -0.5\n'
+check "half a stick forward: surge $half on the wire (dead band, expo), gain 0.5" \
+    eventually 5 bash -c "c=\$(command_now) && near \$(json_field surge <<< \"\$c\") $half && near \$(json_field gain <<< \"\$c\") 0.5" ||
+    command_now
+# Thrust follows it: the horizontal thrusters at surge times gain (slew-limited, so allow it to settle).
+effort() { thrusters | grep -oE '"name":"h_port","effort":-?[0-9.e-]+' | grep -oE '[-0-9.e]+$'; }
+export -f effort
+expected_effort=$(awk -v s="$half" 'BEGIN { printf "%.4f", s * 0.5 }')
+check "  and h_port's effort follows: $expected_effort" eventually 5 bash -c "near \$(effort) $expected_effort 0.01" ||
+    echo "h_port effort $(effort)"
+check "  the screen shows the pad's axes live" bash -c "status_line | grep -q \"| pad surge +$(printf '%.2f' "$half") sway +0.00 heave +0.00 yaw +0.00 |\"" ||
+    status_line
+pad 'button rightshoulder 1\n'; sleep 0.2; pad 'button rightshoulder 0\n'
+check "the right shoulder steps the gain to 0.6" eventually 5 bash -c "near \$(json_field gain <<< \"\$(command_now)\") 0.6"
+
+# Unplugged: the commands stop at once; propulsion is neutral at its pilot timeout (0.5 s).
+"$CLI" topic echo propulsion/thrusters --json > "$TMP/thrusters.jsonl" 2>&1 &
+echo_pid=$!
+pids+=($echo_pid)
+eventually 5 bash -c "test -s '$TMP/thrusters.jsonl'"
+detached_ns=$(date +%s%N)
+pad 'detach\n'
+check "unplugged: teleop says so and sends nothing" \
+    eventually 5 bash -c "screen | grep -q 'gamepad lost (unplugged): commands stopped' && status_line | grep -q 'pad: NONE, commands stopped.*NOT SENDING'" ||
+    status_line
+sleep 1.5
+kill "$echo_pid"; wait "$echo_pid" 2>/dev/null
+neutral_ms=$(grep -oE '"stamp_ns":[0-9]+|"pwm_us":[0-9]+' "$TMP/thrusters.jsonl" |
+    awk -F: -v t="$detached_ns" '/stamp_ns/ { if (s > t && n && !found) { found = 1; printf "%.0f", (s - t) / 1e6 } s = $2; n = 1; next }
+                                 { if ($2 != 1500) n = 0 }')
+check "  every thruster neutral ${neutral_ms:-never} ms after the pad went (the pilot timeout 500 ms, one command period and the loop's tick of slack: <= 700)" \
+    bash -c "test -n '$neutral_ms' && test '$neutral_ms' -ge 400 && test '$neutral_ms' -le 700"
+check "  propulsion names the pilot loss" eventually 5 bash -c "grep -q 'PILOT_LOSS\|pilot input lost' '$TMP/prop.log'"
+
+# Plugged in again with the stick still forward: it drives nothing and cannot arm.
+pad 'attach\naxis righty -1\n'
+check "plugged in again, stick forward: neutral on the wire" \
+    eventually 5 bash -c "status_line | grep -q 'pad: centre the sticks to drive' && near \$(json_field surge <<< \"\$(command_now)\") 0"
+pad 'button start 1\n'; sleep 0.2; pad 'button start 0\n'
+sleep 1
+check "  start refused; propulsion still disarmed" \
+    bash -c "screen | grep -q 'arm refused: the pad.s surge stick is off centre (-1.00)' && status | grep -q '\"armed\":false'"
+tmux -L "$sock" send-keys -t teleop Escape
+check "Esc ends teleop --gamepad" eventually 5 bash -c "screen | grep -q 'teleop ended'"
+
+# ---- the web page, with a scripted pad --------------------------------------------------------
+if ! command -v chromium > /dev/null; then
+    check "chromium is installed (tools/install-deps.sh)" false
+    finish; exit
+fi
+PORT=$((20000 + ($$ + 7) % 20000))
+"$CLI" web --port "$PORT" > "$TMP/web.log" 2>&1 &
+pids+=($!)
+eventually 10 grep -q "tritonz web: http://127.0.0.1:$PORT/" "$TMP/web.log"
+mapping=$(exec 8<>"/dev/tcp/127.0.0.1/$PORT"; printf 'GET /api/gamepad HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n' >&8; timeout 5 cat <&8)
+check "GET /api/gamepad: teleop's mapping as JSON" grep -q '"surge":{"axis":"righty","invert":true,"deadband":0.08,"expo":0.3}' <<< "$mapping"
+mkdir -p "$TMP/chromium"
+coproc BROWSER { "$CDP" "$TMP/chromium"; }
+pids+=($BROWSER_PID)
+ask() { echo "$1" >&"${BROWSER[1]}"; local line; read -r -t 40 line <&"${BROWSER[0]}" || line="error no answer"; echo "$line"; }
+answered_ok() { local a; a=$(ask "$1"); echo "    $a" >> "$TMP/cdp.log"; [[ $a == ok* ]]; }
+browser_ready() { local line; read -r -t 30 line <&"${BROWSER[0]}" && [[ $line == 'ok ready' ]]; }
+check "chromium answers on its DevTools pipe" browser_ready || give_up "no browser"
+# A standard-layout pad the test moves: window.testPad; present while window.testPadPresent.
+preload="window.testPad = { id: 'Scripted pad (STANDARD GAMEPAD)', connected: true, mapping: 'standard', timestamp: 0, axes: [0, 0, 0, 0], buttons: Array.from({ length: 17 }, () => ({ pressed: false, touched: false, value: 0 })) }; window.testPadPresent = true; Object.defineProperty(navigator, 'getGamepads', { configurable: true, value: () => [window.testPadPresent ? window.testPad : null, null, null, null] });"
+answered_ok "preload $preload" > /dev/null
+check "the page loads with the scripted pad" answered_ok "open http://127.0.0.1:$PORT/"
+check "  the page sees the pad centred and drives from it" \
+    answered_ok "wait 10 window.tritonz.pad.phase === 'driving' && !document.querySelector('#pad').hidden"
+check "  its commands reach propulsion as the web source" \
+    eventually 10 bash -c "status | grep -q '\"active_source\":\"PILOT_SOURCE_WEB\"'"
+check "half a stick forward" answered_ok "eval window.testPad.axes[3] = -0.5"
+check "  surge $half on the wire from the page, gain 0.5" \
+    eventually 5 bash -c "c=\$(command_now) && grep -q '\"source\":\"PILOT_SOURCE_WEB\"' <<< \"\$c\" && near \$(json_field surge <<< \"\$c\") $half && near \$(json_field gain <<< \"\$c\") 0.5" ||
+    command_now
+check "  the page shows the pad's axes" answered_ok "wait 3 document.querySelector('#pad').textContent === 'pad surge +$(printf '%.2f' "$half") sway +0.00 heave +0.00 yaw +0.00'"
+check "  arm refused on the page while the stick is off centre" \
+    answered_ok "click #arm" && answered_ok "wait 3 document.querySelector('#answer').textContent.startsWith('arm refused: the pad') "
+answered_ok "eval window.testPad.axes[3] = 0" > /dev/null
+armed=false
+for _ in 1 2 3 4 5; do
+    answered_ok "click #arm" > /dev/null
+    eventually 4 bash -c "status | grep -q '\"armed\":true'" && { armed=true; break; }
+done
+check "centred, the page's Arm arms" $armed || { ask "eval document.querySelector('#answer').textContent"; give_up "the page could not arm"; }
+answered_ok "eval window.testPad.axes[3] = -0.5" > /dev/null
+check "  half a stick: h_port's effort $expected_effort" eventually 5 bash -c "near \$(effort) $expected_effort 0.01" ||
+    echo "h_port effort $(effort)"
+"$CLI" topic echo propulsion/thrusters --json > "$TMP/web-thrusters.jsonl" 2>&1 &
+echo_pid=$!
+pids+=($echo_pid)
+eventually 5 bash -c "test -s '$TMP/web-thrusters.jsonl'"
+gone_ns=$(date +%s%N)
+check "the pad disappears from the page" answered_ok "eval window.testPadPresent = false"
+sleep 1.5
+kill "$echo_pid"; wait "$echo_pid" 2>/dev/null
+neutral_ms=$(grep -oE '"stamp_ns":[0-9]+|"pwm_us":[0-9]+' "$TMP/web-thrusters.jsonl" |
+    awk -F: -v t="$gone_ns" '/stamp_ns/ { if (s > t && n && !found) { found = 1; printf "%.0f", (s - t) / 1e6 } s = $2; n = 1; next }
+                             { if ($2 != 1500) n = 0 }')
+check "  every thruster neutral ${neutral_ms:-never} ms after (the page stops sending; propulsion's 500 ms timeout: 400-800)" \
+    bash -c "test -n '$neutral_ms' && test '$neutral_ms' -ge 400 && test '$neutral_ms' -le 800"
+check "  the page says the pad is lost" answered_ok "wait 3 document.querySelector('#pad').textContent === 'pad: LOST, commands stopped'"
+check "  and sends nothing more" answered_ok "wait 3 (async () => { const a = window.tritonz.commandsSent; await new Promise(r => setTimeout(r, 500)); return window.tritonz.commandsSent === a; })()"
+check "the pad back with the stick still forward: neutral from the page" \
+    answered_ok "eval window.testPadPresent = true" &&
+    eventually 5 bash -c "c=\$(command_now) && grep -q '\"source\":\"PILOT_SOURCE_WEB\"' <<< \"\$c\" && near \$(json_field surge <<< \"\$c\") 0"
+check "  a NaN on an axis: the page ignores the pad and sends nothing" \
+    answered_ok "eval window.testPad.axes[0] = NaN" &&
+    answered_ok "wait 3 document.querySelector('#pad').textContent === 'pad: IGNORED (invalid values), commands stopped'" &&
+    answered_ok "wait 3 (async () => { const a = window.tritonz.commandsSent; await new Promise(r => setTimeout(r, 500)); return window.tritonz.commandsSent === a; })()"
+check "  valid and centred again: it drives" \
+    answered_ok "eval (window.testPad.axes = [0, 0, 0, 0], true)" && answered_ok "wait 3 window.tritonz.pad.phase === 'driving'"
+ask "quit" > /dev/null
+finish
