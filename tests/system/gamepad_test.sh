@@ -22,6 +22,20 @@ thrusters() { "$CLI" topic echo propulsion/thrusters --json --once --timeout 3; 
 # The default mapping's surge at half stick: dead band 0.08, expo 0.3.
 half=$(awk 'BEGIN { x = (0.5 - 0.08) / 0.92; printf "%.4f", 0.7 * x + 0.3 * x * x * x }')
 near() { awk -v a="$1" -v b="$2" -v tol="${3:-0.002}" 'BEGIN { d = a - b; exit !(d < tol && d > -tol) }'; }
+# stop_and_neutral T0_NS COMMANDS.jsonl THRUSTERS.jsonl: "STOP NEUTRAL" in ms: the last pilot
+# command's source stamp after T0, and from it the first sample with every thruster at 1500 us
+# (propulsion's clock and ours are this host's). Timed from the last command, not from the shell,
+# so a loaded machine's scheduling moves both ends alike.
+stop_and_neutral() {
+    local last
+    last=$(grep -oE '"stamp_ns":[0-9]+' "$2" | cut -d: -f2 | sort -n | tail -1)
+    grep -oE '"stamp_ns":[0-9]+|"pwm_us":[0-9]+' "$3" |
+        awk -F: -v t0="$1" -v last="$last" '
+            function judge() { if (s > last && n && !found) { found = 1; printf "%.0f %.0f", (last - t0) / 1e6, (s - last) / 1e6 } }
+            /stamp_ns/ { judge(); s = $2; n = 1; next }
+            { if ($2 != 1500) n = 0 }
+            END { judge() }'
+}
 export CLI half
 export -f command_now status thrusters json_field near
 
@@ -47,12 +61,12 @@ pad() { printf '%b' "$1" >&7; }
 sock=pad$$
 cleanup_hooks+=("tmux -L $sock kill-server 2>/dev/null")
 tmux -f /dev/null -L "$sock" new-session -d -s teleop -x 400 -y 40 \
-    env TRITONZ_DOMAIN="$TRITONZ_DOMAIN" TRITONZ_VEHICLE="$TRITONZ_VEHICLE" "$CLI" teleop --gamepad --virtual-pad "$TMP/pad"
+    env TRITONZ_DOMAIN="$TRITONZ_DOMAIN" TRITONZ_VEHICLE="$TRITONZ_VEHICLE" "$CLI" teleop --gamepad "TritonZ virtual" --virtual-pad "$TMP/pad"
 screen() { tmux -L "$sock" capture-pane -p -t teleop -S -40 2>&1; }
 status_line() { screen | grep -v '^$' | tail -1; }
 export -f screen status_line
 export sock
-check "teleop --gamepad opens SDL's virtual pad" eventually 15 bash -c "screen | grep -q 'gamepad: TritonZ virtual pad (index 0): centre the sticks to drive'" ||
+check "teleop --gamepad opens SDL's virtual pad" eventually 15 bash -c "screen | grep -q 'gamepad: TritonZ virtual pad (index [0-9]*): centre the sticks to drive'" ||
     { screen; give_up "teleop did not open the pad"; }
 check "  centred, it drives (neutral on the wire, gain 0.5)" \
     eventually 10 bash -c "status_line | grep -q '| pad surge +0.00 sway +0.00 heave +0.00 yaw +0.00 |' &&
@@ -96,22 +110,26 @@ pad 'button rightshoulder 1\n'; sleep 0.2; pad 'button rightshoulder 0\n'
 check "the right shoulder steps the gain to 0.6" eventually 5 bash -c "near \$(json_field gain <<< \"\$(command_now)\") 0.6"
 
 # Unplugged: the commands stop at once; propulsion is neutral at its pilot timeout (0.5 s).
-"$CLI" topic echo propulsion/thrusters --json > "$TMP/thrusters.jsonl" 2>&1 &
-echo_pid=$!
-pids+=($echo_pid)
-eventually 5 bash -c "test -s '$TMP/thrusters.jsonl'"
+record_wire() {  # record_wire NAME: pilot/command and propulsion/thrusters into $TMP/NAME-*.jsonl
+    "$CLI" topic echo pilot/command --json > "$TMP/$1-commands.jsonl" 2>&1 &
+    pids+=($!); wire_pids=($!)
+    "$CLI" topic echo propulsion/thrusters --json > "$TMP/$1-thrusters.jsonl" 2>&1 &
+    pids+=($!); wire_pids+=($!)
+    eventually 10 bash -c "test -s '$TMP/$1-commands.jsonl' && test -s '$TMP/$1-thrusters.jsonl'"
+}
+record_wire teleop
 detached_ns=$(date +%s%N)
 pad 'detach\n'
 check "unplugged: teleop says so and sends nothing" \
     eventually 5 bash -c "screen | grep -q 'gamepad lost (unplugged): commands stopped' && status_line | grep -q 'pad: NONE, commands stopped.*NOT SENDING'" ||
     status_line
 sleep 1.5
-kill "$echo_pid"; wait "$echo_pid" 2>/dev/null
-neutral_ms=$(grep -oE '"stamp_ns":[0-9]+|"pwm_us":[0-9]+' "$TMP/thrusters.jsonl" |
-    awk -F: -v t="$detached_ns" '/stamp_ns/ { if (s > t && n && !found) { found = 1; printf "%.0f", (s - t) / 1e6 } s = $2; n = 1; next }
-                                 { if ($2 != 1500) n = 0 }')
-check "  every thruster neutral ${neutral_ms:-never} ms after the pad went (the pilot timeout 500 ms, one command period and the loop's tick of slack: <= 700)" \
-    bash -c "test -n '$neutral_ms' && test '$neutral_ms' -ge 400 && test '$neutral_ms' -le 700"
+kill "${wire_pids[@]}"; wait "${wire_pids[@]}" 2>/dev/null
+read -r stop_ms neutral_ms <<< "$(stop_and_neutral "$detached_ns" "$TMP/teleop-commands.jsonl" "$TMP/teleop-thrusters.jsonl")"
+check "  the last command ${stop_ms:-?} ms after the unplugging (the next 50 ms tick; <= 300 on a loaded machine)" \
+    bash -c "test -n '$stop_ms' && test '$stop_ms' -le 300"
+check "  every thruster neutral ${neutral_ms:-never} ms after that last command (the 500 ms pilot timeout and a 20 ms control tick: 480-700)" \
+    bash -c "test -n '$neutral_ms' && test '$neutral_ms' -ge 480 && test '$neutral_ms' -le 700"
 check "  propulsion names the pilot loss" eventually 5 bash -c "grep -q 'PILOT_LOSS\|pilot input lost' '$TMP/prop.log'"
 
 # Plugged in again with the stick still forward: it drives nothing and cannot arm.
@@ -156,8 +174,11 @@ check "  surge $half on the wire from the page, gain 0.5" \
     eventually 5 bash -c "c=\$(command_now) && grep -q '\"source\":\"PILOT_SOURCE_WEB\"' <<< \"\$c\" && near \$(json_field surge <<< \"\$c\") $half && near \$(json_field gain <<< \"\$c\") 0.5" ||
     command_now
 check "  the page shows the pad's axes" answered_ok "wait 3 document.querySelector('#pad').textContent === 'pad surge +$(printf '%.2f' "$half") sway +0.00 heave +0.00 yaw +0.00'"
+# Checks made of several steps: each step must pass.
+steps() { local s; for s in "$@"; do answered_ok "$s" || return 1; done; }
 check "  arm refused on the page while the stick is off centre" \
-    answered_ok "click #arm" && answered_ok "wait 3 document.querySelector('#answer').textContent.startsWith('arm refused: the pad') "
+    steps "click #arm" "wait 3 document.querySelector('#answer').textContent === \"arm refused: the pad's surge stick is off centre; centre it first\""
+check "  and propulsion stays disarmed" bash -c "sleep 0.5; status | grep -q '\"armed\":false'"
 answered_ok "eval window.testPad.axes[3] = 0" > /dev/null
 armed=false
 for _ in 1 2 3 4 5; do
@@ -168,29 +189,31 @@ check "centred, the page's Arm arms" $armed || { ask "eval document.querySelecto
 answered_ok "eval window.testPad.axes[3] = -0.5" > /dev/null
 check "  half a stick: h_port's effort $expected_effort" eventually 5 bash -c "near \$(effort) $expected_effort 0.01" ||
     echo "h_port effort $(effort)"
-"$CLI" topic echo propulsion/thrusters --json > "$TMP/web-thrusters.jsonl" 2>&1 &
-echo_pid=$!
-pids+=($echo_pid)
-eventually 5 bash -c "test -s '$TMP/web-thrusters.jsonl'"
+record_wire web
 gone_ns=$(date +%s%N)
 check "the pad disappears from the page" answered_ok "eval window.testPadPresent = false"
 sleep 1.5
-kill "$echo_pid"; wait "$echo_pid" 2>/dev/null
-neutral_ms=$(grep -oE '"stamp_ns":[0-9]+|"pwm_us":[0-9]+' "$TMP/web-thrusters.jsonl" |
-    awk -F: -v t="$gone_ns" '/stamp_ns/ { if (s > t && n && !found) { found = 1; printf "%.0f", (s - t) / 1e6 } s = $2; n = 1; next }
-                             { if ($2 != 1500) n = 0 }')
-check "  every thruster neutral ${neutral_ms:-never} ms after (the page stops sending; propulsion's 500 ms timeout: 400-800)" \
-    bash -c "test -n '$neutral_ms' && test '$neutral_ms' -ge 400 && test '$neutral_ms' -le 800"
+kill "${wire_pids[@]}"; wait "${wire_pids[@]}" 2>/dev/null
+read -r stop_ms neutral_ms <<< "$(stop_and_neutral "$gone_ns" "$TMP/web-commands.jsonl" "$TMP/web-thrusters.jsonl")"
+check "  the page's last command ${stop_ms:-?} ms after (its next 50 ms tick; <= 300 on a loaded machine)" \
+    bash -c "test -n '$stop_ms' && test '$stop_ms' -le 300"
+check "  every thruster neutral ${neutral_ms:-never} ms after that last command (480-700)" \
+    bash -c "test -n '$neutral_ms' && test '$neutral_ms' -ge 480 && test '$neutral_ms' -le 700"
 check "  the page says the pad is lost" answered_ok "wait 3 document.querySelector('#pad').textContent === 'pad: LOST, commands stopped'"
 check "  and sends nothing more" answered_ok "wait 3 (async () => { const a = window.tritonz.commandsSent; await new Promise(r => setTimeout(r, 500)); return window.tritonz.commandsSent === a; })()"
-check "the pad back with the stick still forward: neutral from the page" \
+back_neutral() {
     answered_ok "eval window.testPadPresent = true" &&
-    eventually 5 bash -c "c=\$(command_now) && grep -q '\"source\":\"PILOT_SOURCE_WEB\"' <<< \"\$c\" && near \$(json_field surge <<< \"\$c\") 0"
+        eventually 5 bash -c "c=\$(command_now) && grep -q '\"source\":\"PILOT_SOURCE_WEB\"' <<< \"\$c\" && near \$(json_field surge <<< \"\$c\") 0" &&
+        answered_ok "wait 3 document.querySelector('#pad').textContent.startsWith('pad: centre the sticks to drive')"
+}
+check "the pad back with the stick still forward: neutral from the page, waiting for centred sticks" back_neutral
 check "  a NaN on an axis: the page ignores the pad and sends nothing" \
-    answered_ok "eval window.testPad.axes[0] = NaN" &&
-    answered_ok "wait 3 document.querySelector('#pad').textContent === 'pad: IGNORED (invalid values), commands stopped'" &&
-    answered_ok "wait 3 (async () => { const a = window.tritonz.commandsSent; await new Promise(r => setTimeout(r, 500)); return window.tritonz.commandsSent === a; })()"
+    steps "eval window.testPad.axes[0] = NaN" \
+          "wait 3 document.querySelector('#pad').textContent === 'pad: IGNORED (invalid values), commands stopped'" \
+          "wait 3 (async () => { const a = window.tritonz.commandsSent; await new Promise(r => setTimeout(r, 500)); return window.tritonz.commandsSent === a; })()"
 check "  valid and centred again: it drives" \
-    answered_ok "eval (window.testPad.axes = [0, 0, 0, 0], true)" && answered_ok "wait 3 window.tritonz.pad.phase === 'driving'"
+    steps "eval (window.testPad.axes = [0, 0, 0, 0], true)" "wait 3 window.tritonz.pad.phase === 'driving'"
+check "  a pad in another layout is ignored, not misread" \
+    steps "eval (window.testPad.mapping = '', true)" "wait 3 window.tritonz.pad.phase === 'ignored' && document.querySelector('#pad').title.includes('standard layout')"
 ask "quit" > /dev/null
 finish

@@ -140,6 +140,12 @@ PadReport with(PadReport r, std::string_view b) {
     return r;
 }
 
+// The pad heard centred long enough to drive, by TimePoint{0}.
+void settled(GamepadPilot& p) {
+    p.report(centred(), TimePoint{-200ms});
+    p.report(centred(), TimePoint{-50ms});
+}
+
 TEST(GamepadPilot, NothingIsSentUntilAPadIsHeard) {
     GamepadPilot p(linear_mapping());
     EXPECT_EQ(p.phase(TimePoint{0ms}), PadPhase::Absent);
@@ -149,7 +155,7 @@ TEST(GamepadPilot, NothingIsSentUntilAPadIsHeard) {
 
 TEST(GamepadPilot, ProportionalFromCentredSticks) {
     GamepadPilot p(linear_mapping());
-    p.report(centred(), TimePoint{0ms});
+    settled(p);
     EXPECT_EQ(p.phase(TimePoint{0ms}), PadPhase::Driving);
     p.report(stick(kRightY, -0.55), TimePoint{50ms});  // half forward
     const auto c = p.command(TimePoint{50ms});
@@ -179,16 +185,29 @@ TEST(GamepadPilot, APadThatAppearsWithAStickHeldSendsNeutralUntilCentred) {
     EXPECT_EQ(p.arm_refusal(TimePoint{0ms}), "arm refused: the pad's surge stick is off centre (-0.80); centre it first");
     p.report(stick(kRightY, -0.3), TimePoint{50ms});  // moved, still not centred
     EXPECT_EQ(p.command(TimePoint{50ms})->surge, 0.0);
-    p.report(stick(kRightY, -0.05), TimePoint{100ms});  // inside the dead band
-    EXPECT_EQ(p.phase(TimePoint{100ms}), PadPhase::Driving);
-    EXPECT_FALSE(p.arm_refusal(TimePoint{100ms}));
-    p.report(stick(kRightY, -0.55), TimePoint{150ms});
-    EXPECT_NEAR(p.command(TimePoint{150ms})->surge, 0.5, 1e-12);
+    p.report(stick(kRightY, -0.05), TimePoint{200ms});  // inside the dead band
+    EXPECT_EQ(p.phase(TimePoint{200ms}), PadPhase::Driving);
+    EXPECT_FALSE(p.arm_refusal(TimePoint{200ms}));
+    p.report(stick(kRightY, -0.55), TimePoint{250ms});
+    EXPECT_NEAR(p.command(TimePoint{250ms})->surge, 0.5, 1e-12);
+}
+
+TEST(GamepadPilot, ZerosAsThePadOpensAreNotCentredSticks) {
+    // A HIDAPI pad reads zeros until its first input report: centre counts from kSettleAfter on.
+    GamepadPilot p(linear_mapping());
+    p.report(centred(), TimePoint{0ms});
+    EXPECT_EQ(p.phase(TimePoint{0ms}), PadPhase::WaitingForCentre);
+    p.report(stick(kRightY, -1.0), TimePoint{50ms});  // the real state: held forward
+    EXPECT_EQ(p.command(TimePoint{50ms})->surge, 0.0);
+    p.report(stick(kRightY, -1.0), TimePoint{300ms});
+    EXPECT_EQ(p.command(TimePoint{300ms})->surge, 0.0);
+    p.report(centred(), TimePoint{350ms});
+    EXPECT_EQ(p.phase(TimePoint{350ms}), PadPhase::Driving);
 }
 
 TEST(GamepadPilot, UnpluggedOrSilentStopsAtOnceAndComesBackOnlyCentred) {
     GamepadPilot p(linear_mapping());
-    p.report(centred(), TimePoint{0ms});
+    settled(p);
     p.report(stick(kRightY, -1.0), TimePoint{50ms});
     p.lost("unplugged");
     EXPECT_FALSE(p.command(TimePoint{50ms}));
@@ -198,23 +217,25 @@ TEST(GamepadPilot, UnpluggedOrSilentStopsAtOnceAndComesBackOnlyCentred) {
     p.report(stick(kRightY, -1.0), TimePoint{1000ms});
     EXPECT_EQ(p.command(TimePoint{1000ms})->surge, 0.0);
     p.report(centred(), TimePoint{1050ms});
-    p.report(stick(kRightY, -1.0), TimePoint{1100ms});
-    EXPECT_EQ(p.command(TimePoint{1100ms})->surge, 1.0);
+    EXPECT_EQ(p.command(TimePoint{1050ms})->surge, 0.0);
+    p.report(centred(), TimePoint{1200ms});
+    p.report(stick(kRightY, -1.0), TimePoint{1250ms});
+    EXPECT_EQ(p.command(TimePoint{1250ms})->surge, 1.0);
     // Silent: still "there" for 250 ms, then nothing is sent.
-    EXPECT_TRUE(p.command(TimePoint{1100ms} + GamepadPilot::kSilentAfter));
-    EXPECT_FALSE(p.command(TimePoint{1100ms} + GamepadPilot::kSilentAfter + 1ms));
-    EXPECT_EQ(p.text(TimePoint{1400ms}), "pad: NONE, commands stopped");
+    EXPECT_TRUE(p.command(TimePoint{1250ms} + GamepadPilot::kSilentAfter));
+    EXPECT_FALSE(p.command(TimePoint{1250ms} + GamepadPilot::kSilentAfter + 1ms));
+    EXPECT_EQ(p.text(TimePoint{1600ms}), "pad: NONE, commands stopped");
     // Heard again, stick held: a fresh start, logged.
     p.report(stick(kRightY, -1.0), TimePoint{2000ms});
     EXPECT_EQ(p.command(TimePoint{2000ms})->surge, 0.0);
     const auto log = p.take_log();
     ASSERT_TRUE(log);
-    EXPECT_NE(log->find("gamepad: silent for 0.90 s"), std::string::npos) << *log;
+    EXPECT_NE(log->find("gamepad: silent for 0.75 s"), std::string::npos) << *log;
 }
 
 TEST(GamepadPilot, NaNOrOutOfRangeIsIgnoredWithOneLogLine) {
     GamepadPilot p(linear_mapping());
-    p.report(centred(), TimePoint{0ms});
+    settled(p);
     p.report(stick(kRightY, -1.0), TimePoint{50ms});
     p.report(stick(kRightY, std::numeric_limits<double>::quiet_NaN()), TimePoint{100ms});
     EXPECT_FALSE(p.command(TimePoint{100ms}));
@@ -230,11 +251,12 @@ TEST(GamepadPilot, NaNOrOutOfRangeIsIgnoredWithOneLogLine) {
     p.report(stick(kRightY, -1.0), TimePoint{250ms});
     EXPECT_EQ(p.command(TimePoint{250ms})->surge, 0.0);
     p.report(centred(), TimePoint{300ms});
-    p.report(stick(kRightY, -1.0), TimePoint{350ms});
-    EXPECT_EQ(p.command(TimePoint{350ms})->surge, 1.0);
+    p.report(centred(), TimePoint{400ms});
+    p.report(stick(kRightY, -1.0), TimePoint{450ms});
+    EXPECT_EQ(p.command(TimePoint{450ms})->surge, 1.0);
     // A pad's rounding a hair past full scale is a stick position, not garbage.
-    p.report(stick(kRightY, -1.0005), TimePoint{400ms});
-    EXPECT_EQ(p.command(TimePoint{400ms})->surge, 1.0);
+    p.report(stick(kRightY, -1.0005), TimePoint{500ms});
+    EXPECT_EQ(p.command(TimePoint{500ms})->surge, 1.0);
 }
 
 TEST(GamepadPilot, ButtonsActOnPressNotWhileHeld) {
@@ -278,7 +300,7 @@ TEST(GamepadPilot, ShouldersStepTheGainWithinLimits) {
 
 TEST(GamepadPilot, CentreButtonHoldsNeutralUntilTheSticksReturn) {
     GamepadPilot p(linear_mapping());
-    p.report(centred(), TimePoint{0ms});
+    settled(p);
     p.report(with(stick(kRightY, -1.0), "x"), TimePoint{50ms});
     EXPECT_EQ(p.command(TimePoint{50ms})->surge, 0.0);
     EXPECT_EQ(p.take_log(), "gamepad: centre button: neutral until the sticks are centred");
@@ -291,7 +313,7 @@ TEST(GamepadPilot, CentreButtonHoldsNeutralUntilTheSticksReturn) {
 
 TEST(GamepadPilot, GripperFollowsItsButtonsWhileDriving) {
     GamepadPilot p(linear_mapping());
-    p.report(centred(), TimePoint{0ms});
+    settled(p);
     p.report(with(centred(), "b"), TimePoint{50ms});
     EXPECT_EQ(p.gripper(TimePoint{50ms}), GripperKey::Open);
     p.report(with(centred(), "a"), TimePoint{100ms});
@@ -301,6 +323,14 @@ TEST(GamepadPilot, GripperFollowsItsButtonsWhileDriving) {
     p.report(with(centred(), "a"), TimePoint{200ms});
     p.lost("unplugged");
     EXPECT_EQ(p.gripper(TimePoint{200ms}), GripperKey::Released);
+    // Plugged in with "close" held: nothing until it is released and pressed again.
+    p.report(with(centred(), "a"), TimePoint{1000ms});
+    p.report(with(centred(), "a"), TimePoint{1200ms});
+    EXPECT_EQ(p.phase(TimePoint{1200ms}), PadPhase::Driving);
+    EXPECT_EQ(p.gripper(TimePoint{1200ms}), GripperKey::Released);
+    p.report(centred(), TimePoint{1250ms});
+    p.report(with(centred(), "a"), TimePoint{1300ms});
+    EXPECT_EQ(p.gripper(TimePoint{1300ms}), GripperKey::Close);
 }
 
 }  // namespace

@@ -66,7 +66,8 @@ GamepadMapping GamepadMapping::load(const std::string& path) {
         a.expo = s.number("expo", a.expo, 0.0, 1.0);
         auto& other = used_by[static_cast<std::size_t>(a.axis)];
         if (!other.empty()) {
-            s.fail("axis", fmt::format("{} already drives {}", axis, other));
+            s.fail("axis", s.has("axis") ? fmt::format("{} already drives {}", axis, other)
+                                         : fmt::format("{}, its default, now drives {}: give {} another axis", axis, other, name));
         }
         other = name;
     }
@@ -83,7 +84,9 @@ GamepadMapping GamepadMapping::load(const std::string& path) {
         }
         auto& other = pressed_for[static_cast<std::size_t>(m.buttons[i])];
         if (!other.empty()) {
-            buttons.fail(name, fmt::format("{} is already {}", button, other));
+            buttons.fail(name, buttons.has(name) ? fmt::format("{} is already {}", button, other)
+                                                 : fmt::format("{}, its default, is now {}: give {} another button, or none", button,
+                                                               other, name));
         }
         other = name;
     }

@@ -64,6 +64,8 @@ std::vector<TeleopAction> GamepadPilot::report(const PadReport& r, TimePoint now
         // A button held as the pad appears is not a press.
         last_.buttons = r.buttons;
         phase_ = PadPhase::WaitingForCentre;
+        appeared_at_ = now;
+        gripper_released_ = false;
     }
     std::vector<TeleopAction> actions;
     const auto pressed = [&](PadFunction f) {
@@ -71,8 +73,15 @@ std::vector<TeleopAction> GamepadPilot::report(const PadReport& r, TimePoint now
         return b >= 0 && r.buttons[static_cast<std::size_t>(b)] && !last_.buttons[static_cast<std::size_t>(b)];
     };
     last_.axes = r.axes;
-    if (phase_ == PadPhase::WaitingForCentre && centred()) {
+    if (phase_ == PadPhase::WaitingForCentre && centred() && now - appeared_at_ >= kSettleAfter) {
         phase_ = PadPhase::Driving;
+    }
+    const auto up = [&](PadFunction f) {
+        const int b = mapping_.button(f);
+        return b < 0 || !r.buttons[static_cast<std::size_t>(b)];
+    };
+    if (up(PadFunction::GripperOpen) && up(PadFunction::GripperClose)) {
+        gripper_released_ = true;
     }
     if (pressed(PadFunction::GainUp)) {
         gain_ = std::min(1.0, std::round((gain_ + mapping_.gain_step) * 100) / 100);
@@ -125,7 +134,7 @@ std::optional<TeleopCommand> GamepadPilot::command(TimePoint now) const {
 }
 
 GripperKey GamepadPilot::gripper(TimePoint now) const {
-    if (phase(now) != PadPhase::Driving) {
+    if (phase(now) != PadPhase::Driving || !gripper_released_) {
         return GripperKey::Released;
     }
     const auto held = [&](PadFunction f) {

@@ -29,6 +29,10 @@ class GamepadPilot {
 public:
     // A pad polled every teleop tick (50 ms) that has not reported for this long is gone.
     static constexpr Duration kSilentAfter = std::chrono::milliseconds(250);
+    // Centred sticks count only this long after the pad appeared: a pad read through HIDAPI
+    // (PlayStation, Switch, Bluetooth) opens with zeros until its first input report, so a stick
+    // held as it is plugged in would otherwise look centred for a tick, and then drive.
+    static constexpr Duration kSettleAfter = std::chrono::milliseconds(150);
 
     explicit GamepadPilot(GamepadMapping mapping);
 
@@ -59,6 +63,8 @@ private:
     GamepadMapping mapping_;
     PadPhase phase_ = PadPhase::Absent;
     std::optional<TimePoint> last_report_;
+    TimePoint appeared_at_{};
+    bool gripper_released_ = false;  // both gripper buttons seen up since the pad appeared
     PadReport last_{};
     double gain_;
     std::optional<std::string> log_;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -27,10 +28,6 @@ std::string lower(std::string s) {
     return s;
 }
 
-bool all_digits(const std::string& s) {
-    return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c) != 0; });
-}
-
 int index_of(std::string_view name, const auto& names) {
     const auto it = std::find(names.begin(), names.end(), name);
     return it == names.end() ? -1 : static_cast<int>(it - names.begin());
@@ -39,6 +36,11 @@ int index_of(std::string_view name, const auto& names) {
 }  // namespace
 
 SdlGamepad::SdlGamepad(std::string wanted) : wanted_(std::move(wanted)) {
+    int index = 0;
+    const auto [end, ec] = std::from_chars(wanted_.data(), wanted_.data() + wanted_.size(), index);
+    if (!wanted_.empty() && ec == std::errc() && end == wanted_.data() + wanted_.size()) {
+        wanted_index_ = index;
+    }
     // Ctrl-C stays ours (SDL would turn it into an SDL_QUIT event), and there is no window whose
     // focus pad input would wait for.
     SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
@@ -53,12 +55,11 @@ SdlGamepad::~SdlGamepad() {
         SDL_GameControllerClose(pad_);
     }
     detach_virtual();
-    SDL_QuitSubSystem(SDL_INIT_GAMECONTROLLER);
-    SDL_Quit();
+    SDL_QuitSubSystem(SDL_INIT_GAMECONTROLLER);  // counted: another SdlGamepad keeps its own
 }
 
 std::string SdlGamepad::wanted_text() const {
-    return wanted_.empty() ? "any gamepad" : all_digits(wanted_) ? "the gamepad at index " + wanted_ : "a gamepad named like '" + wanted_ + "'";
+    return wanted_.empty() ? "any gamepad" : wanted_index_ ? "the gamepad at index " + wanted_ : "a gamepad named like '" + wanted_ + "'";
 }
 
 bool SdlGamepad::matches(int device_index) const {
@@ -68,8 +69,8 @@ bool SdlGamepad::matches(int device_index) const {
     if (wanted_.empty()) {
         return true;
     }
-    if (all_digits(wanted_)) {
-        return device_index == std::stoi(wanted_);
+    if (wanted_index_) {
+        return device_index == *wanted_index_;
     }
     const char* name = SDL_GameControllerNameForIndex(device_index);
     return name != nullptr && lower(name).find(lower(wanted_)) != std::string::npos;
@@ -119,8 +120,8 @@ SdlGamepad::Poll SdlGamepad::poll() {
     }
     PadReport r;
     for (int a = 0; a < kPadAxes; ++a) {
-        const double v = SDL_GameControllerGetAxis(pad_, static_cast<SDL_GameControllerAxis>(a)) / 32767.0;
-        r.axes[static_cast<std::size_t>(a)] = std::clamp(v, a >= kFirstTrigger ? 0.0 : -1.0, 1.0);
+        // Not clamped: a value a pad should not send is GamepadPilot's to refuse (-32768 is within its slack).
+        r.axes[static_cast<std::size_t>(a)] = SDL_GameControllerGetAxis(pad_, static_cast<SDL_GameControllerAxis>(a)) / 32767.0;
     }
     for (int b = 0; b < kPadButtons; ++b) {
         const auto i = static_cast<std::size_t>(b);
@@ -212,13 +213,26 @@ std::vector<std::string> VirtualPadScript::apply(SdlGamepad& pad) {
         pending_.append(buf, static_cast<std::size_t>(n));
     }
     std::size_t end;
+    std::array<bool, kPadButtons> changed{};
     while ((end = pending_.find('\n')) != std::string::npos) {
         const std::string line = pending_.substr(0, end);
-        pending_.erase(0, end + 1);
         std::istringstream in(line);
         std::string verb, name;
         double value = 0;
         in >> verb;
+        if (verb == "button") {
+            std::string b;
+            std::istringstream peek(line);
+            peek >> verb >> b;
+            const int i = index_of(b, kPadButtonNames);
+            if (i >= 0 && changed[static_cast<std::size_t>(i)]) {
+                break;  // this line and the rest at the next poll
+            }
+            if (i >= 0) {
+                changed[static_cast<std::size_t>(i)] = true;
+            }
+        }
+        pending_.erase(0, end + 1);
         if (verb.empty()) {
             continue;
         }

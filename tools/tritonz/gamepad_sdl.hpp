@@ -41,6 +41,7 @@ private:
     void close(const std::string& why, Poll& out);
 
     std::string wanted_;
+    std::optional<int> wanted_index_;  // wanted_ as a device index, when it is one
     SDL_GameController* pad_ = nullptr;
     SDL_JoystickID pad_id_ = -1;
     std::array<bool, kPadButtons> pressed_{};  // down events since the last poll
@@ -50,7 +51,8 @@ private:
 
 // Lines from a file or FIFO (read as they come, never blocking) that drive the virtual pad:
 // "axis NAME VALUE", "button NAME 0|1", "detach", "attach". A line it cannot read is reported
-// and skipped.
+// and skipped. A button's second change in one batch waits for the next poll, so a press and its
+// release written between two polls are still a press SDL sees.
 class VirtualPadScript {
 public:
     explicit VirtualPadScript(const std::string& path);  // throws std::runtime_error if it cannot open it

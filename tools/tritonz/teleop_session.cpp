@@ -3,6 +3,7 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -92,6 +93,7 @@ int run_teleop_session(Context& ctx, std::uint32_t strength, TeleopInput& input,
     Note note;
     TeleopScreen screen;
     std::thread arming;
+    std::atomic<bool> answering{false};
     bool quit = false;
     const auto act = [&](TeleopAction action) {
         if (action == TeleopAction::Quit) {
@@ -107,16 +109,23 @@ int run_teleop_session(Context& ctx, std::uint32_t strength, TeleopInput& input,
                 return;
             }
         }
-        // Answered off the loop thread, so commands keep flowing while propulsion decides.
+        // Answered off the loop thread, so commands keep flowing while propulsion decides; a second
+        // request meanwhile is refused rather than waited for, which would stop the commands.
+        if (answering) {
+            screen.answer("busy: the last request is still being answered", clock.now());
+            return;
+        }
         if (arming.joinable()) {
             arming.join();
         }
-        arming = std::thread([&pilot, &ctx, &note, action] {
+        answering = true;
+        arming = std::thread([&pilot, &ctx, &note, &answering, action] {
             const auto timeout = std::chrono::seconds(2);
             const auto r = action == TeleopAction::Arm      ? pilot.arm(timeout, ctx.shutdown)
                            : action == TeleopAction::Disarm ? pilot.disarm(timeout, ctx.shutdown)
                                                             : pilot.set_mode(mode_of(action), timeout, ctx.shutdown);
             note.set(r.message);
+            answering = false;
         });
     };
 

@@ -312,18 +312,25 @@ async function post(url) {
 
 // ---- gamepad ------------------------------------------------------------------------------
 // The browser's Gamepad API with teleop's mapping (GET /api/gamepad, in SDL's names) and its
-// rules: a pad that appears, or after its centre button, sends neutral until every stick has
-// been seen centred; NaN or out-of-range values make it ignored (one console line) until it
-// reports valid, centred sticks; a pad that disappears stops the page's commands, so
-// propulsion's pilot timeout acts, until the pad is back or a page control is used.
-const padAxisIndex = { leftx: 0, lefty: 1, rightx: 2, righty: 3 };        // standard layout's axes
-const padTriggerButton = { lefttrigger: 6, righttrigger: 7 };              // triggers are buttons there
+// rules (tools/tritonz/gamepad_pilot.hpp): a pad that appears (a new one, or this page shown
+// again), or after its centre button, sends neutral until every stick has been seen centred
+// (150 ms on at the earliest); a gripper button held as it appears acts once pressed afresh; NaN
+// or out-of-range values, or a pad not in the standard layout, make it ignored (one console
+// line); a pad that disappears stops the page's commands, so propulsion's pilot timeout acts,
+// until the pad is back or a page control is used. Unlike teleop --gamepad, the page arms
+// without a pad: it has its own controls.
+const padAxisIndex = { leftx: 0, lefty: 1, rightx: 2, righty: 3 };   // the standard layout's axes
+const padTriggerButton = { lefttrigger: 6, righttrigger: 7 };         // its triggers are buttons
 const padButtonIndex = { a: 0, b: 1, x: 2, y: 3, leftshoulder: 4, rightshoulder: 5, back: 8, start: 9,
                          leftstick: 10, rightstick: 11, dpup: 12, dpdown: 13, dpleft: 14, dpright: 15, guide: 16 };
+const padSettleMs = 150;
 const pad = { mapping: null, phase: "absent", values: { surge: 0, sway: 0, heave: 0, yaw: 0 }, buttons: {},
-              stopped: false, name: "", grip: null };
+              stopped: false, name: "", key: "", grip: null, gripReleased: false, appearedAt: 0, why: "" };
 window.tritonz.pad = pad;
-fetch("/api/gamepad", { cache: "no-store" }).then((r) => r.json()).then((m) => { pad.mapping = m; }).catch(() => {});
+fetch("/api/gamepad", { cache: "no-store" }).then((r) => r.json()).then((m) => {
+  pad.mapping = m;
+  $("gain").value = m.initial_gain; $("gain-value").textContent = $("gain").value;
+}).catch(() => {});
 
 function shapeAxis(raw, m) {
   const v = m.invert ? -raw : raw, a = Math.min(1, Math.abs(v));
@@ -331,53 +338,67 @@ function shapeAxis(raw, m) {
   const x = (a - m.deadband) / (1 - m.deadband);
   return Math.sign(v) * ((1 - m.expo) * x + m.expo * x * x * x);
 }
-function padRaw(gp, name) {
-  if (name in padAxisIndex) return { v: gp.axes[padAxisIndex[name]], low: -1 };
-  const b = gp.buttons[padTriggerButton[name]];
-  return { v: b ? b.value : 0, low: 0 };
+// Every axis the pad has, in SDL's names: sticks -1..1, triggers 0..1.
+function padRaw(gp) {
+  const out = {};
+  for (const [name, i] of Object.entries(padAxisIndex)) out[name] = { v: gp.axes[i], low: -1 };
+  for (const [name, i] of Object.entries(padTriggerButton)) out[name] = { v: gp.buttons[i] ? gp.buttons[i].value : 0, low: 0 };
+  return out;
 }
 function padCentred() { return Object.values(pad.values).every((v) => v === 0); }
+function padReleaseGrip() { if (pad.grip) { gripHold(null); pad.grip = null; } }
 function padLost(why) {
   if (pad.phase === "waiting" || pad.phase === "driving") pad.stopped = true;
   if (pad.phase !== "absent") console.warn(`gamepad ${why}: commands stopped, propulsion goes neutral at its pilot timeout`);
   pad.phase = "absent";
-  if (pad.grip) { gripHold(null); pad.grip = null; }
+  padReleaseGrip();
+}
+function padIgnore(why) {
+  if (pad.phase !== "ignored") console.warn(`gamepad: ${why}: the pad is ignored until it reports valid, centred sticks`);
+  if (pad.phase === "waiting" || pad.phase === "driving") pad.stopped = true;
+  pad.phase = "ignored";
+  pad.why = why;
+  padReleaseGrip();
 }
 // Reads the pad; returns the functions whose buttons were pressed since the last read.
 function readPad() {
   const m = pad.mapping;
   const gp = m && [...(navigator.getGamepads ? navigator.getGamepads() : [])].find((g) => g && g.connected);
   if (!gp) { padLost("lost"); return []; }
+  const key = `${gp.index}:${gp.id}`;
+  if (key !== pad.key && pad.key !== "") padLost("changed to " + gp.id);  // another pad: a fresh start
+  pad.key = key;
   pad.name = gp.id;
-  const fresh = pad.phase === "absent" || pad.phase === "ignored";
-  const values = {};
-  for (const [axisName, am] of Object.entries(m.axes)) {
-    const r = padRaw(gp, am.axis);
+  if (gp.mapping !== "standard") { padIgnore(`${gp.id} is not in the browser's standard layout`); return []; }
+  const raw = padRaw(gp);
+  for (const [name, r] of Object.entries(raw)) {
     if (typeof r.v !== "number" || !Number.isFinite(r.v) || r.v < r.low - 1e-3 || r.v > 1 + 1e-3) {
-      if (pad.phase !== "ignored") console.warn(`gamepad: axis ${am.axis} reports ${r.v} (expected ${r.low} to 1): ignored until it reports valid, centred sticks`);
-      if (pad.phase === "waiting" || pad.phase === "driving") pad.stopped = true;
-      pad.phase = "ignored";
-      if (pad.grip) { gripHold(null); pad.grip = null; }
+      padIgnore(`axis ${name} reports ${r.v} (expected ${r.low} to 1)`);
       return [];
     }
-    values[axisName] = shapeAxis(r.v, am);
   }
+  const values = {};
+  for (const [axisName, am] of Object.entries(m.axes)) values[axisName] = shapeAxis(raw[am.axis].v, am);
   const down = {};
   for (const [f, name] of Object.entries(m.buttons)) {
     const b = gp.buttons[padButtonIndex[name]];
     down[f] = !!(b && b.pressed);
   }
-  // Back (or new): neutral goes out until the sticks are centred; a button held as it appears is not a press.
-  if (fresh) { pad.buttons = down; pad.phase = "waiting"; pad.stopped = false; }
+  const now = performance.now();
+  if (pad.phase === "absent" || pad.phase === "ignored") {
+    // Neutral goes out until the sticks are centred; a button held as it appears is not a press.
+    pad.buttons = down; pad.phase = "waiting"; pad.stopped = false; pad.appearedAt = now; pad.gripReleased = false;
+  }
   pad.values = values;
-  if (pad.phase === "waiting" && padCentred()) { pad.phase = "driving"; pad.stopped = false; }
+  if (pad.phase === "waiting" && padCentred() && now - pad.appearedAt >= padSettleMs) pad.phase = "driving";
+  if (!down.gripper_open && !down.gripper_close) pad.gripReleased = true;
   const pressed = Object.keys(down).filter((f) => down[f] && !pad.buttons[f]);
   pad.buttons = down;
   if (pressed.includes("centre") && pad.phase === "driving" && !padCentred()) pad.phase = "waiting";
   return pressed;
 }
 function padRefusal() {
-  if (pad.phase === "ignored") return "arm refused: the gamepad reports invalid values";
+  if (pad.phase === "ignored") return "arm refused: the gamepad is ignored (" + pad.why + ")";
   if (pad.phase !== "waiting" && pad.phase !== "driving") return null;
   for (const [name, v] of Object.entries(pad.values)) {
     if (v !== 0) return `arm refused: the pad's ${name} stick is off centre; centre it first`;
@@ -394,20 +415,27 @@ function showPad() {
     : pad.phase === "waiting" ? `pad: centre the sticks to drive (${values})`
     : pad.phase === "ignored" ? "pad: IGNORED (invalid values), commands stopped"
     : "pad: LOST, commands stopped";
+  el.title = pad.phase === "ignored" ? pad.why : pad.name;
   el.className = pad.phase === "driving" ? "dim" : "stale";
 }
+const padGainStep = (d) => stepGain(d, 0.1);  // as teleop: never below 0.1 from the pad
 const padActions = { arm: () => request("arm"), disarm: () => request("disarm"), manual: () => setMode("manual"),
                      depth_hold: () => setMode("depth-hold"), heading_hold: () => setMode("heading-hold"),
                      stabilize: () => setMode("stabilize"),
-                     gain_up: () => stepGain(pad.mapping.gain_step), gain_down: () => stepGain(-pad.mapping.gain_step) };
+                     gain_up: () => padGainStep(pad.mapping.gain_step), gain_down: () => padGainStep(-pad.mapping.gain_step) };
 
 setInterval(() => {
-  if (document.hidden) return;  // a page nobody looks at does not drive
+  if (document.hidden) {  // a page nobody looks at does not drive; shown again, its pad starts afresh
+    if (pad.phase !== "absent") { pad.phase = "absent"; padReleaseGrip(); }
+    return;
+  }
   for (const f of readPad()) if (padActions[f]) padActions[f]();
   showPad();
-  if (pad.phase === "driving") {
+  if (pad.phase === "driving" && pad.gripReleased) {
     const want = pad.buttons.gripper_open === pad.buttons.gripper_close ? null : pad.buttons.gripper_open ? "open" : "close";
     if (want !== pad.grip) { gripHold(want); pad.grip = want; }
+  } else {
+    padReleaseGrip();
   }
   if (held.size > 0) pad.stopped = false;  // a page control drives again
   if (pad.stopped || pad.phase === "ignored") return;
@@ -436,9 +464,9 @@ for (const el of document.querySelectorAll("[data-grip]")) {
   for (const ev of ["pointerup", "pointerleave", "pointercancel"]) el.addEventListener(ev, () => gripHold(null));
 }
 // The gain in teleop's steps, on the slider the page sends.
-function stepGain(d) {
+function stepGain(d, min = 0) {
   const g = $("gain");
-  g.value = Math.max(0, Math.min(1, Math.round((Number(g.value) + d) * 10) / 10));
+  g.value = Math.max(min, Math.min(1, Math.round((Number(g.value) + d) * 100) / 100));
   $("gain-value").textContent = g.value;
 }
 window.addEventListener("keydown", (ev) => {
