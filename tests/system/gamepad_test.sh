@@ -117,19 +117,25 @@ record_wire() {  # record_wire NAME: pilot/command and propulsion/thrusters into
     pids+=($!); wire_pids+=($!)
     eventually 10 bash -c "test -s '$TMP/$1-commands.jsonl' && test -s '$TMP/$1-thrusters.jsonl'"
 }
+# judge_loss NAME T0_NS WHO: 1.5 s after a pad lost at T0 (recorded by record_wire NAME), the
+# commands stopped within a tick and propulsion went neutral at its pilot timeout.
+judge_loss() {
+    local stop_ms neutral_ms
+    sleep 1.5
+    kill "${wire_pids[@]}"; wait "${wire_pids[@]}" 2>/dev/null
+    read -r stop_ms neutral_ms <<< "$(stop_and_neutral "$2" "$TMP/$1-commands.jsonl" "$TMP/$1-thrusters.jsonl")"
+    check "  $3's last command ${stop_ms:-?} ms after the pad went (its next 50 ms tick; <= 300 on a loaded machine)" \
+        bash -c "test -n '$stop_ms' && test '$stop_ms' -le 300"
+    check "  every thruster neutral ${neutral_ms:-never} ms after that last command (the 500 ms pilot timeout and a 20 ms control tick: 480-700)" \
+        bash -c "test -n '$neutral_ms' && test '$neutral_ms' -ge 480 && test '$neutral_ms' -le 700"
+}
 record_wire teleop
 detached_ns=$(date +%s%N)
 pad 'detach\n'
 check "unplugged: teleop says so and sends nothing" \
     eventually 5 bash -c "screen | grep -q 'gamepad lost (unplugged): commands stopped' && status_line | grep -q 'pad: NONE, commands stopped.*NOT SENDING'" ||
     status_line
-sleep 1.5
-kill "${wire_pids[@]}"; wait "${wire_pids[@]}" 2>/dev/null
-read -r stop_ms neutral_ms <<< "$(stop_and_neutral "$detached_ns" "$TMP/teleop-commands.jsonl" "$TMP/teleop-thrusters.jsonl")"
-check "  the last command ${stop_ms:-?} ms after the unplugging (the next 50 ms tick; <= 300 on a loaded machine)" \
-    bash -c "test -n '$stop_ms' && test '$stop_ms' -le 300"
-check "  every thruster neutral ${neutral_ms:-never} ms after that last command (the 500 ms pilot timeout and a 20 ms control tick: 480-700)" \
-    bash -c "test -n '$neutral_ms' && test '$neutral_ms' -ge 480 && test '$neutral_ms' -le 700"
+judge_loss teleop "$detached_ns" teleop
 check "  propulsion names the pilot loss" eventually 5 bash -c "grep -q 'PILOT_LOSS\|pilot input lost' '$TMP/prop.log'"
 
 # Plugged in again with the stick still forward: it drives nothing and cannot arm.
@@ -192,13 +198,7 @@ check "  half a stick: h_port's effort $expected_effort" eventually 5 bash -c "n
 record_wire web
 gone_ns=$(date +%s%N)
 check "the pad disappears from the page" answered_ok "eval window.testPadPresent = false"
-sleep 1.5
-kill "${wire_pids[@]}"; wait "${wire_pids[@]}" 2>/dev/null
-read -r stop_ms neutral_ms <<< "$(stop_and_neutral "$gone_ns" "$TMP/web-commands.jsonl" "$TMP/web-thrusters.jsonl")"
-check "  the page's last command ${stop_ms:-?} ms after (its next 50 ms tick; <= 300 on a loaded machine)" \
-    bash -c "test -n '$stop_ms' && test '$stop_ms' -le 300"
-check "  every thruster neutral ${neutral_ms:-never} ms after that last command (480-700)" \
-    bash -c "test -n '$neutral_ms' && test '$neutral_ms' -ge 480 && test '$neutral_ms' -le 700"
+judge_loss web "$gone_ns" "the page"
 check "  the page says the pad is lost" answered_ok "wait 3 document.querySelector('#pad').textContent === 'pad: LOST, commands stopped'"
 check "  and sends nothing more" answered_ok "wait 3 (async () => { const a = window.tritonz.commandsSent; await new Promise(r => setTimeout(r, 500)); return window.tritonz.commandsSent === a; })()"
 back_neutral() {

@@ -22,18 +22,7 @@ public:
         }
     }
 
-    TeleopAction key(char c, TimePoint) override {
-        switch (c) {
-            case 'x': return TeleopAction::Arm;
-            case ' ': return TeleopAction::Disarm;
-            case 27: return TeleopAction::Quit;
-            case '1': return TeleopAction::ModeManual;
-            case '2': return TeleopAction::ModeDepthHold;
-            case '3': return TeleopAction::ModeHeadingHold;
-            case '4': return TeleopAction::ModeStabilize;
-            default: return TeleopAction::None;
-        }
-    }
+    TeleopAction key(char c, TimePoint) override { return TeleopKeys::action(c); }  // the sticks move only from the pad
     std::vector<TeleopAction> poll(TimePoint now) override {
         if (script_) {
             for (auto& line : script_->apply(pad_)) {

@@ -10,9 +10,8 @@ std::string TeleopKeys::help() {
            "1 manual  2 depth hold  3 heading hold  4 stabilize (in a hold, r/f and a/d move its target)";
 }
 
-TeleopAction TeleopKeys::press(char key, TimePoint now) {
-    const auto c = static_cast<unsigned char>(std::tolower(static_cast<unsigned char>(key)));
-    switch (c) {
+TeleopAction TeleopKeys::action(char key) {
+    switch (std::tolower(static_cast<unsigned char>(key))) {
         case 'x': return TeleopAction::Arm;
         case ' ': return TeleopAction::Disarm;
         case 27: return TeleopAction::Quit;
@@ -20,6 +19,16 @@ TeleopAction TeleopKeys::press(char key, TimePoint now) {
         case '2': return TeleopAction::ModeDepthHold;
         case '3': return TeleopAction::ModeHeadingHold;
         case '4': return TeleopAction::ModeStabilize;
+        default: return TeleopAction::None;
+    }
+}
+
+TeleopAction TeleopKeys::press(char key, TimePoint now) {
+    if (const auto a = action(key); a != TeleopAction::None) {
+        return a;
+    }
+    const auto c = static_cast<unsigned char>(std::tolower(static_cast<unsigned char>(key)));
+    switch (c) {
         case '+':
         case '=': gain_ = std::min(1.0, gain_ + kGainStep); return TeleopAction::None;
         case '-':

@@ -28,6 +28,9 @@ public:
 
     // Feeds one key press; returns an action for the non-motion keys.
     TeleopAction press(char key, TimePoint now);
+    // The action of a non-motion key (x arm, space disarm, Esc quit, 1-4 the modes), else None:
+    // the keys every teleop surface keeps, the gamepad's included.
+    static TeleopAction action(char key);
     // The command from the keys held at `now`: neutral once every key is released.
     TeleopCommand command(TimePoint now) const;
     // The gripper key held at `now`; both at once cancel out.
