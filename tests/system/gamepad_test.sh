@@ -147,7 +147,8 @@ sleep 1
 check "  start refused; propulsion still disarmed" \
     bash -c "screen | grep -q 'arm refused: the pad.s surge stick is off centre (-1.00)' && status | grep -q '\"armed\":false'"
 tmux -L "$sock" send-keys -t teleop Escape
-check "Esc ends teleop --gamepad" eventually 5 bash -c "screen | grep -q 'teleop ended'"
+# Its tmux session closes as it exits, so the pane's last words may be gone before they are read.
+check "Esc ends teleop --gamepad" eventually 5 bash -c "! tmux -L '$sock' has-session -t teleop 2> /dev/null"
 
 # ---- the web page, with a scripted pad --------------------------------------------------------
 if ! command -v chromium > /dev/null; then
