@@ -12,11 +12,6 @@ namespace tritonz::cli {
 
 namespace {
 
-int index_of(std::string_view name, const auto& names) {
-    const auto it = std::find(names.begin(), names.end(), name);
-    return it == names.end() ? -1 : static_cast<int>(it - names.begin());
-}
-
 std::vector<std::string> with_none(const auto& names) {
     std::vector<std::string> out(names.begin(), names.end());
     out.emplace_back("none");
@@ -42,7 +37,7 @@ GamepadMapping GamepadMapping::defaults() {
     m.drive[1] = {2, false, 0.08, 0.3};  // sway: right stick right
     m.drive[2] = {1, false, 0.08, 0.3};  // heave: left stick up is up (heave + is down, as the stick)
     m.drive[3] = {0, false, 0.08, 0.3};  // yaw: left stick right turns right
-    const auto b = [](std::string_view n) { return index_of(n, kPadButtonNames); };
+    const auto b = [](std::string_view n) { return pad_name_index(n, kPadButtonNames); };
     m.buttons = {b("start"), b("back"), b("b"), b("a"), b("rightshoulder"), b("leftshoulder"), b("x"),
                  b("dpdown"), b("dpup"), b("dpleft"), b("dpright")};
     return m;
@@ -60,7 +55,7 @@ GamepadMapping GamepadMapping::load(const std::string& path) {
         auto& a = m.drive[i];
         const auto axis = s.choice("axis", std::string(kPadAxisNames[static_cast<std::size_t>(a.axis)]),
                                    std::vector<std::string>(kPadAxisNames.begin(), kPadAxisNames.end()));
-        a.axis = index_of(axis, kPadAxisNames);
+        a.axis = pad_name_index(axis, kPadAxisNames);
         a.invert = s.boolean("invert", a.invert);
         a.deadband = s.number("deadband", a.deadband, 0.0, 0.5);
         a.expo = s.number("expo", a.expo, 0.0, 1.0);
@@ -78,7 +73,7 @@ GamepadMapping GamepadMapping::load(const std::string& path) {
         const int current = m.buttons[i];
         const auto button = buttons.choice(name, current < 0 ? "none" : std::string(kPadButtonNames[static_cast<std::size_t>(current)]),
                                            with_none(kPadButtonNames));
-        m.buttons[i] = index_of(button, kPadButtonNames);
+        m.buttons[i] = pad_name_index(button, kPadButtonNames);
         if (m.buttons[i] < 0) {
             continue;
         }

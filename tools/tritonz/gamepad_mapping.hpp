@@ -4,6 +4,7 @@
 // maps every common pad to); the page translates them to the browser's "standard" layout.
 // Loaded from YAML with the project's strict config rules, so a typo is an error, not a default.
 
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <string>
@@ -22,6 +23,12 @@ inline constexpr std::array<std::string_view, 15> kPadButtonNames{
 inline constexpr int kPadAxes = static_cast<int>(kPadAxisNames.size());
 inline constexpr int kPadButtons = static_cast<int>(kPadButtonNames.size());
 inline constexpr int kFirstTrigger = 4;  // axes from here on rest at 0 and reach 1 (sticks: -1..1)
+
+// A name's place in one of the tables above (its SDL enum value), or -1.
+inline int pad_name_index(std::string_view name, const auto& names) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+}
 
 inline constexpr std::array<std::string_view, 4> kDriveAxisNames{"surge", "sway", "heave", "yaw"};
 

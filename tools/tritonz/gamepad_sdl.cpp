@@ -28,11 +28,6 @@ std::string lower(std::string s) {
     return s;
 }
 
-int index_of(std::string_view name, const auto& names) {
-    const auto it = std::find(names.begin(), names.end(), name);
-    return it == names.end() ? -1 : static_cast<int>(it - names.begin());
-}
-
 }  // namespace
 
 SdlGamepad::SdlGamepad(std::string wanted) : wanted_(std::move(wanted)) {
@@ -224,7 +219,7 @@ std::vector<std::string> VirtualPadScript::apply(SdlGamepad& pad) {
             std::string b;
             std::istringstream peek(line);
             peek >> verb >> b;
-            const int i = index_of(b, kPadButtonNames);
+            const int i = pad_name_index(b, kPadButtonNames);
             if (i >= 0 && changed[static_cast<std::size_t>(i)]) {
                 break;  // this line and the rest at the next poll
             }
@@ -242,10 +237,10 @@ std::vector<std::string> VirtualPadScript::apply(SdlGamepad& pad) {
             }
         } else if (verb == "detach") {
             pad.detach_virtual();
-        } else if (verb == "axis" && in >> name >> value && std::isfinite(value) && index_of(name, kPadAxisNames) >= 0) {
-            pad.set_virtual_axis(index_of(name, kPadAxisNames), value);
-        } else if (verb == "button" && in >> name >> value && index_of(name, kPadButtonNames) >= 0) {
-            pad.set_virtual_button(index_of(name, kPadButtonNames), value != 0);
+        } else if (verb == "axis" && in >> name >> value && std::isfinite(value) && pad_name_index(name, kPadAxisNames) >= 0) {
+            pad.set_virtual_axis(pad_name_index(name, kPadAxisNames), value);
+        } else if (verb == "button" && in >> name >> value && pad_name_index(name, kPadButtonNames) >= 0) {
+            pad.set_virtual_button(pad_name_index(name, kPadButtonNames), value != 0);
         } else {
             refused.push_back("virtual pad: cannot read '" + line + "' (axis NAME VALUE | button NAME 0|1 | attach | detach)");
         }
