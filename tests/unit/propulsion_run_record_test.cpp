@@ -2,6 +2,8 @@
 // the previous one was lost, and when), in a temporary directory with a fake process table.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cstdlib>
 #include <fstream>
 #include <set>
@@ -34,7 +36,25 @@ TEST_F(RunRecordTest, AFirstProcessHasNoPredecessor) {
     auto r = open(100);
     EXPECT_FALSE(r.predecessor_event().has_value());
     r.update(false, "", kAt);
+    r.flush();
     EXPECT_TRUE(std::filesystem::exists(file_));
+}
+
+// The control loop reports its state each cycle: a file system that hangs (here the temporary
+// file is a FIFO with no reader, so opening it for the write blocks) must not hold it up.
+TEST_F(RunRecordTest, UpdateReturnsWhileTheFileSystemHangs) {
+    const auto tmp = std::filesystem::path(file_.string() + ".new");
+    ASSERT_EQ(mkfifo(tmp.c_str(), 0600), 0);
+    auto r = open(100);
+    r.update(true, "", kAt);  // returns, though no write can complete until a reader comes
+    std::ifstream fifo(tmp);  // the reader: the write goes through
+    const std::string first((std::istreambuf_iterator<char>(fifo)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(first, "pid 100\narmed 1\nalive_ns " + std::to_string(kAt) + "\n");
+    r.update(false, "", kAt + 1);  // a plain file this time, renamed over the FIFO
+    r.flush();
+    std::ifstream record(file_);
+    const std::string last((std::istreambuf_iterator<char>(record)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(last, "pid 100\narmed 0\nalive_ns " + std::to_string(kAt + 1) + "\n");
 }
 
 TEST_F(RunRecordTest, LostWhileArmedIsToldBySuccessorWithTheLastSecondAlive) {
@@ -82,6 +102,7 @@ TEST_F(RunRecordTest, TheEventIsCarriedUntilAnArmClearsIt) {
 TEST_F(RunRecordTest, ASecondProcessBesideARunningOneLeavesItsRecordAlone) {
     auto first = open(100);
     first.update(true, "", kAt);
+    first.flush();
     running_.insert(100);
     auto second = open(200);
     EXPECT_FALSE(second.owned());
@@ -95,6 +116,7 @@ TEST_F(RunRecordTest, AnUnwritableDirectoryCostsOnlyTheRecord) {
     auto r = RunRecord(dir_ / "missing" / "x.run", 100, [](pid_t) { return false; });
     EXPECT_FALSE(r.predecessor_event().has_value());
     r.update(true, "", kAt);  // a warning, no throw
+    r.flush();
     EXPECT_FALSE(std::filesystem::exists(dir_ / "missing"));
 }
 

@@ -64,32 +64,77 @@ RunRecord::RunRecord(std::filesystem::path file, pid_t self, std::function<bool(
     }
 }
 
+RunRecord::~RunRecord() {
+    if (!writer_.joinable()) {
+        return;
+    }
+    {
+        std::lock_guard lock(mutex_);
+        stopping_ = true;
+    }
+    changed_.notify_all();
+    writer_.join();
+}
+
 void RunRecord::update(bool armed, const std::string& carried, std::int64_t now_ns) {
     if (!owned_) {
         return;
     }
     const bool changed = !written_once_ || armed != written_armed_ || carried != written_carried_;
-    if (changed || (armed && now_ns - written_ns_ >= kAliveEveryNs)) {
-        write(armed, carried, now_ns);
+    if (!changed && !(armed && now_ns - written_ns_ >= kAliveEveryNs)) {
+        return;
     }
-}
-
-void RunRecord::write(bool armed, const std::string& carried, std::int64_t now_ns) {
-    const bool worth_saying = !written_once_ || armed != written_armed_;  // once per state, not each second
+    const bool worth_saying = !written_once_ || armed != written_armed_;
     written_once_ = true;
     written_armed_ = armed;
     written_carried_ = carried;
     written_ns_ = now_ns;
+    std::string text = fmt::format("pid {}\narmed {}\nalive_ns {}\n", self_, armed ? 1 : 0, now_ns);
+    if (!carried.empty()) {
+        text += "event " + carried + "\n";
+    }
+    {
+        std::lock_guard lock(mutex_);
+        const bool say = worth_saying || (pending_ && pending_->worth_saying);
+        pending_ = Content{std::move(text), say};
+        if (!writer_.joinable()) {
+            writer_ = std::thread([this] { write_loop(); });
+        }
+    }
+    changed_.notify_all();
+}
+
+void RunRecord::flush() {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [this] { return !pending_ && !writing_; });
+}
+
+void RunRecord::write_loop() {
+    std::unique_lock lock(mutex_);
+    for (;;) {
+        changed_.wait(lock, [this] { return pending_ || stopping_; });
+        if (!pending_) {
+            return;  // stopping, and nothing left to write
+        }
+        const Content content = std::move(*pending_);
+        pending_.reset();
+        writing_ = true;
+        lock.unlock();
+        write(content);
+        lock.lock();
+        writing_ = false;
+        changed_.notify_all();
+    }
+}
+
+void RunRecord::write(const Content& content) const {
     // Whole or not at all: a process killed mid-write leaves the previous record.
     const auto tmp = std::filesystem::path(file_.string() + ".new");
     {
         std::ofstream out(tmp, std::ios::trunc);
-        out << "pid " << self_ << "\narmed " << (armed ? 1 : 0) << "\nalive_ns " << now_ns << "\n";
-        if (!carried.empty()) {
-            out << "event " << carried << "\n";
-        }
+        out << content.text;
         if (!out) {
-            if (worth_saying) {
+            if (content.worth_saying) {
                 spdlog::warn("cannot write {}: a successor will not know whether this process was armed", tmp.string());
             }
             return;
@@ -97,7 +142,7 @@ void RunRecord::write(bool armed, const std::string& carried, std::int64_t now_n
     }
     std::error_code ec;
     std::filesystem::rename(tmp, file_, ec);
-    if (ec && worth_saying) {
+    if (ec && content.worth_saying) {
         spdlog::warn("cannot write {}: {}", file_.string(), ec.message());
     }
 }
