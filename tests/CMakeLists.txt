@@ -50,6 +50,9 @@ tritonz_test(unit_video 19 LABELS unit
 tritonz_test(unit_teleop 14 LABELS unit
   SOURCES unit/teleop_keys_test.cpp unit/gamepad_test.cpp unit/gamepad_sdl_test.cpp
   LIBS tritonz_cli_logic tritonz_gamepad_sdl)
+tritonz_test(unit_topside_config 28 LABELS unit
+  SOURCES unit/topside_config_test.cpp
+  LIBS tritonz_cli_logic tritonz_runtime)
 tritonz_test(unit_codec 12 LABELS unit
   SOURCES unit/message_codec_test.cpp unit/idl_contract_test.cpp
   LIBS tritonz_runtime)

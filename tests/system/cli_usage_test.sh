@@ -58,4 +58,35 @@ timeout 20 "$PROP" --config "$TMP/moved/propulsion.yaml" > /dev/null 2> "$TMP/mo
 check "a config moved away from frame.yaml: exit 1, the key and the path in one line" bash -c "test $rc -eq 1 &&
     test \$(grep -c . '$TMP/moved.err') -eq 1 &&
     grep -qF \"frame_file: cannot open '$TMP/moved/frame.yaml'\" '$TMP/moved.err'" || cat "$TMP/moved.err"
+
+# topside.yaml (issue 29): every verb starts from it, the environment overrides it, options both;
+# `config show` says where each setting came from; a broken file stops every verb with its line.
+mkdir -p "$TMP/xdg/tritonz"
+printf 'vehicle: filed%s\nprofile: tether\npeers: 127.0.0.1, 127.0.0.2\n' $$ > "$TMP/xdg/tritonz/topside.yaml"
+topside() { XDG_CONFIG_HOME=$TMP/xdg env -u TRITONZ_VEHICLE -u TRITONZ_TOPSIDE_CONFIG "$CLI" "$@"; }
+topside config show > "$TMP/show" 2>&1; rc=$?
+check "config show: the file's vehicle, profile and peers, the environment's domain, each with its source" bash -c "test $rc -eq 0 &&
+    grep -qxE 'vehicle +filed$$ +$TMP/xdg/tritonz/topside.yaml' '$TMP/show' &&
+    grep -qxE 'profile +tether +$TMP/xdg/tritonz/topside.yaml' '$TMP/show' &&
+    grep -qxE 'peers +127.0.0.1,127.0.0.2 +$TMP/xdg/tritonz/topside.yaml' '$TMP/show' &&
+    grep -qxE 'domain +$TRITONZ_DOMAIN +environment TRITONZ_DOMAIN' '$TMP/show' &&
+    grep -qxE 'keys +\(none: DDS Security off\) +default' '$TMP/show'" || cat "$TMP/show"
+TRITONZ_PROFILE=lan topside config show --vehicle opt$$ > "$TMP/show2" 2>&1
+check "  the environment over the file, an option over both" bash -c "
+    grep -qxE 'vehicle +opt$$ +option --vehicle' '$TMP/show2' && grep -qxE 'profile +lan +environment TRITONZ_PROFILE' '$TMP/show2'" ||
+    cat "$TMP/show2"
+# A verb that names no vehicle reaches the file's: its echo hears a sample published to filed$$.
+printf 'vehicle: filed%s\n' $$ > "$TMP/xdg/tritonz/topside.yaml"
+topside topic echo pilot/command --once --timeout 10 --json > "$TMP/echo" 2>&1 &
+echo_pid=$!
+"$CLI" topic pub pilot/command '{surge: 0.25}' --vehicle filed$$ --rate 5 --duration 8 --quiet &
+pub_pid=$!
+wait $echo_pid; rc=$?
+kill $pub_pid 2>/dev/null
+check "topic echo with no --vehicle hears the topside file's vehicle" bash -c "test $rc -eq 0 && grep -q '\"surge\":0.25' '$TMP/echo'" ||
+    cat "$TMP/echo"
+printf 'vehicle: x\ndomian: 3\n' > "$TMP/xdg/tritonz/topside.yaml"
+topside status --once > /dev/null 2> "$TMP/bad"; rc=$?
+check "a misspelt key in topside.yaml: exit 2, one line with the file, line and key" bash -c "test $rc -eq 2 &&
+    test \"\$(cat '$TMP/bad')\" = 'tritonz: $TMP/xdg/tritonz/topside.yaml:2: domian: unknown key'" || cat "$TMP/bad"
 finish

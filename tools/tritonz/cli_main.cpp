@@ -5,6 +5,7 @@
 #include "tritonz/common/logging.hpp"
 #include "tritonz/runtime/cli_options.hpp"
 #include "tritonz/runtime/message_codec.hpp"
+#include "topside_config.hpp"
 
 namespace tritonz::cli {
 
@@ -26,7 +27,9 @@ int run_cli(int argc, char** argv, const std::function<void(CLI::App&, Context&)
     Context ctx;
     ctx.shutdown = &shutdown;
     try {
-        ctx.dds = DdsOptions::from_environment();
+        const TopsideConfig topside = TopsideConfig::find();
+        ctx.topside_file = topside.origin;
+        ctx.dds = topside_options(topside, ctx.sources);
     } catch (const std::exception& e) {
         std::cerr << "tritonz: " << e.what() << "\n";
         return kExitUsage;

@@ -11,6 +11,7 @@
 #include "tritonz/runtime/cli_options.hpp"
 #include "tritonz/runtime/participant.hpp"
 #include "tritonz/runtime/topic_registry.hpp"
+#include "topside_config.hpp"
 
 #include <fmt/format.h>
 
@@ -18,6 +19,9 @@ namespace tritonz::cli {
 
 struct Context {
     DdsOptions dds;
+    // Where each data-space setting came from (topside.yaml, the environment), and the file read.
+    SettingSources sources;
+    std::string topside_file;
     ShutdownSignal* shutdown = nullptr;
     int exit_code = 0;
 };
@@ -65,5 +69,6 @@ void add_bag_info(CLI::App& bag, Context& ctx);
 void add_bag_export(CLI::App& bag, Context& ctx);
 void add_bag_plot(CLI::App& bag, Context& ctx);
 void add_bag_repair(CLI::App& bag, Context& ctx);
+void add_config(CLI::App& app, Context& ctx);
 
 }  // namespace tritonz::cli

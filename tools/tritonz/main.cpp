@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
         add_imaging_noun(app, ctx, "video", kVideoDescription, argv);
         add_record(app, ctx);
         add_play(app, ctx);
+        add_config(app, ctx);
         add_imaging_noun(app, ctx, "bag", kBagDescription, argv);
     });
 }

@@ -151,9 +151,21 @@ std::string resolve_profiles_file(const std::string& name_or_path) {
 
 void dds_log_errors_only() { Log::SetVerbosity(Log::Error); }
 
-DdsOptions DdsOptions::from_environment() {
-    DdsOptions o;
-    if (const char* d = std::getenv("TRITONZ_DOMAIN"); d != nullptr && *d != '\0') {
+DdsOptions DdsOptions::from_environment() { return from_environment(DdsOptions{}, nullptr); }
+
+DdsOptions DdsOptions::from_environment(DdsOptions base, std::map<std::string, std::string>* set_by) {
+    DdsOptions o = std::move(base);
+    const auto given = [set_by](const char* var, const char* setting) -> const char* {
+        const char* v = std::getenv(var);
+        if (v == nullptr || (*v == '\0' && std::string_view(setting) != "peers" && std::string_view(setting) != "addresses")) {
+            return nullptr;
+        }
+        if (set_by != nullptr) {
+            (*set_by)[setting] = var;
+        }
+        return v;
+    };
+    if (const char* d = given("TRITONZ_DOMAIN", "domain")) {
         char* end = nullptr;
         const long v = std::strtol(d, &end, 10);
         if (*end != '\0' || v < 0 || v > 232) {
@@ -161,23 +173,27 @@ DdsOptions DdsOptions::from_environment() {
         }
         o.domain = static_cast<int>(v);
     }
-    if (const char* v = std::getenv("TRITONZ_VEHICLE"); v != nullptr && *v != '\0') {
+    if (const char* v = given("TRITONZ_VEHICLE", "vehicle")) {
         o.vehicle = v;
     }
-    if (const char* p = std::getenv("FASTDDS_DEFAULT_PROFILES_FILE"); p != nullptr && *p != '\0') {
+    if (const char* p = given("FASTDDS_DEFAULT_PROFILES_FILE", "profile")) {
         o.profiles_file = p;
     }
-    if (const char* p = std::getenv("TRITONZ_PROFILE"); p != nullptr && *p != '\0') {
+    if (const char* p = given("TRITONZ_PROFILE", "profile")) {
         o.profiles_file = p;
     }
-    if (const char* k = std::getenv("TRITONZ_KEYS"); k != nullptr && *k != '\0') {
+    if (const char* k = given("TRITONZ_KEYS", "keys")) {
         o.keys_dir = k;
     }
-    if (const char* n = std::getenv("TRITONZ_NODE"); n != nullptr && *n != '\0') {
+    if (const char* n = given("TRITONZ_NODE", "node")) {
         o.node = n;
     }
-    if (const char* p = std::getenv("TRITONZ_PEERS"); p != nullptr) o.peers = comma_list(p);
-    if (const char* a = std::getenv("TRITONZ_ADDRESSES"); a != nullptr) o.addresses = comma_list(a);
+    if (const char* p = given("TRITONZ_PEERS", "peers")) {
+        o.peers = comma_list(p);
+    }
+    if (const char* a = given("TRITONZ_ADDRESSES", "addresses")) {
+        o.addresses = comma_list(a);
+    }
     return o;
 }
 

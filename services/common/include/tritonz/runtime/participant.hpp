@@ -65,9 +65,12 @@ struct DdsOptions {
     std::string keys_dir;
     std::string node;
 
-    // Defaults overridden by TRITONZ_DOMAIN, TRITONZ_VEHICLE, TRITONZ_PEERS and TRITONZ_ADDRESSES
-    // (comma-separated), TRITONZ_PROFILE, else FASTDDS_DEFAULT_PROFILES_FILE, TRITONZ_KEYS and
-    // TRITONZ_NODE.
+    // `base` (the defaults, or what `tritonz` read from its topside.yaml) overridden by
+    // TRITONZ_DOMAIN, TRITONZ_VEHICLE, TRITONZ_PEERS and TRITONZ_ADDRESSES (comma-separated),
+    // TRITONZ_PROFILE, else FASTDDS_DEFAULT_PROFILES_FILE, TRITONZ_KEYS and TRITONZ_NODE.
+    // `set_by`, if given, receives each setting the environment gave and its variable
+    // ("vehicle" -> "TRITONZ_VEHICLE"; the settings: domain vehicle profile keys node peers addresses).
+    static DdsOptions from_environment(DdsOptions base, std::map<std::string, std::string>* set_by = nullptr);
     static DdsOptions from_environment();
     std::string partition() const { return "tritonz/" + vehicle; }
 };
