@@ -1,22 +1,29 @@
 #!/usr/bin/env bash
-# The main job. Set-up and build, then the whole stack against the simulator: tritonz-sim,
-# -propulsion, -manipulation, -sensing, -gateway and -video in the data space, the web page on localhost, the paper's surge trial flown through them (table, CSV,
+# The main job. Set-up and build (--no-build: start only, for a tree already built), then the
+# whole stack against the simulator: tritonz-sim, -propulsion, -manipulation, -sensing, -gateway and -video in the data space, the web page on localhost, the paper's surge trial flown through them (table, CSV,
 # plot), then the live status screen while you fly it with `tritonz teleop` from another terminal.
 # Ctrl-C (or --duration) ends it; every process it started is stopped before it exits.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 DURATION=0
 WAVES=""
+BUILD=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --duration) DURATION=$2; shift 2 ;;
     --waves) WAVES="--waves"; shift ;;
-    *) echo "usage: tools/demo.sh [--duration SECONDS] [--waves]" >&2; exit 2 ;;
+    --no-build) BUILD=0; shift ;;
+    *) echo "usage: tools/demo.sh [--duration SECONDS] [--waves] [--no-build]" >&2; exit 2 ;;
   esac
 done
-bash "$ROOT/tools/build.sh"
 BIN=$ROOT/build
 CLI=$BIN/tools/tritonz
+if [ "$BUILD" = 1 ]; then
+  bash "$ROOT/tools/build.sh"
+elif [ ! -x "$CLI" ]; then
+  echo "demo: --no-build, but there is no build in $BIN (run tools/demo.sh once without it)" >&2
+  exit 1
+fi
 OUT=$ROOT/trial-results
 LOGS=$(mktemp -d)
 
@@ -71,8 +78,11 @@ cat <<MSG
        $CLI topic pub sim/control '{leak: SIM_LEAK_FLOODING}'   (then SIM_LEAK_DRY)
 MSG
 
+# On a terminal the screen refreshes 4 times a second; into a log or a pipe, a snapshot every 5 s.
+STATUS_EVERY=5
+[ -t 1 ] && STATUS_EVERY=0.25
 if [ "$DURATION" != 0 ]; then
-  timeout -s INT "$DURATION" "$CLI" status || true
+  timeout -s INT "$DURATION" "$CLI" status --interval "$STATUS_EVERY" || true
 elif [ -t 0 ] && [ -t 1 ]; then
   echo "   Live status below; Ctrl-C stops everything."
   sleep 3

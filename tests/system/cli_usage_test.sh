@@ -25,6 +25,7 @@ usage "tritonz status: --domain: must be a whole number from 0 to 232, not '233'
 usage "tritonz mode: must be one of manual, depth-hold, heading-hold, stabilize, not 'hover'" mode hover
 usage "tritonz topic echo: topic: '-1' is an unknown option" topic echo -1 sensing/leak
 usage "tritonz status: unknown option '--bogus'" status --bogus
+usage "tritonz status: --interval: must be a number from 0.05 to 3600, not '0'" status --interval 0
 usage "tritonz gripper: action is required" gripper
 usage "tritonz gripper: position: must be a number from 0 to 1, not '2'" gripper set 2
 usage "tritonz gripper: action: must be one of open, close, stop, set, not 'grab'" gripper grab

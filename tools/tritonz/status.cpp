@@ -265,7 +265,11 @@ void add_status(CLI::App& app, Context& ctx) {
     auto* cmd = app.add_subcommand("status", "one refreshing screen: arming, failsafe, pilot, outputs, gripper, sensing, health");
     cmd->add_flag("--once", *once, "print one snapshot after discovery and exit (exit 1 when no propulsion answers)");
     cmd->add_flag("--json", *json, "with --once: one JSON document (propulsion, thrusters, health, ages)");
-    cmd->callback([&ctx, once, json] {
+    auto interval_s = std::make_shared<double>(0.25);
+    cmd->add_option("--interval", *interval_s, "seconds between snapshots (a log or a pipe reads better at a few seconds)")
+        ->check(checks::in_range(0.05, 3600.0))
+        ->capture_default_str();
+    cmd->callback([&ctx, once, json, interval_s] {
         if (*json && !*once) {
             usage_fail(ctx, "status --json goes with --once");
             return;
@@ -291,7 +295,7 @@ void add_status(CLI::App& app, Context& ctx) {
         }
         // A terminal gets a refreshing screen; a pipe or file gets one snapshot after another.
         const bool tty = isatty(STDOUT_FILENO) != 0;
-        while (!ctx.shutdown->wait_for(std::chrono::milliseconds(250))) {
+        while (!ctx.shutdown->wait_for(from_seconds(*interval_s))) {
             const auto text = render_text(ctx, take(view, vehicle, health));
             if (tty) {
                 std::cout << "\033[H\033[2J" << text << "\n(Ctrl-C to quit)" << std::flush;
