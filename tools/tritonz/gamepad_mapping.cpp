@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <vector>
 
+#include "config_paths.hpp"
+
 namespace tritonz::cli {
 
 namespace {
@@ -95,18 +97,8 @@ GamepadMapping GamepadMapping::find(const std::string& path) {
     if (!path.empty()) {
         return load(path);
     }
-    std::vector<std::filesystem::path> candidates;
-    if (const char* xdg = std::getenv("XDG_CONFIG_HOME"); xdg && *xdg) {
-        candidates.emplace_back(std::filesystem::path(xdg) / "tritonz" / "gamepad.yaml");
-    } else if (const char* home = std::getenv("HOME"); home && *home) {
-        candidates.emplace_back(std::filesystem::path(home) / ".config" / "tritonz" / "gamepad.yaml");
-    }
-    candidates.emplace_back("/etc/tritonz/gamepad.yaml");
-    for (const auto& c : candidates) {
-        std::error_code ec;
-        if (std::filesystem::exists(c, ec)) {
-            return load(c.string());
-        }
+    if (const auto found = find_config_file("gamepad.yaml")) {
+        return load(found->string());
     }
     return defaults();
 }

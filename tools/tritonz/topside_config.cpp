@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "config_paths.hpp"
 #include "tritonz/common/config.hpp"
 
 namespace tritonz::cli {
@@ -93,18 +94,8 @@ TopsideConfig TopsideConfig::find() {
     if (const char* named = std::getenv("TRITONZ_TOPSIDE_CONFIG"); named != nullptr && *named != '\0') {
         return load(named);  // named on purpose: a file that is not there is an error
     }
-    std::vector<std::filesystem::path> candidates;
-    if (const char* xdg = std::getenv("XDG_CONFIG_HOME"); xdg != nullptr && *xdg != '\0') {
-        candidates.emplace_back(std::filesystem::path(xdg) / "tritonz" / "topside.yaml");
-    } else if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0') {
-        candidates.emplace_back(std::filesystem::path(home) / ".config" / "tritonz" / "topside.yaml");
-    }
-    candidates.emplace_back("/etc/tritonz/topside.yaml");
-    for (const auto& c : candidates) {
-        std::error_code ec;
-        if (std::filesystem::exists(c, ec)) {
-            return load(c.string());
-        }
+    if (const auto found = find_config_file("topside.yaml")) {
+        return load(found->string());
     }
     return {};
 }
