@@ -1,6 +1,7 @@
 #include "topside_config.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -11,14 +12,6 @@
 namespace tritonz::cli {
 
 namespace {
-
-std::string joined(const std::vector<std::string>& items) {
-    std::string out;
-    for (const auto& i : items) {
-        out += (out.empty() ? "" : ",") + i;
-    }
-    return out;
-}
 
 std::vector<std::string> split_list(const std::string& text) {
     std::vector<std::string> out;
@@ -50,11 +43,11 @@ TopsideConfig TopsideConfig::load(const std::string& path) {
         if (t.options.vehicle.empty()) {
             config.fail("vehicle", "must not be empty");
         }
-        t.values["vehicle"] = t.options.vehicle;
+        t.given.insert("vehicle");
     }
     if (config.has("domain")) {
         t.options.domain = static_cast<int>(config.integer("domain", 0, 0, 232));
-        t.values["domain"] = std::to_string(t.options.domain);
+        t.given.insert("domain");
     }
     if (config.has("profile")) {
         // A shipped profile by name, or a Fast DDS XML file (then relative to this file).
@@ -62,15 +55,15 @@ TopsideConfig TopsideConfig::load(const std::string& path) {
         t.options.profiles_file = p.find('/') == std::string::npos && p.find(".xml") == std::string::npos
                                       ? p
                                       : config.file_path("profile", "");
-        t.values["profile"] = t.options.profiles_file;
+        t.given.insert("profile");
     }
     if (config.has("peers")) {
         t.options.peers = split_list(config.text("peers", ""));
-        t.values["peers"] = joined(t.options.peers);
+        t.given.insert("peers");
     }
     if (config.has("addresses")) {
         t.options.addresses = split_list(config.text("addresses", ""));
-        t.values["addresses"] = joined(t.options.addresses);
+        t.given.insert("addresses");
     }
     if (config.has("keys")) {
         // A directory, which file_path (files only) does not take; relative, from this file's folder.
@@ -80,11 +73,11 @@ TopsideConfig TopsideConfig::load(const std::string& path) {
         if (!t.options.keys_dir.empty() && !std::filesystem::is_directory(t.options.keys_dir)) {
             config.fail("keys", "'" + t.options.keys_dir + "' is not a directory (make one with `tritonz keys`)");
         }
-        t.values["keys"] = t.options.keys_dir;
+        t.given.insert("keys");
     }
     if (config.has("node")) {
         t.options.node = config.text("node", "");
-        t.values["node"] = t.options.node;
+        t.given.insert("node");
     }
     config.reject_unknown_keys();
     return t;
@@ -106,7 +99,7 @@ std::string SettingSources::of(const std::string& setting) const {
 }
 
 DdsOptions topside_options(const TopsideConfig& file, SettingSources& sources) {
-    for (const auto& [setting, value] : file.values) {
+    for (const auto& setting : file.given) {
         sources.from[setting] = file.origin;
     }
     std::map<std::string, std::string> set_by;
@@ -122,8 +115,8 @@ std::string render_settings(const DdsOptions& o, const SettingSources& sources, 
         if (s == "vehicle") return o.vehicle;
         if (s == "domain") return std::to_string(o.domain);
         if (s == "profile") return o.profiles_file.empty() ? "lan" : o.profiles_file;
-        if (s == "peers") return o.peers.empty() ? "(none: multicast discovery only)" : joined(o.peers);
-        if (s == "addresses") return o.addresses.empty() ? "(every interface)" : joined(o.addresses);
+        if (s == "peers") return o.peers.empty() ? "(none: multicast discovery only)" : fmt::format("{}", fmt::join(o.peers, ","));
+        if (s == "addresses") return o.addresses.empty() ? "(every interface)" : fmt::format("{}", fmt::join(o.addresses, ","));
         if (s == "keys") return o.keys_dir.empty() ? "(none: DDS Security off)" : o.keys_dir;
         return o.node.empty() ? "(by role: topside, web for tritonz web)" : o.node;
     };

@@ -5,6 +5,7 @@
 // `tritonz` verb starts from it; the environment overrides the file, and options override both.
 
 #include <map>
+#include <set>
 #include <string>
 
 #include "tritonz/runtime/participant.hpp"
@@ -16,8 +17,8 @@ inline constexpr const char* kTopsideSettings[] = {"vehicle", "domain", "profile
 
 struct TopsideConfig {
     std::string origin;                         // the file read; empty: none was found
-    std::map<std::string, std::string> values;  // setting -> its value as given (lists comma-separated)
-    DdsOptions options;                         // the defaults with the file's values over them
+    std::set<std::string> given;  // the settings the file holds
+    DdsOptions options;           // the defaults with the file's values over them
 
     // Strict: an unknown key, a domain out of 0..232, a keys directory that is not there are
     // ConfigErrors naming the file and line. Relative paths are from the file's folder.

@@ -155,9 +155,10 @@ DdsOptions DdsOptions::from_environment() { return from_environment(DdsOptions{}
 
 DdsOptions DdsOptions::from_environment(DdsOptions base, std::map<std::string, std::string>* set_by) {
     DdsOptions o = std::move(base);
-    const auto given = [set_by](const char* var, const char* setting) -> const char* {
+    // Set and not empty; for the lists, set at all (empty: no peers, over what the base had).
+    const auto given = [set_by](const char* var, const char* setting, bool empty_counts = false) -> const char* {
         const char* v = std::getenv(var);
-        if (v == nullptr || (*v == '\0' && std::string_view(setting) != "peers" && std::string_view(setting) != "addresses")) {
+        if (v == nullptr || (*v == '\0' && !empty_counts)) {
             return nullptr;
         }
         if (set_by != nullptr) {
@@ -188,10 +189,10 @@ DdsOptions DdsOptions::from_environment(DdsOptions base, std::map<std::string, s
     if (const char* n = given("TRITONZ_NODE", "node")) {
         o.node = n;
     }
-    if (const char* p = given("TRITONZ_PEERS", "peers")) {
+    if (const char* p = given("TRITONZ_PEERS", "peers", true)) {
         o.peers = comma_list(p);
     }
-    if (const char* a = given("TRITONZ_ADDRESSES", "addresses")) {
+    if (const char* a = given("TRITONZ_ADDRESSES", "addresses", true)) {
         o.addresses = comma_list(a);
     }
     return o;
