@@ -12,7 +12,7 @@ install(FILES deploy/systemd/tritonz.env deploy/firewall/tritonz.nft DESTINATION
 install(FILES deploy/systemd/tritonz.target deploy/systemd/nft-tritonz.service
   deploy/systemd/tritonz-propulsion.service deploy/systemd/tritonz-manipulation.service
   deploy/systemd/tritonz-sensing.service deploy/systemd/tritonz-video.service deploy/systemd/tritonz-gateway.service
-  deploy/systemd/tritonz-sim.service deploy/systemd/tritonz-recorder.service
+  deploy/systemd/tritonz-sim.service deploy/systemd/tritonz-recorder.service deploy/systemd/tritonz-web.service
   DESTINATION lib/systemd/system)
 install(DIRECTORY deploy/systemd/tritonz-.service.d DESTINATION lib/systemd/system)
 install(FILES deploy/systemd/tritonz.sysusers DESTINATION lib/sysusers.d RENAME tritonz.conf)

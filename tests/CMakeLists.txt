@@ -53,6 +53,9 @@ tritonz_test(unit_teleop 14 LABELS unit
 tritonz_test(unit_topside_config 28 LABELS unit
   SOURCES unit/topside_config_test.cpp
   LIBS tritonz_cli_logic tritonz_runtime)
+tritonz_test(unit_web_access 29 LABELS unit
+  SOURCES unit/web_access_test.cpp
+  LIBS tritonz_cli_logic)
 tritonz_test(unit_codec 12 LABELS unit
   SOURCES unit/message_codec_test.cpp unit/idl_contract_test.cpp
   LIBS tritonz_runtime)
@@ -98,6 +101,10 @@ add_test(NAME system_video_web COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/v
 set_tests_properties(system_video_web PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=42" TIMEOUT 180)
 
 # Issue 25: tritonz record, bag, play and tritonz-recorder against the demo stack.
+# Issue 29, part 5: the web page beyond localhost, behind the pilot token; HTTPS.
+add_test(NAME system_web_token COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/web_token_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(system_web_token PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=50" TIMEOUT 180)
+
 add_test(NAME system_recording COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/recording_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(system_recording PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=25" TIMEOUT 240)
 
@@ -122,6 +129,13 @@ set_tests_properties(system_fatal_neutral PROPERTIES LABELS system ENVIRONMENT "
 add_test(NAME unit_bash_completion COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/completion_test.sh
   $<TARGET_FILE:tritonz> ${CMAKE_SOURCE_DIR}/deploy/bash-completion/tritonz)
 set_tests_properties(unit_bash_completion PROPERTIES LABELS unit TIMEOUT 60)
+
+# Issue 29, part 4: what each kind of machine installs; --runtime covers what the binaries link.
+add_test(NAME unit_install_deps COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/install_deps_test.sh
+  ${CMAKE_SOURCE_DIR}/tools/install-deps.sh $<TARGET_FILE:tritonz> $<TARGET_FILE:tritonz-imaging> $<TARGET_FILE:tritonz-gamepad>
+  $<TARGET_FILE:tritonz-propulsion> $<TARGET_FILE:tritonz-manipulation> $<TARGET_FILE:tritonz-sensing> $<TARGET_FILE:tritonz-video>
+  $<TARGET_FILE:tritonz-gateway> $<TARGET_FILE:tritonz-sim> $<TARGET_FILE:tritonz-recorder>)
+set_tests_properties(unit_install_deps PROPERTIES LABELS unit TIMEOUT 60)
 
 # Issue 23, items 10-12: usage errors and the commonest failures' sentences.
 add_test(NAME unit_cli_usage COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/cli_usage_test.sh

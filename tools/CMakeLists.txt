@@ -2,7 +2,7 @@ add_subdirectory(browser)
 
 # Teleop key handling: plain logic, unit-tested without a terminal.
 add_library(tritonz_cli_logic STATIC tritonz/hold_trial.cpp tritonz/teleop_keys.cpp tritonz/teleop_screen.cpp tritonz/handheld_script.cpp tritonz/mcu_board.cpp tritonz/keys_maker.cpp
-  tritonz/gamepad_mapping.cpp tritonz/gamepad_pilot.cpp tritonz/topside_config.cpp)
+  tritonz/gamepad_mapping.cpp tritonz/gamepad_pilot.cpp tritonz/topside_config.cpp tritonz/web_access.cpp)
 target_include_directories(tritonz_cli_logic PUBLIC tritonz)
 find_package(OpenSSL REQUIRED)
 target_link_libraries(tritonz_cli_logic PUBLIC tritonz_common tritonz_gateway PRIVATE tritonz_runtime OpenSSL::Crypto tritonz_warnings)
@@ -16,8 +16,10 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp
           -DFILES=${WEB_FILES_ARG} -P ${CMAKE_SOURCE_DIR}/cmake/EmbedFiles.cmake
   DEPENDS ${WEB_PATHS} ${CMAKE_SOURCE_DIR}/cmake/EmbedFiles.cmake VERBATIM)
 
-# Debian builds cpp-httplib as a library: the header declares, libcpp-httplib defines.
-find_library(CPP_HTTPLIB_LIBRARY cpp-httplib REQUIRED)
+# Debian builds cpp-httplib as a library: the header declares, libcpp-httplib defines, and its
+# pkg-config file carries the feature macros (HTTPS among them) the library was built with.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 # The CLI is two executables (see tritonz/cli_main.hpp): `tritonz`, which links no OpenCV and so
 # starts in a few milliseconds, and `tritonz-imaging` with the verbs that draw or decode pictures.
@@ -30,7 +32,7 @@ add_executable(tritonz
   tritonz/main.cpp tritonz/imaging_noun.cpp tritonz/topic_list.cpp tritonz/topic_info.cpp tritonz/topic_type.cpp tritonz/topic_endpoints.cpp tritonz/topic_echo.cpp tritonz/topic_hz.cpp tritonz/topic_pub.cpp
   tritonz/request_verb.cpp tritonz/arm.cpp tritonz/disarm.cpp tritonz/gripper.cpp tritonz/mode.cpp tritonz/status.cpp tritonz/vehicle_snapshot.cpp tritonz/teleop.cpp
   tritonz/handheld.cpp tritonz/mcu_emulator.cpp tritonz/web.cpp tritonz/keys.cpp tritonz/record.cpp tritonz/play.cpp tritonz/config_show.cpp ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp)
-target_link_libraries(tritonz PRIVATE tritonz_cli_shell tritonz_cli_logic tritonz_hardware tritonz_recorder_capture ${CPP_HTTPLIB_LIBRARY} tritonz_warnings)
+target_link_libraries(tritonz PRIVATE tritonz_cli_shell tritonz_cli_logic tritonz_hardware tritonz_recorder_capture PkgConfig::CPP_HTTPLIB OpenSSL::SSL tritonz_warnings)
 
 add_executable(tritonz-imaging tritonz/imaging_main.cpp tritonz/trial_surge.cpp tritonz/trial_hold.cpp tritonz/trial_support.cpp tritonz/trial_plot.cpp tritonz/video_save.cpp tritonz/video_view.cpp
   tritonz/bag_info.cpp tritonz/bag_export.cpp tritonz/bag_plot.cpp tritonz/bag_repair.cpp)

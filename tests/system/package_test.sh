@@ -33,6 +33,21 @@ deb=$(cd "$BUILD" && cpack -G DEB -B "$TMP/pkg" 2>&1 | sed -nE 's/.*package: (.*
 check "cpack made a Debian package: $(basename "${deb:-none}") ($(du -h "${deb:-/dev/null}" | cut -f1))" test -f "${deb:-}"
 [ -f "${deb:-}" ] || { finish; exit 1; }
 
+# Depends: the runtime's libraries (shlibdeps), systemd, nftables; nothing that only tests use.
+depends=$(dpkg-deb -f "$deb" Depends | tr ',' '\n' | sed -E 's/^ +//; s/[ |].*//' | sort -u)
+deps=$(dirname "$0")/../../tools/install-deps.sh
+test_only=$(comm -23 <(bash "$deps" --list --test | sort) <(bash "$deps" --list --runtime --build | sort))
+check "the package's Depends ($(wc -l <<< "$depends") packages) names no test tool and no development package" \
+    bash -c "[ -n '$depends' ] && [ -z \"\$(comm -12 <(echo '$depends') <(echo '$test_only'))\" ] && ! grep -q -- '-dev$' <<< '$depends'" ||
+    echo "   Depends: $(echo $depends)"
+# A name in Depends may be virtual (libspdlog1.10-fmt9): a --runtime package that provides it counts.
+runtime=$( (bash "$deps" --list --runtime; dpkg-query -W -f='${Provides}\n' $(bash "$deps" --list --runtime) 2>/dev/null |
+    tr ',' '\n' | sed -E 's/^ +//; s/ .*//') | grep . | sort -u)
+not_runtime=$(comm -23 <(echo "$depends") <(echo "$runtime") |
+    while read -r p; do [ "$(dpkg-query -W -f='${Priority}' "$p" 2>/dev/null)" = required ] || echo "$p"; done)
+check "tools/install-deps.sh --runtime installs every package the Depends names" test -z "$not_runtime" ||
+    echo "   not in --runtime: $(echo $not_runtime)"
+
 mirror=${TRITONZ_DEBIAN_MIRROR:-$(sed -nE 's/^URIs: *([^ ]+).*/\1/p' /etc/apt/sources.list.d/debian.sources 2>/dev/null | head -1)}
 mirror=${mirror:-http://deb.debian.org/debian}
 if [ -n "${TRITONZ_PACKAGE_ROOT:-}" ] && [ -d "$TRITONZ_PACKAGE_ROOT/usr" ]; then
@@ -68,7 +83,7 @@ check "system user tritonz made on install, no login shell" \
     bash -c "chroot '$ROOT' getent passwd tritonz | grep -qE ':/usr/sbin/nologin$|:/sbin/nologin$'"
 check "the device groups the units name exist (i2c, gpio, dialout, video)" \
     bash -c "for g in i2c gpio dialout video; do chroot '$ROOT' getent group \$g > /dev/null || exit 1; done"
-units="tritonz.target nft-tritonz.service tritonz-propulsion.service tritonz-manipulation.service tritonz-sensing.service tritonz-video.service tritonz-gateway.service tritonz-sim.service tritonz-recorder.service"
+units="tritonz.target nft-tritonz.service tritonz-propulsion.service tritonz-manipulation.service tritonz-sensing.service tritonz-video.service tritonz-gateway.service tritonz-sim.service tritonz-recorder.service tritonz-web.service"
 # verify exits 0 on some findings (an unknown key is only a warning): any output is a failure.
 chroot "$ROOT" sh -c "cd /usr/lib/systemd/system && systemd-analyze verify $units" > "$TMP/verify.log" 2>&1
 verify_rc=$?
@@ -129,6 +144,20 @@ dive_written() { IN sh -c 'stat -c %U /var/lib/tritonz/dives/dive-*.mcap 2>/dev/
 check "  enabled, it writes a dive into /var/lib/tritonz/dives as user tritonz" eventually 30 dive_written ||
     IN journalctl -u tritonz-recorder --no-pager | tail -5
 IN systemctl disable --now tritonz-recorder.service > /dev/null 2>&1  # the rest of this test measures the flying services alone
+
+# The web page from the vehicle: off until enabled; the pilot token made on install guards it.
+check "tritonz-web is not started by the target" bash -c "! nsenter -t $SYSD -m -p -n -r -w systemctl is-active -q tritonz-web"
+token_stat=$(IN stat -c '%U:%G %a %s' /etc/tritonz/web.token 2>&1)
+check "the install made the pilot token /etc/tritonz/web.token: root:tritonz, mode 640, 24 characters ($token_stat)" \
+    test "$token_stat" = "root:tritonz 640 25"
+IN systemctl enable --now tritonz-web.service > "$TMP/web-enable.log" 2>&1
+check "  enabled, it says READY=1 (active)" eventually 20 IN systemctl is-active -q tritonz-web ||
+    IN journalctl -u tritonz-web --no-pager | tail -5
+check "  as user tritonz" test "$(IN stat -c %U /proc/"$(IN systemctl show -p MainPID --value tritonz-web)")" = tritonz
+web_code() { nsenter -t "$SYSD" -n curl -s -o /dev/null -w '%{http_code}' -X POST -H 'Content-Length: 0' "$@" http://127.0.0.1:8080/api/disarm; }
+check "  a control call without the token: 401; with it: 200" \
+    bash -c "[ \"\$1\" = 401 ] && [ \"\$2\" = 200 ]" _ "$(web_code)" "$(web_code -H "Authorization: Bearer $(IN cat /etc/tritonz/web.token)")"
+IN systemctl disable --now tritonz-web.service > /dev/null 2>&1
 
 # --- flying ---------------------------------------------------------------------------------
 VCLI topic echo propulsion/thrusters --json > "$TMP/thrusters.json" 2>&1 &

@@ -3,7 +3,10 @@
 // (arm, disarm, gripper, hold-to-move, keys) that publish as the web source through the shared
 // pilot client. The page sends a command 20 times a second while it is open and nothing when
 // it is closed or hidden: this server never repeats a command on its own, so a browser that
-// stops sending holds nothing and propulsion's failsafe acts.
+// stops sending holds nothing and propulsion's failsafe acts. Beyond localhost it wants the pilot
+// token (web_access.hpp); under systemd (deploy/systemd/tritonz-web.service) it says READY=1 once
+// listening and feeds the watchdog while it still serves.
+#include <arpa/inet.h>
 #include <httplib.h>
 #include <fmt/format.h>
 
@@ -13,10 +16,13 @@
 
 #include "context.hpp"
 #include "gamepad_mapping.hpp"
+#include "tritonz/common/heartbeat.hpp"
 #include "tritonz/runtime/message_codec.hpp"
+#include "tritonz/runtime/systemd_notifier.hpp"
 #include "vehicle_modes.hpp"
 #include "vehicle_snapshot.hpp"
 #include "video_receiver.hpp"
+#include "web_access.hpp"
 #include "web_assets.hpp"
 
 namespace tritonz::cli {
@@ -56,6 +62,15 @@ bool refuse_other_body(const httplib::Request& req, httplib::Response& res) {
     return true;
 }
 
+// 127.0.0.0/8, ::1 and "localhost": only this host can reach the page.
+bool loopback(const std::string& address) {
+    in_addr v4{};
+    if (inet_pton(AF_INET, address.c_str(), &v4) == 1) {
+        return (ntohl(v4.s_addr) >> 24) == 127;
+    }
+    return address == "::1" || address == "localhost";
+}
+
 std::string result_json(const RequestResult& r) {
     return fmt::format("{{\"ok\":{},\"message\":\"{}\"}}", r.ok() ? "true" : "false", codec_detail::json_escape(r.message));
 }
@@ -67,6 +82,10 @@ void add_web(CLI::App& app, Context& ctx) {
         std::string bind = "127.0.0.1";
         int port = 8080;
         std::string mapping;
+        std::string token_file;
+        bool open_telemetry = false;
+        std::string cert;
+        std::string key;
     };
     auto o = std::make_shared<Options>();
     auto* cmd = app.add_subcommand("web", "the pilot's web page: video with detections, telemetry, controls");
@@ -76,14 +95,35 @@ void add_web(CLI::App& app, Context& ctx) {
     cmd->add_option("--mapping", o->mapping,
                     "the page's gamepad mapping, as teleop's (default: ~/.config/tritonz/gamepad.yaml, then "
                     "/etc/tritonz/gamepad.yaml, else built in)");
+    cmd->add_option("--token-file", o->token_file,
+                    "the pilot token every control call must present (needed with a --bind beyond localhost; the "
+                    "package writes /etc/tritonz/web.token)");
+    cmd->add_flag("--open-telemetry", o->open_telemetry, "video, telemetry and the gamepad mapping without the token");
+    auto* cert_option = cmd->add_option("--cert", o->cert, "HTTPS: the server's certificate (PEM), e.g. from tritonz keys");
+    auto* key_option = cmd->add_option("--key", o->key, "HTTPS: the certificate's private key (PEM)");
+    cert_option->needs(key_option);
+    key_option->needs(cert_option);
     cmd->callback([&ctx, o] {
         std::string mapping_json;
+        std::string token;
         try {
             mapping_json = GamepadMapping::find(o->mapping).json();
+            if (!o->token_file.empty()) {
+                token = read_pilot_token(o->token_file);
+            }
         } catch (const ConfigError& e) {
             fail(ctx, e.what());
             return;
         }
+        if (token.empty() && !loopback(o->bind)) {
+            fail(ctx, fmt::format("--bind {} lets the network drive: give --token-file FILE with the pilot token (the "
+                                  "package writes /etc/tritonz/web.token; or: head -c 18 /dev/urandom | base64 > FILE)",
+                                  o->bind));
+            return;
+        }
+        const WebAccess access(token, o->open_telemetry);
+        RefusalLog refusals;
+        std::mutex refusals_mutex;
         if (ctx.dds.node.empty()) {
             ctx.dds.node = "web";  // its own identity under DDS Security
         }
@@ -95,7 +135,34 @@ void add_web(CLI::App& app, Context& ctx) {
         VideoReceiver video(p, "tritonz-web");
         std::mutex pilot_mutex;  // handlers run on the server's pool
 
-        httplib::Server svr;
+        std::unique_ptr<httplib::Server> server_made;
+        if (!o->cert.empty()) {
+            server_made = std::make_unique<httplib::SSLServer>(o->cert.c_str(), o->key.c_str());
+            if (!server_made->is_valid()) {
+                fail(ctx, fmt::format("cannot serve HTTPS with {} and {}: not a PEM certificate and its key, or unreadable",
+                                      o->cert, o->key));
+                return;
+            }
+        } else {
+            server_made = std::make_unique<httplib::Server>();
+        }
+        httplib::Server& svr = *server_made;
+        svr.set_pre_routing_handler([&](const httplib::Request& req, httplib::Response& res) {
+            const auto route = classify_web_route(req.method, req.path);
+            if (access.allows(route, access.presents_token(req.get_header_value("Cookie"), req.get_header_value("Authorization")))) {
+                return httplib::Server::HandlerResponse::Unhandled;
+            }
+            {
+                std::lock_guard lock(refusals_mutex);
+                if (const auto line = refusals.refuse(req.remote_addr, req.method + " " + req.path, "no pilot token",
+                                                          std::chrono::steady_clock::now())) {
+                    std::cerr << "tritonz web: " << *line << std::endl;
+                }
+            }
+            reply_json(res, 401, "{\"ok\":false,\"message\":\"the pilot token is needed: sign in on the page, or send "
+                                 "'Authorization: Bearer TOKEN'\"}");
+            return httplib::Server::HandlerResponse::Handled;
+        });
         svr.set_keep_alive_max_count(100000);  // the page posts 20 commands a second on one connection
         // Each open connection holds a worker (a page keeps its video, its events and a few
         // keep-alive connections): room for several pages at once.
@@ -106,6 +173,31 @@ void add_web(CLI::App& app, Context& ctx) {
             });
         }
         svr.Get("/", [](const httplib::Request&, httplib::Response& res) { res.set_redirect("/index.html"); });
+        svr.Get("/api/session", [&](const httplib::Request& req, httplib::Response& res) {
+            const bool in = access.presents_token(req.get_header_value("Cookie"), req.get_header_value("Authorization"));
+            reply_json(res, 200, fmt::format("{{\"token_needed\":{},\"signed_in\":{},\"open_telemetry\":{}}}",
+                                             access.token_needed(), in, access.open_telemetry()));
+        });
+        svr.Post("/api/login", [&](const httplib::Request& req, httplib::Response& res) {
+            if (refuse_other_body(req, res)) {
+                return;
+            }
+            if (!access.token_needed()) {
+                return reply_json(res, 200, "{\"ok\":true,\"message\":\"no token needed here\"}");
+            }
+            if (!access.matches(req.get_param_value("token"))) {
+                {
+                    std::lock_guard lock(refusals_mutex);
+                    if (const auto line = refusals.refuse(req.remote_addr, "a sign-in", "not the pilot token",
+                                                          std::chrono::steady_clock::now())) {
+                        std::cerr << "tritonz web: " << *line << std::endl;
+                    }
+                }
+                return reply_json(res, 401, "{\"ok\":false,\"message\":\"not the pilot token\"}");
+            }
+            res.set_header("Set-Cookie", access.session_cookie());
+            reply_json(res, 200, "{\"ok\":true,\"message\":\"signed in\"}");
+        });
         // The same mapping as `tritonz teleop --gamepad`, in SDL's names (app.js translates them).
         svr.Get("/api/gamepad", [&mapping_json](const httplib::Request&, httplib::Response& res) { reply_json(res, 200, mapping_json); });
 
@@ -254,10 +346,21 @@ void add_web(CLI::App& app, Context& ctx) {
             return;
         }
         std::thread server([&] { svr.listen_after_bind(); });
-        std::cout << fmt::format("tritonz web: http://{}:{}/ (vehicle '{}', domain {}); Ctrl-C to stop", o->bind, o->port,
-                                 ctx.dds.vehicle, ctx.dds.domain)
+        std::cout << fmt::format("tritonz web: {}://{}:{}/ (vehicle '{}', domain {}{}); Ctrl-C to stop", o->cert.empty() ? "http" : "https",
+                                 o->bind, o->port, ctx.dds.vehicle, ctx.dds.domain,
+                                 access.token_needed() ? (access.open_telemetry() ? ", controls need the pilot token"
+                                                                                  : ", the pilot token needed")
+                                                       : "")
                   << std::endl;
-        ctx.shutdown->wait_for(std::chrono::hours(24 * 365));
+        SteadyClock clock;
+        Heartbeat heartbeat(clock);
+        SystemdNotifier notifier(heartbeat);
+        notifier.ready("serving the pilot page on port " + std::to_string(o->port));
+        while (!ctx.shutdown->wait_for(std::chrono::milliseconds(250))) {
+            if (svr.is_running()) {
+                heartbeat.beat();
+            }
+        }
         svr.stop();
         server.join();
     });

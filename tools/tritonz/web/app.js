@@ -283,16 +283,18 @@ setInterval(() => {
   showAlarms(["NO TELEMETRY from tritonz web for " + ((Date.now() - lastTelemetry) / 1000).toFixed(0) + " s"]);
 }, 250);
 
-const events = new EventSource("/events");
-events.addEventListener("telemetry", (ev) => {
-  const doc = JSON.parse(ev.data);
-  lastTelemetry = Date.now();
-  render(doc);
-  showAlarms(alarmsOf(doc));
-  $("conn").textContent = "";
-});
-events.addEventListener("detections", (ev) => { detections = JSON.parse(ev.data); window.tritonz.detections = detections; });
-events.onerror = () => { $("conn").textContent = "server not answering"; $("state").textContent = "no link"; $("state").className = "badge warn"; };
+function readEvents() {
+  const events = new EventSource("/events");
+  events.addEventListener("telemetry", (ev) => {
+    const doc = JSON.parse(ev.data);
+    lastTelemetry = Date.now();
+    render(doc);
+    showAlarms(alarmsOf(doc));
+    $("conn").textContent = "";
+  });
+  events.addEventListener("detections", (ev) => { detections = JSON.parse(ev.data); window.tritonz.detections = detections; });
+  events.onerror = () => { $("conn").textContent = "server not answering"; $("state").textContent = "no link"; $("state").className = "badge warn"; };
+}
 
 // ---- commands -----------------------------------------------------------------------------
 const held = new Map();  // axis -> value, from buttons and keys
@@ -302,8 +304,10 @@ let grip = null;
 function axis(name) { let v = 0; for (const [k, val] of held) if (k.startsWith(name + ":")) v += val; return Math.max(-1, Math.min(1, v)); }
 
 async function post(url) {
+  if (signIn.needed && !signIn.done) return { ok: false, message: "sign in with the pilot token first" };
   try {
     const r = await fetch(url, { method: "POST", cache: "no-store" });
+    if (r.status === 401) showSignIn("the server asks for the pilot token again");
     return await r.json();
   } catch (e) {
     return { ok: false, message: String(e) };
@@ -327,10 +331,12 @@ const padSettleMs = 150;
 const pad = { mapping: null, phase: "absent", values: { surge: 0, sway: 0, heave: 0, yaw: 0 }, buttons: {},
               stopped: false, name: "", key: "", grip: null, gripReleased: false, appearedAt: 0, why: "" };
 window.tritonz.pad = pad;
-fetch("/api/gamepad", { cache: "no-store" }).then((r) => r.json()).then((m) => {
-  pad.mapping = m;
-  $("gain").value = m.initial_gain; $("gain-value").textContent = $("gain").value;
-}).catch(() => {});
+function readGamepadMapping() {
+  fetch("/api/gamepad", { cache: "no-store" }).then((r) => r.json()).then((m) => {
+    pad.mapping = m;
+    $("gain").value = m.initial_gain; $("gain-value").textContent = $("gain").value;
+  }).catch(() => {});
+}
 
 function shapeAxis(raw, m) {
   const v = m.invert ? -raw : raw, a = Math.min(1, Math.abs(v));
@@ -505,4 +511,44 @@ $("arm").addEventListener("click", () => request("arm"));
 $("disarm").addEventListener("click", () => request("disarm"));
 $("gain").addEventListener("input", () => { $("gain-value").textContent = $("gain").value; });
 
-readVideo();
+// ---- the pilot token ----------------------------------------------------------------------
+// Beyond localhost the server wants the pilot token (tools/tritonz/web_access.hpp): the sign-in
+// sets a cookie that every request then carries. Until then nothing is posted, and video and
+// telemetry start only if the server leaves them open.
+const signIn = { needed: true, done: false };  // nothing posted before the server has said
+let streaming = false;
+function startStreams() {
+  if (streaming) return;
+  streaming = true;
+  readVideo();
+  readEvents();
+  readGamepadMapping();
+}
+function showSignIn(why) {
+  signIn.needed = true;
+  signIn.done = false;
+  $("signin").hidden = false;
+  $("signin-answer").textContent = why;
+  $("token").focus();
+}
+$("signin").addEventListener("submit", async (ev) => {
+  ev.preventDefault();
+  const body = new URLSearchParams({ token: $("token").value });
+  const r = await fetch("/api/login", { method: "POST", body, cache: "no-store" }).catch(() => null);
+  const answer = r ? await r.json().catch(() => ({})) : { message: "server not answering" };
+  if (r && r.ok) {
+    signIn.done = true;
+    $("signin").hidden = true;
+    $("token").value = "";
+    startStreams();
+  } else {
+    $("signin-answer").textContent = answer.message || "refused";
+  }
+});
+fetch("/api/session", { cache: "no-store" }).then((r) => r.json()).then((s) => {
+  signIn.needed = s.token_needed;
+  signIn.done = s.signed_in;
+  window.tritonz.session = s;
+  if (s.token_needed && !s.signed_in) showSignIn("this page drives the vehicle: sign in with the pilot token");
+  if (!s.token_needed || s.signed_in || s.open_telemetry) startStreams();
+}).catch(() => { signIn.needed = false; startStreams(); });
