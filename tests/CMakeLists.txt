@@ -56,6 +56,9 @@ tritonz_test(unit_topside_config 28 LABELS unit
 tritonz_test(unit_web_access 29 LABELS unit
   SOURCES unit/web_access_test.cpp
   LIBS tritonz_cli_logic)
+tritonz_test(unit_doctor 51 LABELS unit
+  SOURCES unit/doctor_test.cpp
+  LIBS tritonz_doctor tritonz_cli_logic)
 tritonz_test(unit_codec 12 LABELS unit
   SOURCES unit/message_codec_test.cpp unit/idl_contract_test.cpp
   LIBS tritonz_runtime)
@@ -136,6 +139,11 @@ add_test(NAME unit_install_deps COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/
   $<TARGET_FILE:tritonz-propulsion> $<TARGET_FILE:tritonz-manipulation> $<TARGET_FILE:tritonz-sensing> $<TARGET_FILE:tritonz-video>
   $<TARGET_FILE:tritonz-gateway> $<TARGET_FILE:tritonz-sim> $<TARGET_FILE:tritonz-recorder>)
 set_tests_properties(unit_install_deps PROPERTIES LABELS unit TIMEOUT 60)
+
+# Issue 29, part 2: tritonz doctor on this machine's real (absent) devices.
+add_test(NAME unit_doctor_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/doctor_test.sh
+  $<TARGET_FILE:tritonz> ${CMAKE_SOURCE_DIR}/deploy)
+set_tests_properties(unit_doctor_cli PROPERTIES LABELS unit TIMEOUT 60)
 
 # Issue 23, items 10-12: usage errors and the commonest failures' sentences.
 add_test(NAME unit_cli_usage COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/cli_usage_test.sh

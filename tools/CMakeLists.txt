@@ -7,6 +7,14 @@ target_include_directories(tritonz_cli_logic PUBLIC tritonz)
 find_package(OpenSSL REQUIRED)
 target_link_libraries(tritonz_cli_logic PUBLIC tritonz_common tritonz_gateway PRIVATE tritonz_runtime OpenSSL::Crypto tritonz_warnings)
 
+# `tritonz doctor`: the services' own config loaders, asked about the devices they name.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod)
+add_library(tritonz_doctor STATIC tritonz/doctor_checks.cpp tritonz/doctor_probe_linux.cpp)
+target_include_directories(tritonz_doctor PUBLIC tritonz)
+target_link_libraries(tritonz_doctor PUBLIC tritonz_runtime PRIVATE tritonz_propulsion tritonz_manipulation tritonz_sensing
+  PkgConfig::GPIOD tritonz_warnings)
+
 # The web page's files, built in: the binary serves them with nothing read from disk.
 set(WEB_FILES index.html app.js style.css)
 list(TRANSFORM WEB_FILES PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/tritonz/web/" OUTPUT_VARIABLE WEB_PATHS)
@@ -18,7 +26,6 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp
 
 # Debian builds cpp-httplib as a library: the header declares, libcpp-httplib defines, and its
 # pkg-config file carries the feature macros (HTTPS among them) the library was built with.
-find_package(PkgConfig REQUIRED)
 pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 # The CLI is two executables (see tritonz/cli_main.hpp): `tritonz`, which links no OpenCV and so
@@ -31,8 +38,8 @@ target_link_libraries(tritonz_cli_shell PUBLIC tritonz_runtime tritonz_video_fee
 add_executable(tritonz
   tritonz/main.cpp tritonz/imaging_noun.cpp tritonz/topic_list.cpp tritonz/topic_info.cpp tritonz/topic_type.cpp tritonz/topic_endpoints.cpp tritonz/topic_echo.cpp tritonz/topic_hz.cpp tritonz/topic_pub.cpp
   tritonz/request_verb.cpp tritonz/arm.cpp tritonz/disarm.cpp tritonz/gripper.cpp tritonz/mode.cpp tritonz/status.cpp tritonz/vehicle_snapshot.cpp tritonz/teleop.cpp
-  tritonz/handheld.cpp tritonz/mcu_emulator.cpp tritonz/web.cpp tritonz/keys.cpp tritonz/record.cpp tritonz/play.cpp tritonz/config_show.cpp ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp)
-target_link_libraries(tritonz PRIVATE tritonz_cli_shell tritonz_cli_logic tritonz_hardware tritonz_recorder_capture PkgConfig::CPP_HTTPLIB OpenSSL::SSL tritonz_warnings)
+  tritonz/handheld.cpp tritonz/mcu_emulator.cpp tritonz/web.cpp tritonz/keys.cpp tritonz/record.cpp tritonz/play.cpp tritonz/config_show.cpp tritonz/doctor.cpp ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp)
+target_link_libraries(tritonz PRIVATE tritonz_cli_shell tritonz_cli_logic tritonz_doctor tritonz_hardware tritonz_recorder_capture PkgConfig::CPP_HTTPLIB OpenSSL::SSL tritonz_warnings)
 
 add_executable(tritonz-imaging tritonz/imaging_main.cpp tritonz/trial_surge.cpp tritonz/trial_hold.cpp tritonz/trial_support.cpp tritonz/trial_plot.cpp tritonz/video_save.cpp tritonz/video_view.cpp
   tritonz/bag_info.cpp tritonz/bag_export.cpp tritonz/bag_plot.cpp tritonz/bag_repair.cpp)

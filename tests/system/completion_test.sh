@@ -25,7 +25,7 @@ check "modes" grep -qx depth-hold <<< "$(complete_line tritonz mode d)"
 contract=$("$CLI" topic type no/such 2>&1 | sed 's/.*the TritonZ topics are: //; s/, /\n/g' | sort)
 script=$(tr ' ' '\n' <<< "$_tritonz_topics" | sort)
 check "topic names are exactly the contract's" test "$contract" = "$script"
-for verb in "teleop" "web" "topic list" "topic info" "topic type" "topic echo" "topic hz" "topic pub" "status" "arm" "gripper close" "mode stabilize" "trial surge" "trial depth" "trial heading" "handheld" "mcu-emulator" "keys" "record" "play x.mcap" "bag export x.mcap" "bag plot x.mcap" "bag repair x.mcap"; do
+for verb in "teleop" "web" "topic list" "topic info" "topic type" "topic echo" "topic hz" "topic pub" "status" "arm" "gripper close" "mode stabilize" "trial surge" "trial depth" "trial heading" "handheld" "mcu-emulator" "keys" "record" "play x.mcap" "bag export x.mcap" "bag plot x.mcap" "bag repair x.mcap" "doctor"; do
     offered=$(complete_line tritonz $verb pilot/command -- | grep -vE '^--(domain|vehicle|profiles|help|version)$')
     known=$("$CLI" $verb --help 2>&1 | grep -oE '^\s+(-[a-z],)?--[a-z-]+' | sed 's/.*--/--/')
     missing=$(comm -23 <(sort <<< "$offered") <(sort <<< "$known"))

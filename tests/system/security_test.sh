@@ -119,6 +119,18 @@ TRITONZ_KEYS="$TMP/expired" "$CLI" status --once > "$TMP/expired.txt" 2>&1
 rc=$?
 check "an expired certificate: the CLI exits 1 saying since when" bash -c \
     "[ $rc = 1 ] && grep -q 'expired on 2020-01-02 00:00:00 UTC' '$TMP/expired.txt'" || cat "$TMP/expired.txt"
+# Files from two `tritonz keys` runs mixed: Fast DDS would only never authenticate.
+cp -r "$K" "$TMP/mixed"
+cp "$TMP/other/topside/key.pem" "$TMP/mixed/topside/key.pem"
+TRITONZ_KEYS="$TMP/mixed" "$CLI" status --once > "$TMP/mixed.txt" 2>&1
+rc=$?
+check "a private key that is not the certificate's: exit 1 naming both" bash -c \
+    "[ $rc = 1 ] && grep -q 'mixed/topside/key.pem is not the key of .*mixed/topside/cert.pem' '$TMP/mixed.txt'" || cat "$TMP/mixed.txt"
+cp "$TMP/other/topside/key.pem" "$TMP/other/topside/cert.pem" "$TMP/mixed/topside/"
+TRITONZ_KEYS="$TMP/mixed" "$CLI" status --once > "$TMP/mixed-ca.txt" 2>&1
+rc=$?
+check "an identity another CA signed beside this ca.pem: exit 1 saying so" bash -c \
+    "[ $rc = 1 ] && grep -q 'mixed/topside/cert.pem is not signed by .*mixed/ca.pem' '$TMP/mixed-ca.txt'" || cat "$TMP/mixed-ca.txt"
 TRITONZ_KEYS="$TMP/nowhere" "$PROP" > "$TMP/missing.txt" 2>&1
 rc=$?
 check "no keys where TRITONZ_KEYS points: exit 1 naming the file" bash -c \

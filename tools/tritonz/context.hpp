@@ -70,5 +70,6 @@ void add_bag_export(CLI::App& bag, Context& ctx);
 void add_bag_plot(CLI::App& bag, Context& ctx);
 void add_bag_repair(CLI::App& bag, Context& ctx);
 void add_config(CLI::App& app, Context& ctx);
+void add_doctor(CLI::App& app, Context& ctx);
 
 }  // namespace tritonz::cli

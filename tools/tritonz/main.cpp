@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
         add_record(app, ctx);
         add_play(app, ctx);
         add_config(app, ctx);
+        add_doctor(app, ctx);
         add_imaging_noun(app, ctx, "bag", kBagDescription, argv);
     });
 }

@@ -22,11 +22,19 @@ std::string utc(const ASN1_TIME* t) {
     return buf;
 }
 
-void check_certificate(const std::string& path) {
+using X509Ptr = std::unique_ptr<X509, void (*)(X509*)>;
+
+X509Ptr read_certificate(const std::string& path, const char* what) {
     std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "r"), &std::fclose);
-    if (!f) throw DdsError("identity certificate " + path + " cannot be opened");
-    std::unique_ptr<X509, void (*)(X509*)> cert(PEM_read_X509(f.get(), nullptr, nullptr, nullptr), &X509_free);
-    if (!cert) throw DdsError("identity certificate " + path + " is not a PEM certificate");
+    if (!f) throw DdsError(std::string(what) + " " + path + " cannot be opened");
+    X509Ptr cert(PEM_read_X509(f.get(), nullptr, nullptr, nullptr), &X509_free);
+    if (!cert) throw DdsError(std::string(what) + " " + path + " is not a PEM certificate");
+    return cert;
+}
+
+void check_files(const SecurityFiles& files) {
+    auto cert = read_certificate(files.certificate, "identity certificate");
+    const std::string& path = files.certificate;
     const std::time_t now = std::time(nullptr);
     char clock[32];
     std::strftime(clock, sizeof(clock), "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&now));
@@ -40,6 +48,19 @@ void check_certificate(const std::string& path) {
         throw DdsError("identity certificate " + path + " expired on " + utc(X509_get0_notAfter(cert.get())) +
                        " (this host's clock says " + clock + "): issue new keys with tritonz keys");
     }
+    // Fast DDS would fail these only as a participant that never authenticates, without a reason.
+    const auto ca = read_certificate(files.ca, "CA certificate");
+    if (X509_verify(cert.get(), X509_get0_pubkey(ca.get())) != 1) {
+        throw DdsError("identity certificate " + path + " is not signed by " + files.ca +
+                       ": copy the node's files and ca.pem from one `tritonz keys --out` directory");
+    }
+    std::unique_ptr<FILE, int (*)(FILE*)> k(std::fopen(files.private_key.c_str(), "r"), &std::fclose);
+    std::unique_ptr<EVP_PKEY, void (*)(EVP_PKEY*)> key(k ? PEM_read_PrivateKey(k.get(), nullptr, nullptr, nullptr) : nullptr,
+                                                       &EVP_PKEY_free);
+    if (!key || X509_check_private_key(cert.get(), key.get()) != 1) {
+        throw DdsError("private key " + files.private_key + (key ? " is not the key of " + path : " cannot be read as a PEM key") +
+                       ": copy the node's cert.pem and key.pem together from one `tritonz keys --out` directory");
+    }
 }
 
 }  // namespace
@@ -51,8 +72,7 @@ SecurityFiles SecurityFiles::in(const std::string& keys_dir, const std::string& 
             (d / node / "key.pem").string(), (d / node / "permissions.p7s").string()};
 }
 
-void apply_security(eprosima::fastdds::dds::DomainParticipantQos& qos, const std::string& keys_dir,
-                    const std::string& node) {
+std::time_t check_security(const std::string& keys_dir, const std::string& node) {
     const auto files = SecurityFiles::in(keys_dir, node);
     for (const auto* p : {&files.ca, &files.governance, &files.certificate, &files.private_key, &files.permissions}) {
         if (!std::filesystem::exists(*p)) {
@@ -60,7 +80,17 @@ void apply_security(eprosima::fastdds::dds::DomainParticipantQos& qos, const std
                            "'): make the keys with `tritonz keys --out DIR` and copy the node's part to this host");
         }
     }
-    check_certificate(files.certificate);
+    check_files(files);
+    const auto cert = read_certificate(files.certificate, "identity certificate");
+    std::tm tm{};
+    ASN1_TIME_to_tm(X509_get0_notAfter(cert.get()), &tm);
+    return timegm(&tm);
+}
+
+void apply_security(eprosima::fastdds::dds::DomainParticipantQos& qos, const std::string& keys_dir,
+                    const std::string& node) {
+    const auto files = SecurityFiles::in(keys_dir, node);
+    check_security(keys_dir, node);
     auto& props = qos.properties().properties();
     const auto add = [&props](const std::string& name, const std::string& value) { props.emplace_back(name, value); };
     add("dds.sec.auth.plugin", "builtin.PKI-DH");

@@ -13,6 +13,7 @@
 
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,11 @@ struct SecurityFiles {
     std::string ca, governance, certificate, private_key, permissions;
     static SecurityFiles in(const std::string& keys_dir, const std::string& node);
 };
+
+// Checks `node`'s files in `keys_dir` as apply_security does: each is there, the certificate is
+// valid at this host's time, signed by the CA, and the private key is its key. Throws DdsError
+// naming the file and what to do; returns when the certificate expires (UTC).
+std::time_t check_security(const std::string& keys_dir, const std::string& node);
 
 // Adds the security plugins' properties for `node` to `qos`. Throws DdsError, naming the file and
 // what to do, when a file is missing or the node's certificate is not valid at this host's time
