@@ -18,6 +18,7 @@ install(DIRECTORY deploy/systemd/tritonz-.service.d DESTINATION lib/systemd/syst
 install(FILES deploy/systemd/tritonz.sysusers DESTINATION lib/sysusers.d RENAME tritonz.conf)
 install(FILES deploy/bash-completion/tritonz DESTINATION share/bash-completion/completions)
 install(FILES README.md gateway/PROTOCOL.md DESTINATION share/doc/tritonz)
+install(DIRECTORY docs/ DESTINATION share/doc/tritonz/docs)
 
 # Every file the package puts under /etc, for dpkg's conffiles.
 file(GLOB_RECURSE _configs RELATIVE ${CMAKE_SOURCE_DIR}/deploy/config ${CMAKE_SOURCE_DIR}/deploy/config/*)

@@ -145,6 +145,10 @@ add_test(NAME unit_doctor_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/do
   $<TARGET_FILE:tritonz> ${CMAKE_SOURCE_DIR}/deploy)
 set_tests_properties(unit_doctor_cli PROPERTIES LABELS unit TIMEOUT 60)
 
+# Issue 29, part 1: README's sh blocks run as a reader runs them (the demo among them).
+add_test(NAME system_readme COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/readme_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(system_readme PROPERTIES LABELS system ENVIRONMENT "TRITONZ_DOMAIN=52" TIMEOUT 300 SKIP_RETURN_CODE 77)
+
 # Issue 23, items 10-12: usage errors and the commonest failures' sentences.
 add_test(NAME unit_cli_usage COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/cli_usage_test.sh
   ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/deploy)

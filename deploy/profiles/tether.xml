@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
   TritonZ QoS profiles for a thin, lossy tether (or a WiFi buoy): the same topic classes as
-  lan.xml, with the timing changed where loss hurt (measured in README, "The tether").
+  lan.xml, with the timing changed where loss hurt (measured in docs/tether.md).
   - UDP only: no shared-memory transport and no data sharing, so no boost interprocess mutex
     whose timed lock dies when the host's clock steps back, and every packet goes through the
     interface we measure.

@@ -187,7 +187,7 @@ TEST(QosProfiles, OwnAddressesComeFromTheEnvironmentAndAreWhereDiscoveryReachesU
 }
 
 // Fast DDS 2.9's shared memory lets a process killed outright leave its port looking healthy to
-// its peers, and its successor unheard (README, "Why neither profile uses shared memory").
+// its peers, and its successor unheard (docs/tether.md, "Why neither profile uses shared memory").
 TEST(QosProfiles, TheLanProfileIsUdpOnlyWithoutDataSharing) {
     Participant p(options("udp"));
     auto writer = p.make_writer(topics::propulsion_status);

@@ -265,7 +265,7 @@ check "  the thawed-and-aborted process replayed nothing: back disarmed, neutral
     bash -c "tail -n 3 '$TMP/thrusters.json' | grep -q '\"name\":\"h_port\",\"effort\":0,'"
 echo "   outage in propulsion/thrusters: $(longest_gap_after "$TMP/thrusters.json" "$before") ms"
 
-# --- DDS Security, set up as README says for the Pi -------------------------------------------
+# --- DDS Security, set up as docs/deployment.md says for the Pi -------------------------------------------
 "$BUILD/tools/tritonz" keys --out "$TMP/keys" > /dev/null
 mkdir -p "$ROOT/etc/tritonz/keys"
 cp -r "$TMP/keys/ca.pem" "$TMP/keys/governance.p7s" "$TMP/keys/vehicle" "$TMP/keys/gateway" "$TMP/keys/topside" \

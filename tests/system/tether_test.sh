@@ -10,7 +10,7 @@ set -uo pipefail
 BUILD=$(cd "$1" && pwd)
 source "$(dirname "$0")/lib.sh"
 # Without fresh `tritonz arm` processes here (one address: their endpoint discovery over the lossy
-# link takes seconds; README, "The tether"); the two-address run below has them.
+# link takes seconds; docs/tether.md); the two-address run below has them.
 out=$(bash "$(dirname "$0")/tether.sh" "$BUILD" --loss 20 --seconds 45 --profile tether --no-fresh 2>&1)
 echo "$out" | grep '^tether:'
 row=$(grep 'tether: profile=' <<< "$out" | tail -1)
@@ -28,7 +28,7 @@ check "discovery by unicast only, and most commands applied ($applied of $offere
     awk -v a="$applied" -v o="$offered" 'BEGIN { exit !(o > 500 && a >= 0.7 * o) }'
 check "no failsafe trip: longest gap between applied commands $(get gap_max_ms "$row") ms (< 500)" \
     test "$(get trips "$row")" = 0
-# The 0.5 s p99 target is the ten-minute runs' (README, about 100 requests); of these 8 the p99 is
+# The 0.5 s p99 target is the ten-minute runs' (docs/tether.md, about 100 requests); of these 8 the p99 is
 # the slowest, and one run in ten beside two CPU hogs had 707 ms (a request or its answer lost,
 # and the repair late on a busy machine). So: none lost, each within 1 s, as below.
 arms=$(get tool_arm "$row") disarms=$(get tool_disarm "$row") arm_max=$(get tool_arm_max_ms "$row")
@@ -51,7 +51,7 @@ top_second=$(get second "${packets#*topside }") top_sent=$(get sent "${packets#*
 check "TRITONZ_ADDRESSES: each side sent to the other's second address too ($rov_second of $rov_sent, $top_second of $top_sent)" \
     awk -v a="$rov_second" -v b="$rov_sent" -v c="$top_second" -v d="$top_sent" 'BEGIN { exit !(b > 0 && d > 0 && a >= b / 3 && c >= d / 3) }'
 check "  no failsafe trip: longest gap $(get gap_max_ms "$row") ms" test "$(get trips "$row")" = 0
-# A handful of requests cannot measure a p99 (the 10-minute run does: README's tether table): here
+# A handful of requests cannot measure a p99 (the 10-minute run does: docs/tether.md's table): here
 # none is lost and each is answered within 1 s (one run in ten beside two CPU hogs had 655 ms as
 # the slowest of 5, a request and its repair both lost).
 arms=$(get tool_arm "$row")
@@ -64,7 +64,7 @@ check "  every fresh tritonz arm and disarm answered ($fresh_arms, $fresh_disarm
 
 # DDS Security on both sides (keys from `tritonz keys`), one address per side: each fresh `tritonz
 # arm` / `disarm` first authenticates over the lossy link, and none may be lost (their times are
-# the 10-minute run's to measure: README's tether table); nor the running tool's, nor a
+# the 10-minute run's to measure: docs/tether.md's table); nor the running tool's, nor a
 # late-joining `tritonz status --once`.
 out=$(bash "$(dirname "$0")/tether.sh" "$BUILD" --loss 20 --seconds 30 --profile tether --keys 2>&1)
 echo "$out" | grep '^tether:'

@@ -279,7 +279,7 @@ int run_video_bench(double seconds, int samples, const VideoBenchBinaries& bins)
               << fmt::format("  {:<34} p50 {:8.1f}  p99 {:8.1f}  {}\n",
                              fmt::format("video at its budget ({:.0f} kB/s) to a viewer", video_bytes_per_s / 1e3),
                              median_of(with, &Stats::p50), video_p99, blocks_p99(with))
-              << fmt::format("  {:<34} p50 {:8.1f}  p99 {:8.1f}  lost {}  (one block, no target: see README)\n",
+              << fmt::format("  {:<34} p50 {:8.1f}  p99 {:8.1f}  lost {}  (one block, no target: see docs/benchmarks.md)\n",
                              "  same, received in the bench", shared.p50, shared.p99, shared.lost)
               << fmt::format("  ratio of median p99s, with video / without: {:.2f}  (target <= 2)\n", p99_ratio);
     const bool ok = receipt.latency_ms.p50 < 30 && receipt.fps >= 29 && page.ran && page.p50_ms < 60 && p99_ratio <= 2.0;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The tether table of README: tests/system/tether.sh at 0, 5, 10, 20 and 30 % random loss each
+# The table of docs/tether.md: tests/system/tether.sh at 0, 5, 10, 20 and 30 % random loss each
 # way, 10 Mbit/s, with the given profile. Needs root. usage: tether_sweep.sh BUILD [SECONDS] [PROFILE] [--video]
 set -uo pipefail
 BUILD=$1 seconds=${2:-120} profile=${3:-tether} extra=${4:-}

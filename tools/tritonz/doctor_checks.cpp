@@ -74,8 +74,8 @@ public:
                                              what, r.detail));
             case ProbeProblem::Missing:
                 return add(Verdict::Fail, s,
-                           fmt::format("{}: no {}: `gpiodetect` lists this board's chips (a Raspberry Pi's header is "
-                                       "gpiochip0 on a Pi 4, gpiochip4 on a Pi 5)",
+                           fmt::format("{}: no {}: `gpiodetect` lists this board's chips (a Pi 3 or 4's header is "
+                                       "gpiochip0; a Pi 5 may call it gpiochip4)",
                                        what, chip));
             case ProbeProblem::NoSuchLine:
                 return add(Verdict::Fail, s, fmt::format("{}: {}: `gpioinfo {}` lists its lines", what, r.detail, chip));

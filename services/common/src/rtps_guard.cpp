@@ -419,8 +419,7 @@ Failure check_data_frag(const View& sub, std::uint8_t flags) {
         return {RtpsDefect::BadFragment, pos};
     }
     // Discovery and handshake samples are checked whole or not let in: one that comes in a
-    // single DATA_FRAG is checked as a DATA is; one split over several is dropped (README,
-    // "Security").
+    // single DATA_FRAG is checked as a DATA is; one split over several is dropped (docs/security.md).
     const Carried carried = carried_by(sub.p + 8);
     if (carried == Carried::Discovery || carried == Carried::StatelessMessage) {
         if (first_fragment != 1 || claimed < sample_size) return {RtpsDefect::FragmentedDiscovery, 20};

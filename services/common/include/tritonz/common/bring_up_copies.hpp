@@ -6,7 +6,7 @@
 // secure discovery before its first request can match; Fast DDS 2.9.1 lets none of those timers
 // be set. At 20 % loss a message is lost one time in five; sent three times, one in 125. Copies
 // cost nothing at the receiver: every reader drops a sequence number it already has, and 2.9.1
-// keeps no replay state (docs/ or README, "The tether").
+// keeps no replay state (docs/tether.md).
 //
 // Two bring-ups are covered: this participant's own (every small datagram it sends in its first
 // window), and a remote one's, from its first SPDP announcement on (datagrams to the unicast

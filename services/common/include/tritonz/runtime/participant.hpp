@@ -48,7 +48,7 @@ struct DdsOptions {
     std::vector<std::string> peers;
     // This host's own IPv4 addresses on the link, announced as where discovery reaches it. Two
     // addresses on one tether interface: Fast DDS sends each discovery datagram to both, so it is
-    // lost only when both copies are (README, "Two addresses per side"). Empty: every interface's.
+    // lost only when both copies are (docs/tether.md, "Two addresses per side"). Empty: every interface's.
     std::vector<std::string> addresses;
     std::string participant_name = "tritonz";
     // The RTPS guard (rtps_guard_transport.hpp) in front of the network transports, and shared

@@ -5,7 +5,7 @@
 // lives, the fatal-signal handler (tritonz/common/fatal.hpp) writes the neutral pulse to each
 // channel through the device the process already has open: precomputed frames and write(2) or
 // ioctl(2) only. SIGKILL and power loss run no handler: ExecStopPost (`--write-neutral`) covers
-// the first, the ESCs' own signal-loss behaviour the second (README, "When a service dies").
+// the first, the ESCs' own signal-loss behaviour the second (docs/operating.md, "When a service dies").
 
 #include <cstdint>
 #include <vector>
