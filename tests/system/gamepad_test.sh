@@ -161,13 +161,7 @@ pids+=($!)
 eventually 10 grep -q "tritonz web: http://127.0.0.1:$PORT/" "$TMP/web.log"
 mapping=$(exec 8<>"/dev/tcp/127.0.0.1/$PORT"; printf 'GET /api/gamepad HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n' >&8; timeout 5 cat <&8)
 check "GET /api/gamepad: teleop's mapping as JSON" grep -q '"surge":{"axis":"righty","invert":true,"deadband":0.08,"expo":0.3}' <<< "$mapping"
-mkdir -p "$TMP/chromium"
-coproc BROWSER { "$CDP" "$TMP/chromium"; }
-pids+=($BROWSER_PID)
-ask() { echo "$1" >&"${BROWSER[1]}"; local line; read -r -t 40 line <&"${BROWSER[0]}" || line="error no answer"; echo "$line"; }
-answered_ok() { local a; a=$(ask "$1"); echo "    $a" >> "$TMP/cdp.log"; [[ $a == ok* ]]; }
-browser_ready() { local line; read -r -t 30 line <&"${BROWSER[0]}" && [[ $line == 'ok ready' ]]; }
-check "chromium answers on its DevTools pipe" browser_ready || give_up "no browser"
+check "chromium answers on its DevTools pipe" start_browser || give_up "no browser"
 # A standard-layout pad the test moves: window.testPad; present while window.testPadPresent.
 preload="window.testPad = { id: 'Scripted pad (STANDARD GAMEPAD)', connected: true, mapping: 'standard', timestamp: 0, axes: [0, 0, 0, 0], buttons: Array.from({ length: 17 }, () => ({ pressed: false, touched: false, value: 0 })) }; window.testPadPresent = true; Object.defineProperty(navigator, 'getGamepads', { configurable: true, value: () => [window.testPadPresent ? window.testPad : null, null, null, null] });"
 answered_ok "preload $preload" > /dev/null

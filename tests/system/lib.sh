@@ -100,6 +100,21 @@ run_with_private_shm() {
         exec env TRITONZ_PRIVATE_SHM=1 unshare --mount bash -c 'mount -t tmpfs tmpfs /dev/shm && exec bash "$0" "$@"' "$0" "$@"
     fi
 }
+# start_browser: a headless Chromium driven over its DevTools pipe by tools/browser's $CDP, as
+# the coprocess BROWSER (its pipes are not inherited by child processes: answers are read in this
+# shell). Succeeds once it said it is ready. ask LINE prints its answer to one command;
+# answered_ok LINE succeeds on an "ok" answer (each logged to $TMP/cdp.log).
+start_browser() {
+    local line
+    mkdir -p "$TMP/chromium"
+    coproc BROWSER { "$CDP" "$TMP/chromium"; }
+    pids+=($BROWSER_PID)
+    read -r -t 30 line <&"${BROWSER[0]}" && [[ $line == 'ok ready' ]] && return 0
+    tail -5 "$TMP/chromium/chromium.log" 2>/dev/null
+    return 1
+}
+ask() { echo "$1" >&"${BROWSER[1]}"; local line; read -r -t 40 line <&"${BROWSER[0]}" || line="error no answer"; echo "$line"; }
+answered_ok() { local a; a=$(ask "$1"); echo "    $a" >> "$TMP/cdp.log"; [[ $a == ok* ]]; }
 # longest_gap_after FILE NS: the longest gap (ms) between consecutive samples of a `topic echo
 # --json` stream in FILE whose source stamps are after NS (ns since the epoch, this host's clock).
 longest_gap_after() {

@@ -135,15 +135,7 @@ await_exit $! 10
 check "a second tritonz web on port $PORT: exit 1, one line naming the port" \
     bash -c "[ '$rc' = 1 ] && [ \$(wc -l < '$TMP/web2.log') -eq 1 ] && grep -q 'cannot listen on 127.0.0.1:$PORT' '$TMP/web2.log'" ||
     cat "$TMP/web2.log"
-mkdir -p "$TMP/chromium"
-coproc BROWSER { "$CDP" "$TMP/chromium"; }
-pids+=($BROWSER_PID)
-ask() { echo "$1" >&"${BROWSER[1]}"; local line; read -r -t 40 line <&"${BROWSER[0]}" || line="error no answer"; echo "$line"; }
-answered_ok() { local a; a=$(ask "$1"); echo "    $a" >> "$TMP/cdp.log"; [[ $a == ok* ]]; }
-# (The coprocess's pipes are not inherited by child processes: its answers are read here.)
-browser_ready() { local line; read -r -t 30 line <&"${BROWSER[0]}" && [[ $line == 'ok ready' ]]; }
-check "chromium answers on its DevTools pipe" browser_ready || {
-    cat "$TMP/chromium/chromium.log" 2>/dev/null | tail -5; finish; exit; }
+check "chromium answers on its DevTools pipe" start_browser || { finish; exit; }
 sleep 0.5
 check "the page loads" answered_ok "open http://127.0.0.1:$PORT/"
 check "  its title and controls are there" answered_ok "wait 10 document.title === 'TritonZ pilot' && document.querySelector('#arm') !== null"

@@ -109,13 +109,7 @@ if ! command -v chromium > /dev/null; then
     check "chromium is installed (tools/install-deps.sh)" false
     finish; exit
 fi
-mkdir -p "$TMP/chromium"
-coproc BROWSER { "$CDP" "$TMP/chromium"; }
-pids+=($BROWSER_PID)
-ask() { echo "$1" >&"${BROWSER[1]}"; local line; read -r -t 40 line <&"${BROWSER[0]}" || line="error no answer"; echo "$line"; }
-answered_ok() { local a; a=$(ask "$1"); echo "    $a" >> "$TMP/cdp.log"; [[ $a == ok* ]]; }
-browser_ready() { local line; read -r -t 30 line <&"${BROWSER[0]}" && [[ $line == 'ok ready' ]]; }
-check "chromium answers on its DevTools pipe" browser_ready || { tail -5 "$TMP/chromium/chromium.log" 2>/dev/null; finish; exit 1; }
+check "chromium answers on its DevTools pipe" start_browser || { finish; exit 1; }
 before=$(grep -c 'refused' "$TMP/web.log")
 check "the page loads and asks for the pilot token" answered_ok "open $URL/"
 check "  the sign-in shows, the state is not live" \
