@@ -88,9 +88,24 @@ c=$(code POST /api/login -d "token=${TOKEN:0:20}")
 check "sign-in with a wrong token: 401, logged" \
     bash -c "[ $c = 401 ] && grep -q 'refused a sign-in from 127.0.0.1: not the pilot token' '$TMP/web.log'"
 curl -s -D "$TMP/headers" -o /dev/null -X POST -d "token=$TOKEN" "$URL/api/login"
-check "sign-in with the token: a cookie, HttpOnly and SameSite=Strict" \
-    grep -qiE "^Set-Cookie: tritonz_pilot=$TOKEN; Path=/; HttpOnly; SameSite=Strict" "$TMP/headers"
-check "  that cookie disarms: 200" test "$(code POST /api/disarm -H "Cookie: tritonz_pilot=$TOKEN" -H 'Content-Length: 0')" = 200
+session=$(sed -nE 's/^Set-Cookie: tritonz_pilot=([0-9a-f]+); Path=\/; HttpOnly; SameSite=Strict\r?$/\1/Ip' "$TMP/headers")
+check "sign-in with the token: a session cookie (48 hex digits, not the token), HttpOnly, SameSite=Strict" \
+    test "${#session}" = 48 || cat "$TMP/headers"
+check "  that session disarms: 200" test "$(code POST /api/disarm -H "Cookie: tritonz_pilot=$session" -H 'Content-Length: 0')" = 200
+check "  the token itself as the cookie: 401" test "$(code POST /api/disarm -H "Cookie: tritonz_pilot=$TOKEN" -H 'Content-Length: 0')" = 401
+# A form another site's page sends to the vehicle from the pilot's browser, session and all.
+c=$(code POST /api/arm -H "Cookie: tritonz_pilot=$session" -H 'Origin: http://evil.example' -H 'Content-Length: 0')
+check "a POST another site's page sends (Origin elsewhere), with the session: 403, logged" \
+    bash -c "[ $c = 403 ] && grep -q 'refused POST /api/arm from 127.0.0.1: sent by a page from http://evil.example' '$TMP/web.log'"
+check "  the page's own origin: 200" \
+    test "$(code POST /api/disarm -H "Cookie: tritonz_pilot=$session" -H "Origin: $URL" -H 'Content-Length: 0')" = 200
+# (Logged once the last refusal from this address is a second old: retried until then.)
+forged_logged() {
+    curl -s -o /dev/null -X POST -H 'Content-Length: 0' "$URL/api/x%0Atritonz%20web:%20forged"
+    grep -q 'refused POST /api/x\\x0atritonz web: forged from' "$TMP/web.log"
+}
+check "a path with a newline is logged on one line, escaped" eventually 3 forged_logged
+check "  and no forged line" bash -c "! grep -q '^tritonz web: forged' '$TMP/web.log'"
 check "  disarmed" eventually 5 bash -c "status | grep -q '\"armed\":false'"
 
 # --open-telemetry: video and telemetry for anyone, the controls still behind the token.
@@ -143,6 +158,8 @@ check "  its certificate checks against the keys' CA (name 'web'): the session 2
     test "$(tls "https://web:$PORT3/api/session")" = 200
 check "  a control call without the token: 401" test "$(tls -X POST -H 'Content-Length: 0' "https://web:$PORT3/api/disarm")" = 401
 check "  with it: 200" test "$(tls -X POST -H 'Content-Length: 0' "${bearer[@]}" "https://web:$PORT3/api/disarm")" = 200
+curl -s -D "$TMP/tls-headers" -o /dev/null --cacert "$TMP/keys/ca.pem" --resolve "web:$PORT3:127.0.0.1" -X POST -d "token=$TOKEN" "https://web:$PORT3/api/login"
+check "  its session cookie is Secure (never sent over plain HTTP)" grep -qiE '^Set-Cookie: tritonz_pilot=[0-9a-f]+; .*SameSite=Strict; Secure' "$TMP/tls-headers"
 "$CLI" web --port "$((PORT + 3))" --cert "$TMP/keys/web/cert.pem" --key "$TMP/sim.log" > "$TMP/badtls.out" 2>&1; rc=$?
 check "a key that is not PEM: exit 1, one line naming both files" \
     bash -c "[ $rc -eq 1 ] && [ \$(wc -l < '$TMP/badtls.out') -eq 1 ] && grep -q 'cannot serve HTTPS with .*cert.pem and .*sim.log' '$TMP/badtls.out'" ||

@@ -121,7 +121,8 @@ void add_web(CLI::App& app, Context& ctx) {
                                   o->bind));
             return;
         }
-        const WebAccess access(token, o->open_telemetry);
+        WebAccess access(token, o->open_telemetry);
+        const bool https = !o->cert.empty();
         RefusalLog refusals;
         std::mutex refusals_mutex;
         if (ctx.dds.node.empty()) {
@@ -147,18 +148,26 @@ void add_web(CLI::App& app, Context& ctx) {
             server_made = std::make_unique<httplib::Server>();
         }
         httplib::Server& svr = *server_made;
+        const auto refuse = [&](const httplib::Request& req, const std::string& what, const std::string& why) {
+            std::lock_guard lock(refusals_mutex);
+            if (const auto line = refusals.refuse(req.remote_addr, loggable(what), why, std::chrono::steady_clock::now())) {
+                std::cerr << "tritonz web: " << *line << std::endl;
+            }
+        };
         svr.set_pre_routing_handler([&](const httplib::Request& req, httplib::Response& res) {
+            // Refused before the body is read: the connection closes rather than parse it as the next request.
+            if (req.method == "POST" && !same_origin(req.get_header_value("Origin"), req.get_header_value("Host"), https)) {
+                refuse(req, req.method + " " + req.path, "sent by a page from " + loggable(req.get_header_value("Origin")));
+                res.set_header("Connection", "close");
+                reply_json(res, 403, "{\"ok\":false,\"message\":\"a POST from another site's page is refused\"}");
+                return httplib::Server::HandlerResponse::Handled;
+            }
             const auto route = classify_web_route(req.method, req.path);
             if (access.allows(route, access.presents_token(req.get_header_value("Cookie"), req.get_header_value("Authorization")))) {
                 return httplib::Server::HandlerResponse::Unhandled;
             }
-            {
-                std::lock_guard lock(refusals_mutex);
-                if (const auto line = refusals.refuse(req.remote_addr, req.method + " " + req.path, "no pilot token",
-                                                          std::chrono::steady_clock::now())) {
-                    std::cerr << "tritonz web: " << *line << std::endl;
-                }
-            }
+            refuse(req, req.method + " " + req.path, "no pilot token");
+            res.set_header("Connection", "close");
             reply_json(res, 401, "{\"ok\":false,\"message\":\"the pilot token is needed: sign in on the page, or send "
                                  "'Authorization: Bearer TOKEN'\"}");
             return httplib::Server::HandlerResponse::Handled;
@@ -186,16 +195,10 @@ void add_web(CLI::App& app, Context& ctx) {
                 return reply_json(res, 200, "{\"ok\":true,\"message\":\"no token needed here\"}");
             }
             if (!access.matches(req.get_param_value("token"))) {
-                {
-                    std::lock_guard lock(refusals_mutex);
-                    if (const auto line = refusals.refuse(req.remote_addr, "a sign-in", "not the pilot token",
-                                                          std::chrono::steady_clock::now())) {
-                        std::cerr << "tritonz web: " << *line << std::endl;
-                    }
-                }
+                refuse(req, "a sign-in", "not the pilot token");
                 return reply_json(res, 401, "{\"ok\":false,\"message\":\"not the pilot token\"}");
             }
-            res.set_header("Set-Cookie", access.session_cookie());
+            res.set_header("Set-Cookie", access.start_session(https));
             reply_json(res, 200, "{\"ok\":true,\"message\":\"signed in\"}");
         });
         // The same mapping as `tritonz teleop --gamepad`, in SDL's names (app.js translates them).

@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 #include <openssl/crypto.h>
+#include <openssl/rand.h>
 
+#include <algorithm>
+#include <array>
 #include <cctype>
 #include <fstream>
 
@@ -17,8 +20,8 @@ bool same(const std::string& a, const std::string& b) {
 }
 
 std::string trim(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t");
-    const auto e = s.find_last_not_of(" \t");
+    const auto b = s.find_first_not_of(" \t\r");
+    const auto e = s.find_last_not_of(" \t\r");
     return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
 }
 
@@ -50,8 +53,10 @@ std::string read_pilot_token(const std::string& path) {
     std::getline(in, line);
     line = trim(line);
     for (const char c : line) {
-        if (!std::isgraph(static_cast<unsigned char>(c))) {
-            throw ConfigError(fmt::format("the pilot token in {} has a space or a control character", path));
+        if (!std::isalnum(static_cast<unsigned char>(c)) && std::string_view("+/=-_.~").find(c) == std::string_view::npos) {
+            throw ConfigError(fmt::format("the pilot token in {} has a '{}': only letters, digits and + / = - _ . ~ "
+                                          "(base64, as `head -c 18 /dev/urandom | base64` makes one)",
+                                          path, std::isprint(static_cast<unsigned char>(c)) ? std::string(1, c) : "control character"));
         }
     }
     if (line.size() < kMinTokenLength) {
@@ -69,8 +74,11 @@ bool WebAccess::presents_token(const std::string& cookie_header, const std::stri
     if (!token_needed()) {
         return false;
     }
-    constexpr std::string_view kBearer = "Bearer ";
-    if (authorization.rfind(kBearer, 0) == 0 && matches(trim(authorization.substr(kBearer.size())))) {
+    // The scheme's name is case-insensitive (RFC 9110, section 11.1).
+    constexpr std::string_view kBearer = "bearer ";
+    std::string scheme = authorization.substr(0, kBearer.size());
+    std::transform(scheme.begin(), scheme.end(), scheme.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (scheme == kBearer && matches(trim(authorization.substr(kBearer.size())))) {
         return true;
     }
     std::size_t start = 0;
@@ -81,8 +89,14 @@ bool WebAccess::presents_token(const std::string& cookie_header, const std::stri
         }
         const std::string pair = trim(cookie_header.substr(start, end - start));
         const auto eq = pair.find('=');
-        if (eq != std::string::npos && pair.substr(0, eq) == kPilotCookie && matches(pair.substr(eq + 1))) {
-            return true;
+        if (eq != std::string::npos && pair.substr(0, eq) == kPilotCookie) {
+            const std::string offered = pair.substr(eq + 1);
+            std::lock_guard lock(mutex_);
+            for (const auto& s : sessions_) {
+                if (same(offered, s)) {
+                    return true;
+                }
+            }
         }
         start = end + 1;
     }
@@ -106,10 +120,45 @@ bool WebAccess::allows(WebRoute route, bool presents_token) const {
     return false;
 }
 
-std::string WebAccess::session_cookie() const {
+std::string WebAccess::start_session(bool https) {
+    std::array<unsigned char, 24> bytes{};
+    if (RAND_bytes(bytes.data(), static_cast<int>(bytes.size())) != 1) {
+        throw std::runtime_error("no random bytes from OpenSSL for a session");
+    }
+    std::string id;
+    for (const unsigned char b : bytes) {
+        id += fmt::format("{:02x}", b);
+    }
+    {
+        std::lock_guard lock(mutex_);
+        sessions_.push_back(id);
+        while (sessions_.size() > kMaxSessions) {
+            sessions_.pop_front();
+        }
+    }
     // HttpOnly: no script on the page reads it; SameSite=Strict: another site's page cannot make
-    // this browser send it (a forged arm).
-    return fmt::format("{}={}; Path=/; HttpOnly; SameSite=Strict", kPilotCookie, token_);
+    // this browser send it; Secure over HTTPS: never sent over plain HTTP.
+    return fmt::format("{}={}; Path=/; HttpOnly; SameSite=Strict{}", kPilotCookie, id, https ? "; Secure" : "");
+}
+
+bool same_origin(const std::string& origin_header, const std::string& host_header, bool https) {
+    if (origin_header.empty()) {
+        return true;
+    }
+    return origin_header == (https ? "https://" : "http://") + host_header;
+}
+
+std::string loggable(const std::string& text) {
+    std::string out;
+    for (const char c : text) {
+        const auto u = static_cast<unsigned char>(c);
+        if (u < 0x20 || u == 0x7f || c == '"' || c == '\\') {
+            out += fmt::format("\\x{:02x}", u);
+        } else {
+            out += c;
+        }
+    }
+    return out.size() > 200 ? out.substr(0, 200) + "..." : out;
 }
 
 std::optional<std::string> RefusalLog::refuse(const std::string& address, const std::string& what, const std::string& why,
@@ -117,7 +166,9 @@ std::optional<std::string> RefusalLog::refuse(const std::string& address, const 
     if (by_address_.size() > 1000) {
         by_address_.clear();  // a scan from many addresses: forget them rather than grow
     }
-    auto [it, first] = by_address_.try_emplace(address, Seen{now, 0});
+    // One account per address and reason: a page's flood of drives without the token does not
+    // hide a forged form from the same host.
+    auto [it, first] = by_address_.try_emplace(address + '\n' + why, Seen{now, 0});
     Seen& s = it->second;
     if (!first && now - s.said < std::chrono::seconds(1)) {
         ++s.unsaid;

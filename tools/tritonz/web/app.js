@@ -79,6 +79,7 @@ async function readVideo() {
   for (;;) {
     try {
       const res = await fetch("/video.mjpg", { cache: "no-store" });
+      if (res.status === 401) { showSignIn("the server asks for the pilot token again"); return; }
       const reader = res.body.getReader();
       let buf = new Uint8Array(1 << 20), len = 0;
       for (;;) {
@@ -283,8 +284,9 @@ setInterval(() => {
   showAlarms(["NO TELEMETRY from tritonz web for " + ((Date.now() - lastTelemetry) / 1000).toFixed(0) + " s"]);
 }, 250);
 
+let events = null;
 function readEvents() {
-  const events = new EventSource("/events");
+  events = new EventSource("/events");
   events.addEventListener("telemetry", (ev) => {
     const doc = JSON.parse(ev.data);
     lastTelemetry = Date.now();
@@ -293,7 +295,11 @@ function readEvents() {
     $("conn").textContent = "";
   });
   events.addEventListener("detections", (ev) => { detections = JSON.parse(ev.data); window.tritonz.detections = detections; });
-  events.onerror = () => { $("conn").textContent = "server not answering"; $("state").textContent = "no link"; $("state").className = "badge warn"; };
+  events.onerror = () => {
+    $("conn").textContent = "server not answering"; $("state").textContent = "no link"; $("state").className = "badge warn";
+    // Refused (a 401) it stays closed: ask the server whether the page must sign in again.
+    if (events.readyState === EventSource.CLOSED) { events = null; setTimeout(checkSession, 1000); }
+  };
 }
 
 // ---- commands -----------------------------------------------------------------------------
@@ -332,7 +338,7 @@ const pad = { mapping: null, phase: "absent", values: { surge: 0, sway: 0, heave
               stopped: false, name: "", key: "", grip: null, gripReleased: false, appearedAt: 0, why: "" };
 window.tritonz.pad = pad;
 function readGamepadMapping() {
-  fetch("/api/gamepad", { cache: "no-store" }).then((r) => r.json()).then((m) => {
+  fetch("/api/gamepad", { cache: "no-store" }).then((r) => (r.ok ? r.json() : Promise.reject(r.status))).then((m) => {
     pad.mapping = m;
     $("gain").value = m.initial_gain; $("gain-value").textContent = $("gain").value;
   }).catch(() => {});
@@ -516,13 +522,13 @@ $("gain").addEventListener("input", () => { $("gain-value").textContent = $("gai
 // sets a cookie that every request then carries. Until then nothing is posted, and video and
 // telemetry start only if the server leaves them open.
 const signIn = { needed: true, done: false };  // nothing posted before the server has said
-let streaming = false;
+// Each stream ends itself when refused (video on its 401, events closed by theirs); starting them
+// again (after a sign-in, or once the server answers) starts only what is not running.
+let videoRunning = false;
 function startStreams() {
-  if (streaming) return;
-  streaming = true;
-  readVideo();
-  readEvents();
-  readGamepadMapping();
+  if (!videoRunning) { videoRunning = true; readVideo().finally(() => { videoRunning = false; }); }
+  if (!events) readEvents();
+  if (!pad.mapping) readGamepadMapping();
 }
 function showSignIn(why) {
   signIn.needed = true;
@@ -545,10 +551,14 @@ $("signin").addEventListener("submit", async (ev) => {
     $("signin-answer").textContent = answer.message || "refused";
   }
 });
-fetch("/api/session", { cache: "no-store" }).then((r) => r.json()).then((s) => {
-  signIn.needed = s.token_needed;
-  signIn.done = s.signed_in;
-  window.tritonz.session = s;
-  if (s.token_needed && !s.signed_in) showSignIn("this page drives the vehicle: sign in with the pilot token");
-  if (!s.token_needed || s.signed_in || s.open_telemetry) startStreams();
-}).catch(() => { signIn.needed = false; startStreams(); });
+// Asked at load, and again when the events stream was refused or the server did not answer.
+function checkSession() {
+  fetch("/api/session", { cache: "no-store" }).then((r) => r.json()).then((s) => {
+    signIn.needed = s.token_needed;
+    signIn.done = s.signed_in;
+    window.tritonz.session = s;
+    if (s.token_needed && !s.signed_in) showSignIn("this page drives the vehicle: sign in with the pilot token");
+    if (!s.token_needed || s.signed_in || s.open_telemetry) startStreams();
+  }).catch(() => setTimeout(checkSession, 1000));
+}
+checkSession();
