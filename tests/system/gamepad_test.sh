@@ -155,7 +155,7 @@ if ! command -v chromium > /dev/null; then
     check "chromium is installed (tools/install-deps.sh)" false
     finish; exit
 fi
-PORT=$((20000 + ($$ + 7) % 20000))
+PORT=$(tcp_port)
 "$CLI" web --port "$PORT" > "$TMP/web.log" 2>&1 &
 pids+=($!)
 eventually 10 grep -q "tritonz web: http://127.0.0.1:$PORT/" "$TMP/web.log"

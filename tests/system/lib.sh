@@ -115,6 +115,11 @@ start_browser() {
 }
 ask() { echo "$1" >&"${BROWSER[1]}"; local line; read -r -t 40 line <&"${BROWSER[0]}" || line="error no answer"; echo "$line"; }
 answered_ok() { local a; a=$(ask "$1"); echo "    $a" >> "$TMP/cdp.log"; [[ $a == ok* ]]; }
+# tcp_port [N]: the Nth (0-3) TCP port this test listens on, from its pid, below the kernel's
+# ephemeral range (32768 up): a port in that range may still be held by a client's socket in
+# TIME_WAIT (an earlier run's curl), which a new listener cannot bind over ("cannot listen" in
+# 1 of 10 runs of system_web_token).
+tcp_port() { echo $((20000 + ($$ * 4) % 12000 + ${1:-0})); }
 # longest_gap_after FILE NS: the longest gap (ms) between consecutive samples of a `topic echo
 # --json` stream in FILE whose source stamps are after NS (ns since the epoch, this host's clock).
 longest_gap_after() {

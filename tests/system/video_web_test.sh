@@ -15,7 +15,7 @@ CDP=$BUILD/tools/browser/tritonz-cdp
 export TRITONZ_VEHICLE=video$$
 source "$(dirname "$0")/lib.sh"
 run_with_private_shm "$@"
-PORT=$((20000 + $$ % 20000))
+PORT=$(tcp_port)
 status() { "$CLI" topic echo propulsion/status --json --once --timeout 3; }
 export CLI
 export -f status json_field

@@ -14,7 +14,7 @@ CDP=$BUILD/tools/browser/tritonz-cdp
 export TRITONZ_VEHICLE=webtoken$$
 source "$(dirname "$0")/lib.sh"
 run_with_private_shm "$@"
-PORT=$((20000 + $$ % 20000))
+PORT=$(tcp_port 0)
 status() { "$CLI" topic echo propulsion/status --json --once --timeout 3; }
 export CLI
 export -f status json_field
@@ -42,7 +42,7 @@ pids+=($!)
 "$CLI" web --bind 0.0.0.0 --port "$PORT" --token-file "$TMP/web.token" > "$TMP/web.log" 2>&1 &
 pids+=($!)
 listening() { grep -q "tritonz web: http://0.0.0.0:$PORT/ (.*the pilot token needed)" "$TMP/web.log"; }
-check "listening on 0.0.0.0 with the token in force" eventually 10 listening || cat "$TMP/web.log"
+check "listening on 0.0.0.0 with the token in force" eventually 10 listening || give_up "tritonz web did not start"
 URL=http://127.0.0.1:$PORT
 # code METHOD PATH [CURL ARGS...]: the HTTP status of one request (streams cut after 1 s).
 code() { local m=$1 p=$2; shift 2; curl -s -o "$TMP/body" -w '%{http_code}' --max-time 1 -X "$m" "$@" "$URL$p"; }
@@ -109,7 +109,7 @@ check "  and no forged line" bash -c "! grep -q '^tritonz web: forged' '$TMP/web
 check "  disarmed" eventually 5 bash -c "status | grep -q '\"armed\":false'"
 
 # --open-telemetry: video and telemetry for anyone, the controls still behind the token.
-PORT2=$((PORT + 1))
+PORT2=$(tcp_port 1)
 "$CLI" web --bind 0.0.0.0 --port "$PORT2" --token-file "$TMP/web.token" --open-telemetry > "$TMP/web-open.log" 2>&1 &
 pids+=($!)
 eventually 10 grep -q "controls need the pilot token" "$TMP/web-open.log"
@@ -147,7 +147,7 @@ check "  disarmed" eventually 10 bash -c "status | grep -q '\"armed\":false'"
 
 # --- HTTPS with the web identity of `tritonz keys` -------------------------------------------
 "$CLI" keys --out "$TMP/keys" --node web > "$TMP/keys.out" 2>&1
-PORT3=$((PORT + 2))
+PORT3=$(tcp_port 2)
 "$CLI" web --bind 0.0.0.0 --port "$PORT3" --token-file "$TMP/web.token" \
     --cert "$TMP/keys/web/cert.pem" --key "$TMP/keys/web/key.pem" > "$TMP/web-tls.log" 2>&1 &
 pids+=($!)
@@ -160,7 +160,7 @@ check "  a control call without the token: 401" test "$(tls -X POST -H 'Content-
 check "  with it: 200" test "$(tls -X POST -H 'Content-Length: 0' "${bearer[@]}" "https://web:$PORT3/api/disarm")" = 200
 curl -s -D "$TMP/tls-headers" -o /dev/null --cacert "$TMP/keys/ca.pem" --resolve "web:$PORT3:127.0.0.1" -X POST -d "token=$TOKEN" "https://web:$PORT3/api/login"
 check "  its session cookie is Secure (never sent over plain HTTP)" grep -qiE '^Set-Cookie: tritonz_pilot=[0-9a-f]+; .*SameSite=Strict; Secure' "$TMP/tls-headers"
-"$CLI" web --port "$((PORT + 3))" --cert "$TMP/keys/web/cert.pem" --key "$TMP/sim.log" > "$TMP/badtls.out" 2>&1; rc=$?
+"$CLI" web --port "$(tcp_port 3)" --cert "$TMP/keys/web/cert.pem" --key "$TMP/sim.log" > "$TMP/badtls.out" 2>&1; rc=$?
 check "a key that is not PEM: exit 1, one line naming both files" \
     bash -c "[ $rc -eq 1 ] && [ \$(wc -l < '$TMP/badtls.out') -eq 1 ] && grep -q 'cannot serve HTTPS with .*cert.pem and .*sim.log' '$TMP/badtls.out'" ||
     cat "$TMP/badtls.out"
