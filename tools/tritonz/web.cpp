@@ -30,6 +30,9 @@ namespace tritonz::cli {
 namespace {
 
 constexpr const char* kBoundary = "tritonzframe";
+constexpr const char* kNoLengthReason =
+    "bad request: a POST needs a body or 'Content-Length: 0'; the values go in the query string, e.g. POST "
+    "/api/drive?surge=0.5";
 
 // A stick value from the query: finite and in [lo, hi], or the reason it is not.
 std::optional<std::string> read_axis(const httplib::Request& req, const char* key, double lo, double hi, float& out) {
@@ -155,6 +158,14 @@ void add_web(CLI::App& app, Context& ctx) {
             }
         };
         svr.set_pre_routing_handler([&](const httplib::Request& req, httplib::Response& res) {
+            // A POST with neither a length nor chunks (`curl -X POST`): httplib would read its body
+            // until the client closes or its 5 s read timeout, then answer a bare 400.
+            if (req.method == "POST" && !req.has_header("Content-Length") &&
+                req.get_header_value("Transfer-Encoding").find("chunked") == std::string::npos) {
+                res.set_header("Connection", "close");
+                reply_json(res, 400, fmt::format("{{\"ok\":false,\"message\":\"{}\"}}", kNoLengthReason));
+                return httplib::Server::HandlerResponse::Handled;
+            }
             // Refused before the body is read: the connection closes rather than parse it as the next request.
             if (req.method == "POST" && !same_origin(req.get_header_value("Origin"), req.get_header_value("Host"), https)) {
                 refuse(req, req.method + " " + req.path, "sent by a page from " + loggable(req.get_header_value("Origin")));
@@ -270,8 +281,7 @@ void add_web(CLI::App& app, Context& ctx) {
                 return httplib::Server::HandlerResponse::Unhandled;  // ours, with its reason
             }
             const std::string why =
-                res.status == 400 ? "bad request: a POST needs a body or 'Content-Length: 0'; the values go in the query "
-                                    "string, e.g. POST /api/drive?surge=0.5"
+                res.status == 400 ? std::string(kNoLengthReason)
                 : res.status == 404 ? "no such page: " + req.path
                                     : "HTTP " + std::to_string(res.status);
             reply_json(res, res.status, fmt::format("{{\"ok\":false,\"message\":\"{}\"}}", codec_detail::json_escape(why)));
