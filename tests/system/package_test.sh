@@ -43,8 +43,7 @@ check "the package's Depends ($(wc -l <<< "$depends") packages) names no test to
 # A name in Depends may be virtual (libspdlog1.10-fmt9): a --runtime package that provides it counts.
 runtime=$( (bash "$deps" --list --runtime; dpkg-query -W -f='${Provides}\n' $(bash "$deps" --list --runtime) 2>/dev/null |
     tr ',' '\n' | sed -E 's/^ +//; s/ .*//') | grep . | sort -u)
-not_runtime=$(comm -23 <(echo "$depends") <(echo "$runtime") |
-    while read -r p; do [ "$(dpkg-query -W -f='${Priority}' "$p" 2>/dev/null)" = required ] || echo "$p"; done)
+not_runtime=$(comm -23 <(echo "$depends") <(echo "$runtime"))
 check "tools/install-deps.sh --runtime installs every package the Depends names" test -z "$not_runtime" ||
     echo "   not in --runtime: $(echo $not_runtime)"
 

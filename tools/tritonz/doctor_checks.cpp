@@ -66,12 +66,13 @@ public:
                 return add(Verdict::Ok, s, what + ": free");
             case ProbeProblem::Busy:
                 // Held by the service itself is how it should be while it runs.
-                return add(r.detail.rfind("tritonz-", 0) == 0 ? Verdict::Ok : Verdict::Fail, s,
-                           r.detail.rfind("tritonz-", 0) == 0
-                               ? fmt::format("{}: held by {} (running)", what, r.detail)
-                               : fmt::format("{}: in use by '{}': free it (another program or an overlay has it), or "
-                                             "choose another line in sensing.yaml",
-                                             what, r.detail));
+                if (r.detail.rfind("tritonz-", 0) == 0) {
+                    return add(Verdict::Ok, s, fmt::format("{}: held by {} (running)", what, r.detail));
+                }
+                return add(Verdict::Fail, s,
+                           fmt::format("{}: in use by '{}': free it (another program or an overlay has it), or choose "
+                                       "another line in sensing.yaml",
+                                       what, r.detail));
             case ProbeProblem::Missing:
                 return add(Verdict::Fail, s,
                            fmt::format("{}: no {}: `gpiodetect` lists this board's chips (a Pi 3 or 4's header is "

@@ -140,7 +140,7 @@ void add_web(CLI::App& app, Context& ctx) {
         std::mutex pilot_mutex;  // handlers run on the server's pool
 
         std::unique_ptr<httplib::Server> server_made;
-        if (!o->cert.empty()) {
+        if (https) {
             server_made = std::make_unique<httplib::SSLServer>(o->cert.c_str(), o->key.c_str());
             if (!server_made->is_valid()) {
                 fail(ctx, fmt::format("cannot serve HTTPS with {} and {}: not a PEM certificate and its key, or unreadable",
@@ -359,7 +359,7 @@ void add_web(CLI::App& app, Context& ctx) {
             return;
         }
         std::thread server([&] { svr.listen_after_bind(); });
-        std::cout << fmt::format("tritonz web: {}://{}:{}/ (vehicle '{}', domain {}{}); Ctrl-C to stop", o->cert.empty() ? "http" : "https",
+        std::cout << fmt::format("tritonz web: {}://{}:{}/ (vehicle '{}', domain {}{}); Ctrl-C to stop", https ? "https" : "http",
                                  o->bind, o->port, ctx.dds.vehicle, ctx.dds.domain,
                                  access.token_needed() ? (access.open_telemetry() ? ", controls need the pilot token"
                                                                                   : ", the pilot token needed")

@@ -32,7 +32,8 @@ X509Ptr read_certificate(const std::string& path, const char* what) {
     return cert;
 }
 
-void check_files(const SecurityFiles& files) {
+// Returns when the certificate expires.
+std::time_t check_files(const SecurityFiles& files) {
     auto cert = read_certificate(files.certificate, "identity certificate");
     const std::string& path = files.certificate;
     const std::time_t now = std::time(nullptr);
@@ -61,6 +62,9 @@ void check_files(const SecurityFiles& files) {
         throw DdsError("private key " + files.private_key + (key ? " is not the key of " + path : " cannot be read as a PEM key") +
                        ": copy the node's cert.pem and key.pem together from one `tritonz keys --out` directory");
     }
+    std::tm tm{};
+    ASN1_TIME_to_tm(X509_get0_notAfter(cert.get()), &tm);
+    return timegm(&tm);
 }
 
 }  // namespace
@@ -80,11 +84,7 @@ std::time_t check_security(const std::string& keys_dir, const std::string& node)
                            "'): make the keys with `tritonz keys --out DIR` and copy the node's part to this host");
         }
     }
-    check_files(files);
-    const auto cert = read_certificate(files.certificate, "identity certificate");
-    std::tm tm{};
-    ASN1_TIME_to_tm(X509_get0_notAfter(cert.get()), &tm);
-    return timegm(&tm);
+    return check_files(files);
 }
 
 void apply_security(eprosima::fastdds::dds::DomainParticipantQos& qos, const std::string& keys_dir,
